@@ -1,0 +1,105 @@
+cmake_minimum_required(VERSION 3.16)
+project(posesketch VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(POSESKETCH_TESTS "Build the tests" ON)
+option(POSESKETCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(POSESKETCH_NO_FILE_ACCESS "Build the extension without file access (servers)" OFF)
+
+if(POSESKETCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- core: pure C++ (BVH, kinematics, features, keys, search); no SQLite ----
+file(GLOB POSESKETCH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
+add_library(posesketch_core STATIC ${POSESKETCH_CORE_SOURCES})
+target_include_directories(posesketch_core PUBLIC ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(posesketch_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(posesketch_core PUBLIC GLM_FORCE_XYZW_ONLY)
+if(POSESKETCH_NO_FILE_ACCESS)
+  target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)
+endif()
+
+# --- the schema, embedded from sql/schema.sql (the one source of truth) ------
+file(READ ${CMAKE_SOURCE_DIR}/sql/schema.sql POSESKETCH_SCHEMA_SQL)
+configure_file(${CMAKE_SOURCE_DIR}/extension/schema_sql.h.in
+               ${CMAKE_BINARY_DIR}/generated/schema_sql.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sql/schema.sql)
+
+# --- SQLite glue, compiled twice from the same sources ----------------------
+# posesketch.so calls SQLite through the loadable-extension API table and is
+# never linked against libsqlite3; the loader links libsqlite3 and compiles the
+# same glue with SQLITE_CORE, so both ingest through one code path.
+file(GLOB POSESKETCH_GLUE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/extension/*.cpp)
+
+add_library(posesketch MODULE ${POSESKETCH_GLUE_SOURCES})
+set_target_properties(posesketch PROPERTIES PREFIX "" OUTPUT_NAME posesketch
+                      CXX_VISIBILITY_PRESET hidden)
+target_include_directories(posesketch PRIVATE ${CMAKE_SOURCE_DIR}/extension ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(posesketch PRIVATE posesketch_core nlohmann_json::nlohmann_json Threads::Threads)
+target_link_options(posesketch PRIVATE -Wl,--no-undefined)
+
+find_package(SQLite3 REQUIRED)
+add_library(posesketch_sqlite STATIC ${POSESKETCH_GLUE_SOURCES})
+target_compile_definitions(posesketch_sqlite PUBLIC SQLITE_CORE)
+target_include_directories(posesketch_sqlite PUBLIC ${CMAKE_SOURCE_DIR}/extension ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(posesketch_sqlite PUBLIC posesketch_core SQLite::SQLite3 Threads::Threads
+                      PRIVATE nlohmann_json::nlohmann_json)
+
+# --- programs ----------------------------------------------------------------
+file(GLOB POSESKETCH_LOADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/loader/*.cpp)
+if(POSESKETCH_LOADER_SOURCES)
+  add_executable(posesketch-load ${POSESKETCH_LOADER_SOURCES})
+  target_link_libraries(posesketch-load PRIVATE posesketch_sqlite)
+endif()
+
+file(GLOB POSESKETCH_DEMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/demo/*.cpp)
+if(POSESKETCH_DEMO_SOURCES)
+  add_executable(posesketch-demo-clips ${POSESKETCH_DEMO_SOURCES})
+  target_link_libraries(posesketch-demo-clips PRIVATE posesketch_core)
+endif()
+
+# --- tests: one executable per test file, mirroring the module it tests ------
+if(POSESKETCH_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  get_filename_component(POSESKETCH_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+  set(POSESKETCH_TEST_DEFS
+      POSESKETCH_SHARED_DIR="${POSESKETCH_SHARED_DIR}"
+      POSESKETCH_BUILD_DIR="${CMAKE_BINARY_DIR}"
+      POSESKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  file(GLOB POSESKETCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*/*_test.cpp)
+  file(GLOB POSESKETCH_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/support/*.cpp)
+  add_library(posesketch_test_support STATIC ${POSESKETCH_TEST_SUPPORT} ${CMAKE_SOURCE_DIR}/tests/support/test_data.h)
+  set_target_properties(posesketch_test_support PROPERTIES LINKER_LANGUAGE CXX)
+  target_include_directories(posesketch_test_support PUBLIC ${CMAKE_SOURCE_DIR}/tests/support)
+  target_compile_definitions(posesketch_test_support PUBLIC ${POSESKETCH_TEST_DEFS})
+  target_link_libraries(posesketch_test_support PUBLIC posesketch_sqlite GTest::gtest)
+  foreach(test_source ${POSESKETCH_TEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    get_filename_component(test_dir ${test_source} DIRECTORY)
+    get_filename_component(test_group ${test_dir} NAME)
+    add_executable(${test_name} ${test_source})
+    target_link_libraries(${test_name} PRIVATE posesketch_test_support GTest::gtest_main)
+    gtest_discover_tests(${test_name} TEST_PREFIX "${test_group}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "POSESKETCH_EXTENSION=$<TARGET_FILE:posesketch>")
+    add_dependencies(${test_name} posesketch)
+    if(TARGET posesketch-load)
+      add_dependencies(${test_name} posesketch-load)
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,53 @@
+// The one ingest path: parse a BVH stream, solve kinematics, extract the bone
+// vectors, key every part and cut segments, and hand each result to a sink.
+// posesketch-load and bvh_import() both run this; only their sinks differ
+// (the SQLite writer, or a queue feeding it from another thread).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "body_frame.h"
+#include "bvh_reader.h"
+#include "byte_source.h"
+#include "index_config.h"
+#include "part_keys.h"
+#include "rig_mapping.h"
+#include "segments.h"
+#include "skeleton.h"
+
+namespace posesketch {
+
+struct ClipOptions {
+    UpAxis up = UpAxis::y;
+    RoleOverrides role_overrides;
+    IndexConfig index;
+};
+
+struct ClipSummary {
+    std::string sha256;        // of the bytes read
+    std::uint64_t byte_size = 0;
+    long frame_count = 0;
+    bool indexed = false;      // every role mapped: vectors, keys and segments produced
+};
+
+class ClipSink {
+public:
+    virtual ~ClipSink() = default;
+    virtual void begin_clip(const Skeleton& skeleton, const RigMapping& mapping,
+                            const MotionHeader& motion) = 0;
+    // features and keys are null when the skeleton is not indexed.
+    virtual void frame(long index, const double* values, const BoneFrame* features,
+                       const std::array<PartKey, kPartCount>* keys) = 0;
+    virtual void segment(const Segment& segment) = 0;
+    // Called last, only when the whole clip parsed without error. A BvhError
+    // thrown before it means: discard everything this clip sent.
+    virtual void end_clip(const ClipSummary& summary) = 0;
+};
+
+// Throws BvhError (bad input) or std::invalid_argument (bad role override).
+ClipSummary process_clip(ByteSource& source, const std::string& display_path,
+                         const ClipOptions& options, ClipSink& sink);
+
+}  // namespace posesketch

@@ -1,0 +1,77 @@
+// The search of METHOD §5, free of any storage: candidate keys are looked up
+// through a SegmentSource, intersected in time clip by clip (arms, legs, limbs,
+// full body), and ranked. The SQLite glue supplies a SegmentSource over the
+// segments table; tests supply one over keys they computed themselves.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "body_frame.h"
+#include "index_config.h"
+#include "part_keys.h"
+#include "sketch.h"
+
+namespace posesketch {
+
+struct ClipInterval {
+    std::int64_t clip_id;
+    long start_frame;
+    long end_frame;  // inclusive
+    PartKey key;     // the key of the segment this came from
+};
+
+class SegmentSource {
+public:
+    virtual ~SegmentSource() = default;
+    // Appends every stored segment of (part, key), ordered by clip, then start.
+    virtual void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) = 0;
+};
+
+// Per-frame data for ranking by the drawing's shape; optional.
+class FrameSource {
+public:
+    virtual ~FrameSource() = default;
+    // Bone vectors and root vector of frames [start, end] of a clip, in order.
+    virtual void frames(std::int64_t clip_id, long start_frame, long end_frame,
+                        std::vector<BoneFrame>& out) = 0;
+    virtual double frame_time(std::int64_t clip_id) = 0;
+    virtual UpAxis up_axis(std::int64_t clip_id) = 0;
+};
+
+enum class RankMode { paper, shape };
+const char* rank_mode_name(RankMode m);
+
+struct SearchOptions {
+    long limit = 100;
+    long min_frames = 1;
+    double tolerance_deg = 10.0;
+    RankMode rank = RankMode::paper;
+    bool canvas_coordinates = false;
+};
+
+// Parses {"limit": 20, "min_frames": 3, "tolerance_deg": 5, "rank": "paper",
+// "y_down": true}. Throws std::invalid_argument on unknown options or values
+// of the wrong type or range.
+SearchOptions parse_search_options(const std::string& json_text);
+
+struct SearchResult {
+    long rank = 0;  // 1-based
+    std::int64_t clip_id = 0;
+    long start_frame = 0;
+    long end_frame = 0;
+    int matched_parts = 0;
+    std::string parts;   // matched part names, comma-separated, in Part order
+    std::string unconstrained;  // parts the sketch did not draw
+    long frequency = 0;  // results sharing this matched key combination
+    double score = 0.0;  // higher is better
+    long best_frame = 0;
+};
+
+std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
+                                 const IndexConfig& config, SegmentSource& segments,
+                                 FrameSource* frames);
+
+}  // namespace posesketch

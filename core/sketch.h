@@ -1,0 +1,52 @@
+// A drawn stick figure (METHOD §4) and the candidate keys it stands for.
+//
+// Sketch coordinates: x to the viewer's right, y up; the figure faces the
+// viewer, so a drawn bone (dx, dy) has a left component dx and an up component
+// dy in the body's frontal plane. Depth is lost, so each drawn bone stands for
+// the half great circle of 3D directions whose frontal projection it is.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "index_config.h"
+#include "part_keys.h"
+#include "roles.h"
+
+namespace posesketch {
+
+struct Sketch {
+    std::array<std::optional<glm::dvec2>, kRoleCount> joints;  // by Role, y up
+
+    // The drawn 2D direction of a bone, if both its joints are given.
+    std::optional<glm::dvec2> bone(Bone b) const;
+    // A part is constrained when all of its joints are drawn.
+    bool constrained(Part p) const;
+};
+
+struct SketchParseOptions {
+    bool canvas_coordinates = false;  // y grows downward (an HTML canvas)
+};
+
+// Parses {"head": [x, y], ...}. Throws std::invalid_argument with a message
+// naming the problem: not JSON, not an object, unknown joint name, a value
+// that is not [x, y], a coordinate that is not a finite number, a bone of zero
+// length, nothing to match (no part fully drawn).
+Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions& options = {});
+
+// Every key a drawn part may have in the index: every cell crossed by each
+// bone's half great circle of directions, widened by tolerance_deg on both
+// sides of the drawn direction; the product over the part's two bones.
+// Sorted, without duplicates.
+std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
+                                    double tolerance_deg);
+
+// The cells (θ cell, φ cell) one drawn 2D bone direction may fall in.
+std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCells& cells,
+                                                double polar_cap_deg, double tolerance_deg);
+
+}  // namespace posesketch

@@ -1,0 +1,13 @@
+// The one place the SQLite headers come in. Built into posesketch.so, calls go
+// through the loadable-extension API table (never linked to libsqlite3); built
+// into the loader (SQLITE_CORE), the same sources call libsqlite3 directly.
+#pragma once
+
+#include <sqlite3ext.h>
+SQLITE_EXTENSION_INIT3
+
+namespace posesketch {
+// Registered by entry_point.cpp, defined by the files that own each feature.
+int register_ingest_functions(sqlite3* db);   // bvh_import, posesketch_reindex, decoders
+int register_sketch_search(sqlite3* db);      // the sketch_search table-valued function
+}  // namespace posesketch

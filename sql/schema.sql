@@ -1,0 +1,165 @@
+-- posesketch database schema, version 1.
+--
+-- Storage (what came from the BVH files), features (derived vectors, checkable
+-- against forward kinematics) and index (keys and segments, rebuilt by
+-- posesketch_reindex) are kept in separate tables, as FTS5 keeps storage,
+-- index and query apart. The extension creates this schema in an empty
+-- database and refuses a database whose schema_version differs.
+
+CREATE TABLE posesketch_meta(
+  key   TEXT PRIMARY KEY,
+  value ANY
+) WITHOUT ROWID;
+-- Rows: ('schema_version', 1), inserted below; ('index_config', canonical JSON of the settings
+-- the current index was built with: cell sizes, min segment duration, polar cap).
+INSERT INTO posesketch_meta VALUES ('schema_version', 1);
+
+-- Fixed vocabularies, so that SQL can name what the index stores as numbers.
+CREATE TABLE parts(
+  part INTEGER PRIMARY KEY,   -- 0..4
+  name TEXT NOT NULL UNIQUE
+);
+INSERT INTO parts VALUES (0,'right_arm'),(1,'left_arm'),(2,'right_leg'),(3,'left_leg'),(4,'torso');
+
+CREATE TABLE bones(
+  bone INTEGER PRIMARY KEY,   -- 0..9, METHOD §1 order
+  name TEXT NOT NULL UNIQUE,
+  part INTEGER NOT NULL REFERENCES parts
+);
+INSERT INTO bones VALUES
+  (0,'right_upper_arm',0),(1,'right_forearm',0),(2,'left_upper_arm',1),(3,'left_forearm',1),
+  (4,'right_thigh',2),(5,'right_shin',2),(6,'left_thigh',3),(7,'left_shin',3),
+  (8,'torso',4),(9,'head',4);
+
+-- ---- storage ---------------------------------------------------------------
+
+-- One row per distinct rig (hierarchy + up axis + role overrides).
+CREATE TABLE skeletons(
+  skeleton_id    INTEGER PRIMARY KEY,
+  signature      TEXT NOT NULL,             -- digest of names, parents, offsets, channels
+  up_axis        TEXT NOT NULL CHECK (up_axis IN ('y','z')),
+  role_overrides TEXT NOT NULL DEFAULT '{}', -- JSON {role: joint name} given by the user
+  joint_count    INTEGER NOT NULL,          -- including End Sites
+  channel_count  INTEGER NOT NULL,
+  indexed        INTEGER NOT NULL,          -- 1 when all fifteen roles are mapped
+  missing_roles  TEXT,                      -- comma-separated roles, NULL when indexed
+  UNIQUE (signature, up_axis, role_overrides)
+);
+
+CREATE TABLE joints(
+  skeleton_id   INTEGER NOT NULL REFERENCES skeletons,
+  joint_index   INTEGER NOT NULL,           -- file order; parents come first
+  name          TEXT,                       -- NULL for an End Site
+  parent_index  INTEGER,                    -- NULL for the root
+  offset_x      REAL NOT NULL,
+  offset_y      REAL NOT NULL,
+  offset_z      REAL NOT NULL,
+  channels      TEXT NOT NULL,              -- e.g. 'Xposition Yposition Zposition Zrotation Xrotation Yrotation'
+  first_channel INTEGER NOT NULL,           -- index of its first value in a frame's channel row
+  role          TEXT,                       -- METHOD §1 role, NULL if none
+  PRIMARY KEY (skeleton_id, joint_index)
+) WITHOUT ROWID;
+
+CREATE TABLE clips(
+  clip_id     INTEGER PRIMARY KEY,
+  name        TEXT NOT NULL,                -- file name without .bvh
+  source_path TEXT NOT NULL,                -- as given to the loader or bvh_import()
+  sha256      TEXT NOT NULL UNIQUE,         -- of the file's bytes
+  byte_size   INTEGER NOT NULL,
+  frame_count INTEGER NOT NULL,
+  frame_time  REAL NOT NULL,                -- seconds per frame
+  skeleton_id INTEGER NOT NULL REFERENCES skeletons
+);
+CREATE INDEX clips_by_byte_size ON clips(byte_size);
+
+-- Raw channel values of every frame, exactly as parsed, so that a frame range
+-- can be exported again. Blob: one tag byte (4 = float32, 8 = float64), then
+-- channel_count little-endian values. float32 is used only when every value of
+-- the frame survives the round trip to float32 and back to its shortest text.
+CREATE TABLE frames(
+  clip_id  INTEGER NOT NULL,
+  frame    INTEGER NOT NULL,                -- 0-based
+  channels BLOB NOT NULL,
+  PRIMARY KEY (clip_id, frame)
+) WITHOUT ROWID;
+
+-- ---- features --------------------------------------------------------------
+
+-- Per frame: the root vector r, then the ten bone vectors (METHOD §1), world
+-- space, as 33 little-endian float32 (r.xyz, bone0.xyz, ..., bone9.xyz).
+-- Absent for clips whose skeleton is not indexed.
+CREATE TABLE frame_vectors(
+  clip_id INTEGER NOT NULL,
+  frame   INTEGER NOT NULL,
+  vectors BLOB NOT NULL,
+  PRIMARY KEY (clip_id, frame)
+) WITHOUT ROWID;
+
+-- ---- index -----------------------------------------------------------------
+
+-- Per frame, the packed key of each part: four 9-bit cells, θ1 highest
+-- (key >> 27, (key >> 18) & 511, (key >> 9) & 511, key & 511).
+CREATE TABLE frame_keys(
+  clip_id   INTEGER NOT NULL,
+  frame     INTEGER NOT NULL,
+  right_arm INTEGER NOT NULL,
+  left_arm  INTEGER NOT NULL,
+  right_leg INTEGER NOT NULL,
+  left_leg  INTEGER NOT NULL,
+  torso     INTEGER NOT NULL,
+  PRIMARY KEY (clip_id, frame)
+) WITHOUT ROWID;
+
+-- Maximal runs of frames of one clip in which one part keeps one key
+-- (METHOD §3), shorter runs than the configured minimum left out. The primary
+-- key is the lookup order of sketch_search: (part, key), then time.
+CREATE TABLE segments(
+  part        INTEGER NOT NULL,             -- parts.part
+  key         INTEGER NOT NULL,             -- packed as in frame_keys
+  clip_id     INTEGER NOT NULL,
+  start_frame INTEGER NOT NULL,             -- 0-based
+  end_frame   INTEGER NOT NULL,             -- inclusive
+  PRIMARY KEY (part, key, clip_id, start_frame)
+) WITHOUT ROWID;
+
+-- ---- views -----------------------------------------------------------------
+
+-- Keys as text, '2,1,0,1' (θ1, φ1, θ2, φ2 cells). Plain SQL: no extension needed.
+CREATE VIEW part_keys(clip_id, frame, part, key) AS
+  SELECT clip_id, frame, 'right_arm', printf('%d,%d,%d,%d', right_arm >> 27, (right_arm >> 18) & 511, (right_arm >> 9) & 511, right_arm & 511) FROM frame_keys
+  UNION ALL
+  SELECT clip_id, frame, 'left_arm', printf('%d,%d,%d,%d', left_arm >> 27, (left_arm >> 18) & 511, (left_arm >> 9) & 511, left_arm & 511) FROM frame_keys
+  UNION ALL
+  SELECT clip_id, frame, 'right_leg', printf('%d,%d,%d,%d', right_leg >> 27, (right_leg >> 18) & 511, (right_leg >> 9) & 511, right_leg & 511) FROM frame_keys
+  UNION ALL
+  SELECT clip_id, frame, 'left_leg', printf('%d,%d,%d,%d', left_leg >> 27, (left_leg >> 18) & 511, (left_leg >> 9) & 511, left_leg & 511) FROM frame_keys
+  UNION ALL
+  SELECT clip_id, frame, 'torso', printf('%d,%d,%d,%d', torso >> 27, (torso >> 18) & 511, (torso >> 9) & 511, torso & 511) FROM frame_keys;
+
+CREATE VIEW part_segments(part, key, clip_id, start_frame, end_frame, frame_count) AS
+  SELECT p.name, printf('%d,%d,%d,%d', s.key >> 27, (s.key >> 18) & 511, (s.key >> 9) & 511, s.key & 511),
+         s.clip_id, s.start_frame, s.end_frame, s.end_frame - s.start_frame + 1
+  FROM segments AS s JOIN parts AS p USING (part);
+
+-- The views below decode frame_vectors and need the extension loaded
+-- (posesketch_float reads the i-th float32 of a blob; posesketch_angles
+-- computes METHOD §2's angles of one bone from the stored vectors).
+CREATE VIEW root_vectors(clip_id, frame, x, y, z) AS
+  SELECT clip_id, frame, posesketch_float(vectors, 0), posesketch_float(vectors, 1), posesketch_float(vectors, 2)
+  FROM frame_vectors;
+
+CREATE VIEW bone_vectors(clip_id, frame, bone, x, y, z) AS
+  SELECT v.clip_id, v.frame, b.name,
+         posesketch_float(v.vectors, 3 + 3 * b.bone),
+         posesketch_float(v.vectors, 4 + 3 * b.bone),
+         posesketch_float(v.vectors, 5 + 3 * b.bone)
+  FROM frame_vectors AS v, bones AS b;
+
+CREATE VIEW bone_angles(clip_id, frame, bone, horizontal_deg, vertical_deg) AS
+  SELECT v.clip_id, v.frame, b.name,
+         posesketch_horizontal_deg(v.vectors, b.bone, k.up_axis),
+         posesketch_vertical_deg(v.vectors, b.bone, k.up_axis)
+  FROM frame_vectors AS v
+  JOIN clips AS c ON c.clip_id = v.clip_id
+  JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id,
+  bones AS b;
