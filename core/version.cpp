@@ -1,0 +1,4 @@
+#include "version.h"
+namespace posesketch {
+const char* version() { return "0.1.0"; }
+}  // namespace posesketch
