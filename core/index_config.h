@@ -15,6 +15,11 @@ struct BoneCells {
     double vertical_deg = 90.0;    // b (or d): height of a φ cell
 };
 
+inline bool operator==(const BoneCells& x, const BoneCells& y) {
+    return x.horizontal_deg == y.horizontal_deg && x.vertical_deg == y.vertical_deg;
+}
+inline bool operator!=(const BoneCells& x, const BoneCells& y) { return !(x == y); }
+
 struct IndexConfig {
     // Per part, its two bones' cells: {a, b} for the first, {c, d} for the second.
     std::array<std::array<BoneCells, 2>, kPartCount> cells{};
@@ -30,6 +35,12 @@ struct IndexConfig {
     //  "min_segment_seconds":0,"polar_cap_deg":0}
     std::string to_json() const;
 };
+
+inline bool operator==(const IndexConfig& x, const IndexConfig& y) {
+    return x.cells == y.cells && x.min_segment_seconds == y.min_segment_seconds &&
+           x.polar_cap_deg == y.polar_cap_deg;
+}
+inline bool operator!=(const IndexConfig& x, const IndexConfig& y) { return !(x == y); }
 
 // Applies a JSON object of changes onto base. Accepts per part either one
 // number for both bones ({"torso": {"vertical_deg": 30}}) or a pair, the key
