@@ -7,6 +7,8 @@
 #pragma once
 
 #include <array>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -19,6 +21,8 @@ namespace posesketch {
 enum class UpAxis { y, z };
 glm::dvec3 up_vector(UpAxis up);
 const char* up_axis_name(UpAxis up);
+// "y"/"Y" or "z"/"Z"; nullopt for anything else.
+std::optional<UpAxis> up_axis_from_name(std::string_view name);
 
 struct BoneFrame {
     std::array<glm::vec3, kBoneCount> bones;  // world space, joint to joint
@@ -27,8 +31,10 @@ struct BoneFrame {
 
 // previous_root: r of the frame before, used when the hips give no direction
 // (coincident hips, or a hip line along the up axis). Pass nullptr on frame 0;
-// the fallback is then the axis the up axis' BVH convention faces (+Z for Y-up,
-// -Y for Z-up... see body_frame.cpp).
+// the fallback is then the direction a rest-pose performer faces in that
+// convention: +Z for Y-up, -Y for Z-up (a Y-up scene turned +90° about X, as
+// Blender and 3ds Max import one; left stays +X). Throws std::invalid_argument
+// when a role the bones need is unmapped or outside world.
 BoneFrame extract_bone_frame(const RigMapping& mapping, const std::vector<glm::dvec3>& world,
                              UpAxis up, const glm::vec3* previous_root);
 
