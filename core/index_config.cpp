@@ -143,7 +143,7 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
     json doc;
     try {
         doc = json::parse(json_text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
         fail(std::string("not JSON: ") + e.what());
     }
     if (!doc.is_object())

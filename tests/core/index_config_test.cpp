@@ -1,0 +1,204 @@
+// The index configuration's JSON: the canonical stored form, what the change
+// syntax accepts, and the errors it gives.
+#include "index_config.h"
+
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace posesketch {
+namespace {
+
+// Runs apply and returns the error message, or "" when it did not throw.
+std::string error_of(const std::string& json_text) {
+    try {
+        apply_index_config_json(IndexConfig{}, json_text);
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "";
+}
+
+#define EXPECT_ERROR_MENTIONS(json_text, ...)                                              \
+    do {                                                                                   \
+        std::string message = error_of(json_text);                                         \
+        ASSERT_FALSE(message.empty()) << "no error for " << (json_text);                   \
+        for (const char* word : {__VA_ARGS__})                                             \
+            EXPECT_NE(message.find(word), std::string::npos)                               \
+                << "error for " << (json_text) << " was: " << message                       \
+                << "; expected it to mention " << word;                                    \
+    } while (0)
+
+TEST(IndexConfigJson, DefaultIsThePapersNinetyDegreeCellsWrittenOutInPartOrder) {
+    const std::string part = R"({"horizontal_deg":[90,90],"vertical_deg":[90,90]})";
+    EXPECT_EQ(IndexConfig{}.to_json(),
+              R"({"cells":{"right_arm":)" + part + R"(,"left_arm":)" + part + R"(,"right_leg":)" + part +
+                  R"(,"left_leg":)" + part + R"(,"torso":)" + part +
+                  R"(},"min_segment_seconds":0,"polar_cap_deg":0})");
+}
+
+TEST(IndexConfigJson, OneNumberSetsBothBonesOfAPart) {
+    IndexConfig c = apply_index_config_json(IndexConfig{}, R"({"torso": {"vertical_deg": 30}})");
+    const auto& torso = c.cells[static_cast<int>(Part::torso)];
+    EXPECT_EQ(torso[0].vertical_deg, 30.0);
+    EXPECT_EQ(torso[1].vertical_deg, 30.0);
+    EXPECT_EQ(torso[0].horizontal_deg, 90.0);
+    EXPECT_EQ(torso[1].horizontal_deg, 90.0);
+    // Other parts are left as they were.
+    for (int p = 0; p < 4; ++p)
+        for (int b = 0; b < 2; ++b) EXPECT_EQ(c.cells[p][b].vertical_deg, 90.0) << p << "," << b;
+}
+
+TEST(IndexConfigJson, APairSetsFirstAndSecondBone) {
+    IndexConfig c =
+        apply_index_config_json(IndexConfig{}, R"({"left_leg": {"horizontal_deg": [45, 60], "vertical_deg": [30, 20]}})");
+    const auto& leg = c.cells[static_cast<int>(Part::left_leg)];
+    EXPECT_EQ(leg[0].horizontal_deg, 45.0);  // thigh
+    EXPECT_EQ(leg[1].horizontal_deg, 60.0);  // shin
+    EXPECT_EQ(leg[0].vertical_deg, 30.0);
+    EXPECT_EQ(leg[1].vertical_deg, 20.0);
+}
+
+TEST(IndexConfigJson, AllAppliesFirstSoThatNamedPartsOverrideItWhateverTheOrder) {
+    for (const char* text : {R"({"torso": {"vertical_deg": 30}, "all": {"vertical_deg": 45}})",
+                             R"({"all": {"vertical_deg": 45}, "torso": {"vertical_deg": 30}})"}) {
+        IndexConfig c = apply_index_config_json(IndexConfig{}, text);
+        for (int p = 0; p < kPartCount; ++p)
+            for (int b = 0; b < 2; ++b)
+                EXPECT_EQ(c.cells[p][b].vertical_deg, p == static_cast<int>(Part::torso) ? 30.0 : 45.0)
+                    << text << " part " << p;
+    }
+}
+
+TEST(IndexConfigJson, ChangesApplyOntoTheBaseAndLeaveTheRestAlone) {
+    IndexConfig base = apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 45}, "polar_cap_deg": 10})");
+    IndexConfig c = apply_index_config_json(base, R"({"min_segment_seconds": 0.2})");
+    EXPECT_EQ(c.cells, base.cells);
+    EXPECT_EQ(c.polar_cap_deg, 10.0);
+    EXPECT_EQ(c.min_segment_seconds, 0.2);
+    EXPECT_EQ(apply_index_config_json(base, "{}"), base);
+}
+
+TEST(IndexConfigJson, TheStoredFormReadsBackAsTheSameConfig) {
+    IndexConfig c;
+    c.cells[0][0] = {30.0, 22.5};
+    c.cells[1][1] = {70.0, 1.0};
+    c.cells[4][0] = {360.0, 180.0};
+    c.cells[4][1] = {1.0, 0.1 + 179.0};
+    c.min_segment_seconds = 0.1;
+    c.polar_cap_deg = 15.0;
+    IndexConfig back = apply_index_config_json(IndexConfig{}, c.to_json());
+    EXPECT_EQ(back, c);
+    EXPECT_EQ(back.to_json(), c.to_json());
+    // Applying the stored form onto any base gives the same config: it names every setting.
+    IndexConfig other_base = apply_index_config_json(IndexConfig{}, R"({"all": {"vertical_deg": 7}, "polar_cap_deg": 3})");
+    EXPECT_EQ(apply_index_config_json(other_base, c.to_json()), c);
+}
+
+TEST(IndexConfigJson, RandomConfigsRoundTripExactly) {
+    std::mt19937_64 rng(20240601);
+    std::uniform_real_distribution<double> horizontal(1.0, 360.0), vertical(1.0, 180.0), cap(0.0, 44.999),
+        seconds(0.0, 5.0);
+    for (int trial = 0; trial < 500; ++trial) {
+        IndexConfig c;
+        for (auto& part : c.cells)
+            for (auto& bone : part) bone = {horizontal(rng), vertical(rng)};
+        c.polar_cap_deg = cap(rng);
+        c.min_segment_seconds = seconds(rng);
+        IndexConfig back = apply_index_config_json(IndexConfig{}, c.to_json());
+        ASSERT_EQ(back, c) << c.to_json();
+    }
+}
+
+TEST(IndexConfigJson, EqualConfigsGiveIdenticalBytesHoweverTheyWereWritten) {
+    IndexConfig by_all = apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 45.0, "vertical_deg": [60, 60]}})");
+    IndexConfig by_parts = IndexConfig{};
+    for (const char* part : {"torso", "left_leg", "right_leg", "left_arm", "right_arm"})
+        by_parts = apply_index_config_json(
+            by_parts, std::string(R"({"cells": {")") + part + R"(": {"vertical_deg": 60, "horizontal_deg": [45, 45]}}})");
+    ASSERT_EQ(by_all, by_parts);
+    EXPECT_EQ(by_all.to_json(), by_parts.to_json());
+    EXPECT_NE(by_all.to_json().find(R"("horizontal_deg":[45,45],"vertical_deg":[60,60])"), std::string::npos);
+
+    // -0 equals 0, and is written as 0.
+    IndexConfig negative_zero;
+    negative_zero.polar_cap_deg = -0.0;
+    negative_zero.min_segment_seconds = -0.0;
+    EXPECT_EQ(negative_zero.to_json(), IndexConfig{}.to_json());
+    EXPECT_EQ(apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": -0.0})").to_json(), IndexConfig{}.to_json());
+}
+
+TEST(IndexConfigJson, FractionalValuesAreWrittenShortestAndIntegersWithoutFraction) {
+    IndexConfig c = apply_index_config_json(IndexConfig{}, R"({"min_segment_seconds": 0.1, "polar_cap_deg": 12.0})");
+    std::string text = c.to_json();
+    EXPECT_NE(text.find(R"("min_segment_seconds":0.1,)"), std::string::npos) << text;
+    EXPECT_NE(text.find(R"("polar_cap_deg":12})"), std::string::npos) << text;
+}
+
+TEST(IndexConfigJson, RangesIncludeTheirLimits) {
+    IndexConfig c = apply_index_config_json(
+        IndexConfig{},
+        R"({"right_arm": {"horizontal_deg": [1, 360], "vertical_deg": [1, 180]}, "polar_cap_deg": 44.9, "min_segment_seconds": 0})");
+    EXPECT_EQ(c.cells[0][0].horizontal_deg, 1.0);
+    EXPECT_EQ(c.cells[0][1].horizontal_deg, 360.0);
+    EXPECT_EQ(c.cells[0][1].vertical_deg, 180.0);
+    EXPECT_EQ(c.polar_cap_deg, 44.9);
+    // A size that does not divide the circle is allowed (it leaves a narrower last cell).
+    EXPECT_EQ(apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 70}})").cells[2][1].horizontal_deg, 70.0);
+}
+
+TEST(IndexConfigJsonErrors, NotJson) {
+    EXPECT_ERROR_MENTIONS("{\"torso\": ", "index config", "not JSON");
+    EXPECT_ERROR_MENTIONS("", "not JSON");
+    EXPECT_ERROR_MENTIONS("torso=30", "not JSON");
+}
+
+TEST(IndexConfigJsonErrors, NotAnObject) {
+    EXPECT_ERROR_MENTIONS("[90, 90]", "expected a JSON object", "array");
+    EXPECT_ERROR_MENTIONS("90", "expected a JSON object", "number");
+    EXPECT_ERROR_MENTIONS("null", "expected a JSON object");
+}
+
+TEST(IndexConfigJsonErrors, UnknownPartOrSetting) {
+    EXPECT_ERROR_MENTIONS(R"({"cells": {"rightarm": {"vertical_deg": 30}}})", "unknown part", "rightarm", "right_arm");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical": 30}})", "unknown setting", "torso.vertical", "vertical_deg");
+    EXPECT_ERROR_MENTIONS(R"({"min_segment_frames": 3})", "unknown setting", "min_segment_frames");
+    EXPECT_ERROR_MENTIONS(R"({"Torso": {"vertical_deg": 30}})", "unknown setting", "Torso");
+}
+
+TEST(IndexConfigJsonErrors, WrongType) {
+    EXPECT_ERROR_MENTIONS(R"({"torso": 30})", "torso", "expected an object");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical_deg": "30"}})", "torso.vertical_deg", "one number or a pair", "string");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical_deg": true}})", "torso.vertical_deg", "boolean");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical_deg": [30]}})", "torso.vertical_deg", "pair", "array of 1");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical_deg": [30, 30, 30]}})", "array of 3");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"vertical_deg": [30, null]}})", "torso.vertical_deg[1]", "expected a number");
+    EXPECT_ERROR_MENTIONS(R"({"cells": [1, 2]})", "cells", "expected an object");
+    EXPECT_ERROR_MENTIONS(R"({"min_segment_seconds": "0.1"})", "min_segment_seconds", "expected a number");
+    EXPECT_ERROR_MENTIONS(R"({"polar_cap_deg": [10]})", "polar_cap_deg", "expected a number");
+}
+
+TEST(IndexConfigJsonErrors, OutOfRange) {
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"horizontal_deg": 0}})", "torso.horizontal_deg", "out of range", "[1, 360]");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"horizontal_deg": 0.5}})", "out of range");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"horizontal_deg": 361}})", "out of range", "[1, 360]");
+    EXPECT_ERROR_MENTIONS(R"({"all": {"vertical_deg": 181}})", "all.vertical_deg", "out of range", "[1, 180]");
+    EXPECT_ERROR_MENTIONS(R"({"right_leg": {"vertical_deg": [30, -5]}})", "right_leg.vertical_deg[1]", "-5", "[1, 180]");
+    EXPECT_ERROR_MENTIONS(R"({"polar_cap_deg": 45})", "polar_cap_deg", "out of range", "[0, 45)");
+    EXPECT_ERROR_MENTIONS(R"({"polar_cap_deg": -1})", "polar_cap_deg", "out of range");
+    EXPECT_ERROR_MENTIONS(R"({"min_segment_seconds": -0.1})", "min_segment_seconds", "out of range");
+    EXPECT_ERROR_MENTIONS(R"({"min_segment_seconds": 1e999})", "1e999");
+}
+
+TEST(IndexConfigJsonErrors, AFailedChangeLeavesTheBaseUntouched) {
+    IndexConfig base = apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 5})");
+    IndexConfig copy = base;
+    EXPECT_THROW(apply_index_config_json(base, R"({"torso": {"vertical_deg": 30}, "polar_cap_deg": 99})"),
+                 std::invalid_argument);
+    EXPECT_EQ(base, copy);
+}
+
+}  // namespace
+}  // namespace posesketch
