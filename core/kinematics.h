@@ -4,8 +4,12 @@
 // R(rotation channels multiplied in the order listed), angles in degrees, all
 // in double precision. Position channels add to OFFSET (three.js's convention);
 // Blender replaces OFFSET instead, which only changes where the root is.
+// Each axis rotation is the right-handed one: Zrotation 90 turns +X into +Y.
+// A joint's position channels are applied before its rotations wherever they
+// appear in its CHANNELS line, and a channel listed twice applies twice.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -17,21 +21,44 @@ namespace posesketch {
 
 class ForwardKinematics {
 public:
+    // Keeps no reference to skeleton. Throws std::invalid_argument when a
+    // joint's parent does not come before it or its channels lie outside
+    // skeleton.channel_count.
     explicit ForwardKinematics(const Skeleton& skeleton);
 
     // values: one frame row (skeleton.channel_count values).
     // world_positions: resized to the joint count, filled in joint order.
+    // Allocates nothing once world_positions has the joint count.
     void solve(const double* values, std::vector<glm::dvec3>& world_positions);
 
     // World rotations of the last solve(), one per joint.
     const std::vector<glm::dmat3>& world_rotations() const { return rotations_; }
 
+    int joint_count() const { return static_cast<int>(joints_.size()); }
+
 private:
-    const Skeleton& skeleton_;
+    struct ChannelStep {
+        int value;         // index into the frame row
+        std::uint8_t axis;  // 0, 1, 2 for X, Y, Z
+    };
+    struct JointStep {
+        int parent;
+        glm::dvec3 offset;
+        int first_step;  // into steps_: position steps, then rotation steps
+        std::uint8_t position_steps;
+        std::uint8_t rotation_steps;
+    };
+    std::vector<JointStep> joints_;
+    std::vector<ChannelStep> steps_;
     std::vector<glm::dmat3> rotations_;
 };
 
-// Rotation matrix of one joint's rotation channels, in listed order.
+// Rotation matrix of one joint's rotation channels, in listed order. values is
+// a whole frame row: the joint's values are read from joint.first_channel on.
 glm::dmat3 channel_rotation(const Joint& joint, const double* values);
+
+// sin and cos of an angle in degrees. The reduction is done in degrees, so
+// multiples of 90 give exact 0 and ±1. Much faster than std::sin + std::cos.
+void sincos_degrees(double degrees, double& sine, double& cosine);
 
 }  // namespace posesketch
