@@ -66,10 +66,28 @@ struct SearchResult {
     std::string parts;   // matched part names, comma-separated, in Part order
     std::string unconstrained;  // parts the sketch did not draw
     long frequency = 0;  // results sharing this matched key combination
-    double score = 0.0;  // higher is better
-    long best_frame = 0;
+    // Shape distance of best_frame to the drawing: mean angle in degrees
+    // between drawn and projected bones (ranking.h), lower is closer; NaN when
+    // no FrameSource was given.
+    double score = 0.0;
+    long best_frame = 0;  // closest frame to the drawing; the middle one without a FrameSource
 };
 
+// What a search returns, in this order:
+//  1. Full matches: maximal runs of frames of one clip in which every drawn
+//     (constrained) part has one of its candidate keys and no part changes its
+//     key. They are the intersections arms ∩ legs ∩ torso of METHOD §5.
+//  2. Only when there are fewer than `limit` of those, partial matches: the
+//     frames where some but not all drawn parts match, cut by exactly which
+//     parts match (each frame lands in one piece, so a frame never comes back
+//     at two levels: a run where arms and legs match but not the torso is one
+//     "arms+legs" result, not also an "arms" and a "legs" result). Pieces are
+//     maximal runs of one set of matched parts with unchanged keys.
+// Runs shorter than min_frames are dropped. `frequency` counts the results
+// (after that filter, over the whole database) with the same matched parts
+// and the same key for each of them. Ranking: ranking.h. Throws
+// std::invalid_argument for bad options or a sketch that constrains nothing,
+// std::runtime_error for an inconsistent index.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
                                  FrameSource* frames);

@@ -1,0 +1,86 @@
+#include "ranking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+namespace posesketch {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool earlier_in_database(const SearchResult& a, const SearchResult& b) {
+    if (a.clip_id != b.clip_id) return a.clip_id < b.clip_id;
+    return a.start_frame < b.start_frame;
+}
+
+long duration(const SearchResult& r) { return r.end_frame - r.start_frame + 1; }
+
+double angle_between_deg(glm::dvec2 a, glm::dvec2 b) {
+    const double la = glm::length(a), lb = glm::length(b);
+    if (la == 0.0 || lb == 0.0) return 90.0;
+    // atan2 of cross and dot stays accurate near 0 and 180 degrees, where acos does not.
+    const double cross = a.x * b.y - a.y * b.x;
+    const double dot = a.x * b.x + a.y * b.y;
+    return std::abs(std::atan2(cross, dot)) * 180.0 / kPi;
+}
+
+}  // namespace
+
+bool ranks_before(const SearchResult& a, const SearchResult& b, RankMode mode) {
+    if (a.matched_parts != b.matched_parts) return a.matched_parts > b.matched_parts;
+    if (mode == RankMode::paper) {
+        if (a.frequency != b.frequency) return a.frequency > b.frequency;
+        if (duration(a) != duration(b)) return duration(a) > duration(b);
+    } else {
+        // A missing score (NaN) sorts after every real one.
+        const bool a_scored = !std::isnan(a.score), b_scored = !std::isnan(b.score);
+        if (a_scored != b_scored) return a_scored;
+        if (a_scored && a.score != b.score) return a.score < b.score;
+    }
+    return earlier_in_database(a, b);
+}
+
+void rank_results(std::vector<SearchResult>& results, RankMode mode) {
+    std::sort(results.begin(), results.end(),
+              [mode](const SearchResult& a, const SearchResult& b) { return ranks_before(a, b, mode); });
+    for (std::size_t i = 0; i < results.size(); ++i) results[i].rank = static_cast<long>(i) + 1;
+}
+
+double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up_axis) {
+    const glm::dvec3 up = up_vector(up_axis);
+    // A stored r is already horizontal; a hand-made one is projected first.
+    glm::dvec3 front(frame.root_vector);
+    front -= up * glm::dot(front, up);
+    glm::dvec3 left = glm::cross(up, front);
+    const double left_length = glm::length(left);
+    if (left_length > 0.0) left /= left_length;
+
+    double total = 0.0;
+    int drawn = 0;
+    for (int b = 0; b < kBoneCount; ++b) {
+        const auto d = sketch.bone(static_cast<Bone>(b));
+        if (!d) continue;
+        const glm::dvec3 v(frame.bones[b]);
+        const glm::dvec2 projected(glm::dot(v, left), glm::dot(v, up));
+        total += angle_between_deg(*d, projected);
+        ++drawn;
+    }
+    if (drawn == 0) throw std::invalid_argument("shape_distance: the sketch draws no bone");
+    return total / drawn;
+}
+
+ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& frames,
+                        long first_frame, UpAxis up) {
+    if (frames.empty()) throw std::invalid_argument("best_shape_fit: no frames");
+    ShapeFit best{first_frame, shape_distance(sketch, frames[0], up)};
+    for (std::size_t i = 1; i < frames.size(); ++i) {
+        const double s = shape_distance(sketch, frames[i], up);
+        if (s < best.score) best = {first_frame + static_cast<long>(i), s};
+    }
+    return best;
+}
+
+}  // namespace posesketch

@@ -1,0 +1,42 @@
+// Ordering search results (METHOD §5), and the shape distance between a drawing
+// and a frame. Pure functions: the search gathers what they need.
+//
+// RankMode::paper, the paper's ranking: more matched parts first (full matches
+// before partial ones); within the same number of parts, frequency descending
+// (more common poses first), then duration descending (longer first).
+// RankMode::shape: more matched parts first, then the shape score ascending
+// (closest to the drawing first). Both break ties by (clip_id, start_frame).
+#pragma once
+
+#include <vector>
+
+#include "body_frame.h"
+#include "search.h"
+#include "sketch.h"
+
+namespace posesketch {
+
+// Whether a ranks strictly before b.
+bool ranks_before(const SearchResult& a, const SearchResult& b, RankMode mode);
+
+// Sorts by ranks_before and numbers the results 1, 2, ...
+void rank_results(std::vector<SearchResult>& results, RankMode mode);
+
+// Mean over the drawn bones (every bone whose two joints are drawn) of the
+// angle in degrees, in [0, 180], between the drawn 2D bone and the frame's
+// bone projected on the body's frontal plane (spanned by left = up × r and
+// up). A bone that projects to a point (pointing straight at or away from the
+// viewer) counts as 90 degrees: it is as far from every drawing.
+double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up);
+
+struct ShapeFit {
+    long best_frame = 0;  // frame number (first_frame + index of the closest frame)
+    double score = 0.0;   // its shape_distance
+};
+
+// The frame of a run closest to the drawing; the earliest one on ties.
+// frames must not be empty.
+ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& frames,
+                        long first_frame, UpAxis up);
+
+}  // namespace posesketch
