@@ -86,9 +86,10 @@ NumberStatus parse_number(std::string_view token, double& value) {
 bool parse_whole_number(std::string_view token, long& value) {
     const char* first = token.data();
     const char* last = first + token.size();
-    if (first != last && *first == '+') ++first;
-    if (first == last || !(is_digit(*first) || (*first == '-' && first + 1 != last && is_digit(first[1]))))
-        return false;
+    const char* digits = first;
+    if (first != last && *first == '+') digits = ++first;
+    else if (first != last && *first == '-') ++digits;
+    if (digits == last || !is_digit(*digits)) return false;
     auto r = std::from_chars(first, last, value);
     return r.ec == std::errc() && r.ptr == last;
 }
