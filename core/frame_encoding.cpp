@@ -1,0 +1,181 @@
+#include "frame_encoding.h"
+
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <system_error>
+
+namespace posesketch {
+
+namespace {
+
+// Every power of ten a double holds exactly; the fast test below divides by
+// them, so that each result is one correctly rounded operation.
+constexpr double kExactPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kLargestExactPower = 22;
+
+std::uint64_t bits_of(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+}
+
+// The definition itself, through the shortest text.
+bool survives_float32_by_text(double v) {
+    if (!std::isfinite(v)) return false;
+    const float f = static_cast<float>(v);
+    if (!std::isfinite(f)) return false;
+    char text[32];
+    const auto written = std::to_chars(text, text + sizeof text, f);
+    if (written.ec != std::errc()) return false;
+    double back = 0.0;
+    const auto parsed = std::from_chars(text, written.ptr, back);
+    return parsed.ec == std::errc() && bits_of(back) == bits_of(v);
+}
+
+void put_u32(unsigned char* p, std::uint32_t x) {
+    p[0] = static_cast<unsigned char>(x);
+    p[1] = static_cast<unsigned char>(x >> 8);
+    p[2] = static_cast<unsigned char>(x >> 16);
+    p[3] = static_cast<unsigned char>(x >> 24);
+}
+
+void put_u64(unsigned char* p, std::uint64_t x) {
+    put_u32(p, static_cast<std::uint32_t>(x));
+    put_u32(p + 4, static_cast<std::uint32_t>(x >> 32));
+}
+
+std::uint32_t get_u32(const unsigned char* p) {
+    return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+           std::uint32_t(p[3]) << 24;
+}
+
+std::uint64_t get_u64(const unsigned char* p) {
+    return std::uint64_t(get_u32(p)) | std::uint64_t(get_u32(p + 4)) << 32;
+}
+
+void put_float(unsigned char* p, float f) {
+    std::uint32_t x;
+    std::memcpy(&x, &f, sizeof x);
+    put_u32(p, x);
+}
+
+// A tag-4 value back as the double its shortest text means.
+double float32_value(float f) {
+    char text[32];
+    const auto written = std::to_chars(text, text + sizeof text, f);
+    double back = 0.0;
+    std::from_chars(text, written.ptr, back);
+    return back;
+}
+
+}  // namespace
+
+// The text test costs about 100 ns a value, too slow for every value of every
+// frame. The fast test proves the same answer for the common case, a value
+// that is the double nearest some decimal D of at most six significant digits:
+// - D's six digits fit a float: two such decimals differ by at least 1e-6 of
+//   their size, a float's rounding interval spans at most 2^-23 of it, so D is
+//   the only decimal of six digits or fewer in the interval of
+//   f = round_float(D), and thus f's shortest text;
+// - (float)v is that f unless v lies exactly halfway between two floats (then
+//   rounding v and rounding D may differ), so halfway values take the slow path;
+// - below 1e7 no other decimal of equally many characters (an integer in
+//   fixed notation) fits in f's interval, so the shortest text is D's;
+// - normal floats only, where the 2^-23 bound holds.
+// Anything else, or a fast test that fails, is decided by the text test.
+bool survives_float32(double v) {
+    if (v == 0.0) return true;  // "0" and "-0" read back with their sign
+    const double a = std::fabs(v);
+    if (!(a >= static_cast<double>(FLT_MIN) && a < 1e7)) return survives_float32_by_text(v);
+    // Halfway between two floats: the 29 bits a float drops are exactly 1000...0.
+    constexpr std::uint64_t kDroppedBits = (std::uint64_t(1) << 29) - 1;
+    constexpr std::uint64_t kHalfway = std::uint64_t(1) << 28;
+    if ((bits_of(a) & kDroppedBits) == kHalfway) return survives_float32_by_text(v);
+
+    int binary_exponent = 0;
+    std::frexp(a, &binary_exponent);  // a in [2^(e-1), 2^e)
+    // floor(log10(2^(e-1))) <= log10(a), so a * 10^(5 - decimal) lies in [1e5, 2.1e6).
+    const int decimal = static_cast<int>(std::floor((binary_exponent - 1) * 0.30102999566398120));
+    int scale = 5 - decimal;
+    for (int attempt = 0; attempt < 2; ++attempt, --scale) {
+        if (scale > kLargestExactPower || scale < -kLargestExactPower) break;
+        const double scaled = scale >= 0 ? a * kExactPowersOfTen[scale] : a / kExactPowersOfTen[-scale];
+        const double digits = std::nearbyint(scaled);
+        if (digits >= 1e6) continue;  // seven digits: one place fewer
+        const double nearest =
+            scale >= 0 ? digits / kExactPowersOfTen[scale] : digits * kExactPowersOfTen[-scale];
+        if (nearest == a) return true;
+        break;
+    }
+    return survives_float32_by_text(v);
+}
+
+void encode_channels(const double* values, int count, std::string& out) {
+    bool narrow = true;
+    for (int i = 0; i < count && narrow; ++i) narrow = survives_float32(values[i]);
+    const std::size_t width = narrow ? 4 : 8;
+    out.resize(1 + width * static_cast<std::size_t>(count < 0 ? 0 : count));
+    auto* p = reinterpret_cast<unsigned char*>(out.data());
+    *p++ = narrow ? kChannelsFloat32 : kChannelsFloat64;
+    for (int i = 0; i < count; ++i, p += width) {
+        if (narrow)
+            put_float(p, static_cast<float>(values[i]));
+        else
+            put_u64(p, bits_of(values[i]));
+    }
+}
+
+std::vector<double> decode_channels(const void* blob, std::size_t size) {
+    const auto* p = static_cast<const unsigned char*>(blob);
+    if (size == 0 || p == nullptr) throw std::invalid_argument("channel blob: empty (expected a tag byte)");
+    const unsigned tag = p[0];
+    if (tag != kChannelsFloat32 && tag != kChannelsFloat64)
+        throw std::invalid_argument("channel blob: unknown tag " + std::to_string(tag) +
+                                    " (expected 4 for float32 or 8 for float64)");
+    if ((size - 1) % tag != 0)
+        throw std::invalid_argument("channel blob: " + std::to_string(size - 1) +
+                                    " value bytes is not a multiple of " + std::to_string(tag));
+    std::vector<double> values((size - 1) / tag);
+    ++p;
+    for (std::size_t i = 0; i < values.size(); ++i, p += tag) {
+        if (tag == kChannelsFloat32) {
+            values[i] = float32_value(read_float32_le(p));
+        } else {
+            const std::uint64_t x = get_u64(p);
+            std::memcpy(&values[i], &x, sizeof x);
+        }
+    }
+    return values;
+}
+
+void encode_vectors(const BoneFrame& frame, unsigned char* out) {
+    for (int axis = 0; axis < 3; ++axis) put_float(out + 4 * axis, frame.root_vector[axis]);
+    for (int b = 0; b < kBoneCount; ++b)
+        for (int axis = 0; axis < 3; ++axis) put_float(out + 4 * (3 + 3 * b + axis), frame.bones[b][axis]);
+}
+
+BoneFrame decode_vectors(const void* blob, std::size_t size) {
+    if (size != kVectorBlobSize || blob == nullptr)
+        throw std::invalid_argument("vector blob: " + std::to_string(size) + " bytes, expected " +
+                                    std::to_string(kVectorBlobSize) + " (33 float32)");
+    const auto* p = static_cast<const unsigned char*>(blob);
+    BoneFrame frame;
+    for (int axis = 0; axis < 3; ++axis) frame.root_vector[axis] = read_float32_le(p + 4 * axis);
+    for (int b = 0; b < kBoneCount; ++b)
+        for (int axis = 0; axis < 3; ++axis) frame.bones[b][axis] = read_float32_le(p + 4 * (3 + 3 * b + axis));
+    return frame;
+}
+
+float read_float32_le(const unsigned char* p) {
+    const std::uint32_t x = get_u32(p);
+    float f;
+    std::memcpy(&f, &x, sizeof f);
+    return f;
+}
+
+}  // namespace posesketch

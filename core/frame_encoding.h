@@ -1,0 +1,45 @@
+// How one frame is stored (sql/schema.sql): the raw channel row as a tagged
+// little-endian blob, and the bone vectors as 33 little-endian float32. Kept
+// free of SQLite so that parser threads can encode while one thread writes.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "body_frame.h"
+
+namespace posesketch {
+
+// The tag byte that starts a channel blob: the width of each value in bytes.
+constexpr std::uint8_t kChannelsFloat32 = 4;
+constexpr std::uint8_t kChannelsFloat64 = 8;
+
+// r.xyz, then bone 0..9 .xyz.
+constexpr int kVectorFloatCount = 3 + 3 * kBoneCount;
+constexpr std::size_t kVectorBlobSize = 4 * kVectorFloatCount;
+
+// True when v may be stored as a float32: the shortest text of (float)v parses
+// back, as a double, to exactly v. That holds for every value a file writes
+// with up to six significant digits, although such a value ("1.23456") is
+// rarely a float itself; decoding therefore goes through that shortest text.
+bool survives_float32(double v);
+
+// Replaces out with the blob of one frame row: float32 when every value
+// survives, else float64.
+void encode_channels(const double* values, int count, std::string& out);
+
+// The values of a channel blob, exactly as they were encoded. Throws
+// std::invalid_argument when the blob is not one (unknown tag, bad length).
+std::vector<double> decode_channels(const void* blob, std::size_t size);
+
+// Writes kVectorBlobSize bytes.
+void encode_vectors(const BoneFrame& frame, unsigned char* out);
+// Throws std::invalid_argument when size is not kVectorBlobSize.
+BoneFrame decode_vectors(const void* blob, std::size_t size);
+
+// The little-endian float32 stored at p (4 bytes).
+float read_float32_le(const unsigned char* p);
+
+}  // namespace posesketch
