@@ -66,6 +66,11 @@ SearchOptions parse_search_options(const std::string& json_text) {
         const auto tag_end = detail.find("] ");
         if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
         throw std::invalid_argument("search options are not valid JSON: " + detail);
+    } catch (const nlohmann::json::exception& e) {
+        std::string detail = e.what();
+        const auto tag_end = detail.find("] ");
+        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
+        throw std::invalid_argument("search options hold a number out of range: " + detail);
     }
     if (doc.is_null()) return options;
     if (!doc.is_object())

@@ -151,12 +151,18 @@ bool region_meets_wedge(double theta_lo, double theta_hi, double phi_lo, double 
     if (phi_lo > phi_hi) return false;
     double lambda_lo, lambda_hi;
     sine_range(theta_lo, theta_hi, lambda_lo, lambda_hi);
+    if (phi_lo == 90.0 && phi_hi == 90.0) {
+        // Only the horizon: its directions project onto the left axis, to
+        // ψ = 0 or 180 and nothing between (the corner rule needs an area).
+        return (lambda_hi > 0.0 && ranges_meet({0.0, 0.0}, wedge)) ||
+               (lambda_lo < 0.0 && ranges_meet({180.0, 180.0}, wedge));
+    }
     AngleRange psi{};
-    if (phi_lo <= 90.0 &&
+    if (phi_lo < 90.0 &&
         projected_angle_range(lambda_lo, lambda_hi, phi_lo, std::min(phi_hi, 90.0), true, psi) &&
         ranges_meet(psi, wedge))
         return true;
-    if (phi_hi >= 90.0 &&
+    if (phi_hi > 90.0 &&
         projected_angle_range(lambda_lo, lambda_hi, std::max(phi_lo, 90.0), phi_hi, false, psi) &&
         ranges_meet(psi, wedge))
         return true;
@@ -189,6 +195,13 @@ Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions&
         const auto tag_end = detail.find("] ");
         if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
         throw std::invalid_argument("sketch is not valid JSON: " + detail);
+    } catch (const nlohmann::json::exception& e) {
+        // The parser reports 1e999 and the like as out of range, not as a parse error.
+        std::string detail = e.what();
+        const auto tag_end = detail.find("] ");
+        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
+        throw std::invalid_argument("sketch has a coordinate that is not a finite number: " +
+                                    detail);
     }
     if (!doc.is_object())
         throw std::invalid_argument(
