@@ -12,6 +12,7 @@ endif()
 option(POSESKETCH_TESTS "Build the tests" ON)
 option(POSESKETCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(POSESKETCH_NO_FILE_ACCESS "Build the extension without file access (servers)" OFF)
+option(POSESKETCH_BENCH "Build the benchmark programs (bench/)" ON)
 
 if(POSESKETCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
@@ -70,6 +71,10 @@ file(GLOB POSESKETCH_DEMO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/demo/*.c
 if(POSESKETCH_DEMO_SOURCES)
   add_executable(posesketch-demo-clips ${POSESKETCH_DEMO_SOURCES})
   target_link_libraries(posesketch-demo-clips PRIVATE posesketch_core)
+endif()
+
+if(POSESKETCH_BENCH)
+  add_subdirectory(bench)
 endif()
 
 # --- tests: one executable per test file, mirroring the module it tests ------

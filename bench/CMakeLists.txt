@@ -1,0 +1,5 @@
+# Benchmarks: programs only, never run by ctest (speed has no place in tests).
+add_executable(posesketch-bench-ingest-stages ingest_stages.cpp)
+target_link_libraries(posesketch-bench-ingest-stages PRIVATE posesketch_core)
+# Beside the other programs (build/posesketch-load, ...), where the scripts look.
+set_target_properties(posesketch-bench-ingest-stages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

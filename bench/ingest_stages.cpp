@@ -1,0 +1,241 @@
+// posesketch-bench-ingest-stages: what each stage of the ingest path costs per
+// frame, measured on clips held in memory so that neither the disk nor SQLite
+// enters: SHA-256, parse, forward kinematics, features (bone vectors, root
+// vector, angles), keys + segments, and the whole of process_clip with a sink
+// that stores nothing. Each stage is timed over every clip on its own inputs,
+// prepared beforehand, so one stage's figure holds none of another's work.
+//
+//   posesketch-bench-ingest-stages [--repeat N] PATH...   (files or folders)
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "body_frame.h"
+#include "bvh_reader.h"
+#include "byte_source.h"
+#include "clip_pipeline.h"
+#include "index_config.h"
+#include "kinematics.h"
+#include "part_keys.h"
+#include "rig_mapping.h"
+#include "segments.h"
+#include "sha256.h"
+
+namespace {
+
+using namespace posesketch;
+using Clock = std::chrono::steady_clock;
+
+struct LoadedClip {
+    std::string path;
+    std::string bytes;
+};
+
+enum Stage { kHash, kParse, kKinematics, kFeatures, kKeysSegments, kPipeline, kStageCount };
+constexpr std::array<const char*, kStageCount> kStageNames = {
+    "hash (SHA-256)", "parse", "kinematics", "features (vectors, r, angles)",
+    "keys + segments", "process_clip, nothing stored"};
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Counts what the pipeline hands over, so that none of it is optimised away.
+class CountingSink final : public ClipSink {
+public:
+    void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&) override {}
+    void frame(long, const double* values, const BoneFrame* features,
+               const std::array<PartKey, kPartCount>* keys) override {
+        checksum += values[0];
+        if (features) checksum += features->root_vector.x;
+        if (keys) checksum += static_cast<double>((*keys)[0] & 1);
+    }
+    void segment(const Segment&) override { ++segments; }
+    void end_clip(const ClipSummary&) override {}
+    double checksum = 0.0;
+    long segments = 0;
+};
+
+struct Totals {
+    std::array<double, kStageCount> seconds{};
+    long frames = 0;
+    long indexed_frames = 0;
+    long segments = 0;
+    double checksum = 0.0;
+};
+
+void run_once(const std::vector<LoadedClip>& clips, const IndexConfig& config, Totals& t) {
+    std::vector<double> values;
+    std::vector<glm::dvec3> world;
+    std::vector<std::vector<glm::dvec3>> all_world;
+    std::vector<BoneFrame> features;
+    std::vector<BoneAngles> angles;
+
+    for (const LoadedClip& clip : clips) {
+        auto start = Clock::now();
+        Sha256 sha;
+        sha.update(clip.bytes.data(), clip.bytes.size());
+        t.checksum += sha.finish()[0];
+        t.seconds[kHash] += seconds_since(start);
+
+        start = Clock::now();
+        MemorySource source(clip.bytes);
+        BvhReader reader(source, clip.path);
+        const Skeleton& skeleton = reader.read_header();
+        const MotionHeader motion = reader.motion();
+        const std::size_t channels = static_cast<std::size_t>(skeleton.channel_count);
+        values.resize(static_cast<std::size_t>(motion.frame_count) * channels + channels);
+        long frames = 0;
+        while (reader.next_frame(values.data() + frames * channels)) ++frames;
+        t.seconds[kParse] += seconds_since(start);
+        t.frames += frames;
+
+        const RigMapping mapping = map_rig(skeleton);
+        if (!mapping.complete()) continue;
+        t.indexed_frames += frames;
+
+        ForwardKinematics kinematics(skeleton);
+        start = Clock::now();
+        for (long f = 0; f < frames; ++f) {
+            kinematics.solve(values.data() + f * channels, world);
+            t.checksum += world.back().x;
+        }
+        t.seconds[kKinematics] += seconds_since(start);
+
+        // Untimed: the positions the feature stage reads.
+        all_world.resize(static_cast<std::size_t>(frames));
+        for (long f = 0; f < frames; ++f) kinematics.solve(values.data() + f * channels, all_world[f]);
+
+        features.resize(static_cast<std::size_t>(frames));
+        angles.resize(static_cast<std::size_t>(frames));
+        start = Clock::now();
+        for (long f = 0; f < frames; ++f) {
+            features[f] = extract_bone_frame(mapping, all_world[f], UpAxis::y,
+                                             f > 0 ? &features[f - 1].root_vector : nullptr);
+            angles[f] = compute_angles(features[f], UpAxis::y);
+        }
+        t.seconds[kFeatures] += seconds_since(start);
+
+        start = Clock::now();
+        long segments = 0;
+        SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, motion.frame_time),
+                               [&segments](const Segment&) { ++segments; });
+        for (long f = 0; f < frames; ++f) builder.add_frame(frame_keys(angles[f], config));
+        builder.finish();
+        t.seconds[kKeysSegments] += seconds_since(start);
+        t.segments += segments;
+    }
+
+    CountingSink sink;
+    ClipOptions options;
+    options.index = config;
+    const auto start = Clock::now();
+    for (const LoadedClip& clip : clips) {
+        MemorySource source(clip.bytes);
+        process_clip(source, clip.path, options, sink);
+    }
+    t.seconds[kPipeline] += seconds_since(start);
+    t.checksum += sink.checksum + static_cast<double>(sink.segments);
+}
+
+std::vector<LoadedClip> load(const std::vector<std::string>& paths) {
+    std::vector<std::string> files;
+    for (const std::string& p : paths) {
+        if (std::filesystem::is_directory(p)) {
+            for (const auto& e : std::filesystem::recursive_directory_iterator(p))
+                if (e.is_regular_file() && e.path().extension() == ".bvh") files.push_back(e.path().string());
+        } else {
+            files.push_back(p);
+        }
+    }
+    std::sort(files.begin(), files.end());
+    std::vector<LoadedClip> clips;
+    for (const std::string& f : files) {
+        std::ifstream in(f, std::ios::binary);
+        if (!in) throw std::runtime_error(f + ": cannot open");
+        std::ostringstream text;
+        text << in.rdbuf();
+        clips.push_back({f, text.str()});
+    }
+    return clips;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int usage() {
+    std::fprintf(stderr, "usage: posesketch-bench-ingest-stages [--repeat N] PATH...\n"
+                         "PATH: BVH files, or folders searched for *.bvh\n");
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int repeat = 5;
+    std::vector<std::string> paths;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--repeat" && i + 1 < argc) {
+            repeat = std::max(1, std::atoi(argv[++i]));
+        } else if (!arg.empty() && arg[0] == '-') {
+            return usage();
+        } else {
+            paths.push_back(arg);
+        }
+    }
+    if (paths.empty()) return usage();
+
+    try {
+        const std::vector<LoadedClip> clips = load(paths);
+        if (clips.empty()) throw std::runtime_error("no .bvh files found");
+        std::uint64_t bytes = 0;
+        for (const LoadedClip& c : clips) bytes += c.bytes.size();
+
+        const IndexConfig config;
+        std::array<std::vector<double>, kStageCount> ns_per_frame;
+        Totals last;
+        for (int r = 0; r < repeat; ++r) {
+            Totals t;
+            run_once(clips, config, t);
+            for (int s = 0; s < kStageCount; ++s) {
+                const long frames = (s == kHash || s == kParse || s == kPipeline) ? t.frames : t.indexed_frames;
+                ns_per_frame[s].push_back(frames ? t.seconds[s] * 1e9 / frames : 0.0);
+            }
+            last = t;
+        }
+
+        std::printf("%zu clips, %ld frames (%ld indexed), %.1f MB, %d runs; ns per frame:\n",
+                    clips.size(), last.frames, last.indexed_frames, bytes / 1e6, repeat);
+        std::printf("  %-34s %9s %9s\n", "stage", "median", "min");
+        std::array<double, kStageCount> med{};
+        for (int s = 0; s < kStageCount; ++s) {
+            med[s] = median(ns_per_frame[s]);
+            const double lo = *std::min_element(ns_per_frame[s].begin(), ns_per_frame[s].end());
+            if (s == kPipeline) {
+                std::printf("  %-34s %9.1f %9s\n", "index = features + keys + segments",
+                            med[kFeatures] + med[kKeysSegments], "");
+            }
+            std::printf("  %-34s %9.1f %9.1f\n", kStageNames[s], med[s], lo);
+        }
+        std::printf("  process_clip: %.0f frames/s, %.1f MB/s; %ld segments (checksum %.3g)\n",
+                    1e9 / med[kPipeline], bytes / 1e6 / (med[kPipeline] * last.frames / 1e9),
+                    last.segments, last.checksum);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "posesketch-bench-ingest-stages: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
