@@ -18,11 +18,6 @@
 namespace posesketch {
 namespace {
 
-// A part of two bones has (cells of bone 1) × (cells of bone 2) candidate keys,
-// each one lookup. Beyond this the index's cells are too fine for the
-// tolerance and a search would run for minutes; say so instead.
-constexpr std::size_t kMaxCandidateKeysPerPart = 250000;
-
 using Combination = std::pair<PartMask, std::array<PartKey, kPartCount>>;
 
 Combination combination_of(const MatchInterval& m) {
@@ -118,13 +113,6 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
         if (!sketch.constrained(part)) continue;
         drawn |= part_bit(part);
         const auto keys = candidate_keys(sketch, part, config, options.tolerance_deg);
-        if (keys.size() > kMaxCandidateKeysPerPart)
-            throw std::invalid_argument(
-                std::string("the drawn ") + part_name(part) + " stands for " +
-                std::to_string(keys.size()) + " candidate keys (more than " +
-                std::to_string(kMaxCandidateKeysPerPart) +
-                "): the index's cells are too fine for tolerance_deg " +
-                std::to_string(options.tolerance_deg) + "; lower tolerance_deg");
         found.clear();
         for (PartKey key : keys) segments.lookup(part, key, found);
         per_part[p] = union_of_segments(part, found);

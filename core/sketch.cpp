@@ -296,6 +296,12 @@ std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const Index
                                        tolerance_deg);
     const auto second = candidate_cells(*sketch.bone(bones[1]), part_cells[1],
                                         config.polar_cap_deg, tolerance_deg);
+    if (first.size() * second.size() > kMaxCandidateKeys)
+        throw std::invalid_argument(
+            std::string("the drawn ") + part_name(part) + " stands for " +
+            std::to_string(first.size() * second.size()) + " candidate keys (more than " +
+            std::to_string(kMaxCandidateKeys) + "): the index's cells are too fine for tolerance_deg " +
+            std::to_string(tolerance_deg) + "; lower tolerance_deg");
     std::vector<PartKey> keys;
     keys.reserve(first.size() * second.size());
     for (const auto& c1 : first)

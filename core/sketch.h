@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,10 +39,15 @@ struct SketchParseOptions {
 // length, nothing to match (no part fully drawn).
 Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions& options = {});
 
+// A part has (cells of bone 1) x (cells of bone 2) candidate keys, one lookup
+// each; beyond this many the index's cells are too fine for the tolerance.
+constexpr std::size_t kMaxCandidateKeys = 250000;
+
 // Every key a drawn part may have in the index: every cell crossed by each
 // bone's half great circle of directions, widened by tolerance_deg on both
 // sides of the drawn direction; the product over the part's two bones.
-// Sorted, without duplicates.
+// Sorted, without duplicates; empty when the part is not constrained. Throws
+// std::invalid_argument beyond kMaxCandidateKeys.
 std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
                                     double tolerance_deg);
 

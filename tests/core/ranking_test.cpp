@@ -1,0 +1,126 @@
+#include "ranking.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace posesketch {
+namespace {
+
+SearchResult result(const char* name, int parts, long frequency, long frames, std::int64_t clip, long start,
+                    double score = NAN) {
+    SearchResult r;
+    r.parts = name;  // used here only to tell the results apart
+    r.matched_parts = parts;
+    r.frequency = frequency;
+    r.clip_id = clip;
+    r.start_frame = start;
+    r.end_frame = start + frames - 1;
+    r.score = score;
+    return r;
+}
+
+std::string order(const std::vector<SearchResult>& v) {
+    std::string s;
+    for (const auto& r : v) s += r.parts;
+    return s;
+}
+
+std::vector<SearchResult> hand_made() {
+    return {
+        result("A", 2, 1, 3, 1, 0, 5.0),    result("B", 2, 5, 1, 1, 100, 50.0),
+        result("C", 2, 5, 10, 2, 0, 20.0),  result("D", 1, 100, 100, 1, 500, 1.0),
+        result("E", 2, 5, 10, 1, 50, 20.0), result("F", 2, 5, 10, 1, 20, 30.0),
+        result("G", 1, 100, 100, 1, 300, NAN),
+    };
+}
+
+TEST(PaperRanking, FullFirstThenFrequencyThenDurationThenPosition) {
+    auto v = hand_made();
+    rank_results(v, RankMode::paper);
+    // Full matches: F, E, C share frequency 5 and 10 frames, ordered by (clip,
+    // start); B is as common but shorter; A is rarer. Partial matches last,
+    // however common and long: G and D tie up to their start frames.
+    EXPECT_EQ(order(v), "FECBAGD");
+    for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i].rank, long(i) + 1);
+}
+
+TEST(ShapeRanking, MatchedPartsFirstThenClosestShape) {
+    auto v = hand_made();
+    rank_results(v, RankMode::shape);
+    // Full matches by score (E and C tie at 20: clip 1 first); then the
+    // partial ones, an unscored one after the scored.
+    EXPECT_EQ(order(v), "AECFBDG");
+}
+
+TEST(Ranking, IsAStrictOrder) {
+    const auto v = hand_made();
+    for (RankMode mode : {RankMode::paper, RankMode::shape})
+        for (const auto& a : v) {
+            EXPECT_FALSE(ranks_before(a, a, mode));
+            for (const auto& b : v)
+                if (&a != &b) EXPECT_NE(ranks_before(a, b, mode), ranks_before(b, a, mode)) << a.parts << b.parts;
+        }
+}
+
+Sketch right_arm_sketch() {
+    Sketch s;
+    s.joints[int(Role::right_shoulder)] = glm::dvec2(0.0, 0.0);
+    s.joints[int(Role::right_elbow)] = glm::dvec2(-1.0, 0.0);  // out to the figure's right
+    return s;
+}
+
+BoneFrame frame_with(glm::vec3 upper_arm, glm::vec3 root = {0.0f, 0.0f, 1.0f}) {
+    BoneFrame f{};
+    f.root_vector = root;
+    f.bones[int(Bone::right_upper_arm)] = upper_arm;
+    return f;
+}
+
+TEST(ShapeDistance, HandWorkedAngles) {
+    const Sketch s = right_arm_sketch();
+    // Facing +Z with +Y up, the performer's right is -X: the drawn direction.
+    EXPECT_NEAR(shape_distance(s, frame_with({-1, 0, 0}), UpAxis::y), 0.0, 1e-12);
+    // Depth does not count; raised by 45 degrees in the frontal plane does.
+    EXPECT_NEAR(shape_distance(s, frame_with({-1, 1, 5}), UpAxis::y), 45.0, 1e-12);
+    EXPECT_NEAR(shape_distance(s, frame_with({1, 0, 0}), UpAxis::y), 180.0, 1e-12);
+    // Pointing at the viewer: no direction in the drawing plane.
+    EXPECT_NEAR(shape_distance(s, frame_with({0, 0, 1}), UpAxis::y), 90.0, 1e-12);
+    // Turned to face +X: the performer's right is +Z.
+    EXPECT_NEAR(shape_distance(s, frame_with({0, 0, 1}, {1, 0, 0}), UpAxis::y), 0.0, 1e-12);
+    // A root vector off the ground plane is projected onto it first.
+    EXPECT_NEAR(shape_distance(s, frame_with({-1, 0, 0}, {0, 0.5f, 1}), UpAxis::y), 0.0, 1e-6);
+}
+
+TEST(ShapeDistance, ZUp) {
+    const Sketch s = right_arm_sketch();
+    // Z up, facing -Y: left is up x front = +Z x -Y = +X, so right is -X.
+    EXPECT_NEAR(shape_distance(s, frame_with({-1, 0, 0}, {0, -1, 0}), UpAxis::z), 0.0, 1e-12);
+    EXPECT_NEAR(shape_distance(s, frame_with({0, 0, 1}, {0, -1, 0}), UpAxis::z), 90.0, 1e-12);
+    EXPECT_NEAR(shape_distance(s, frame_with({-1, 0, -1}, {0, -1, 0}), UpAxis::z), 45.0, 1e-6);
+}
+
+TEST(ShapeDistance, MeanOverEveryDrawnBone) {
+    Sketch s = right_arm_sketch();
+    s.joints[int(Role::right_wrist)] = glm::dvec2(-1.0, -1.0);  // forearm straight down
+    BoneFrame f = frame_with({-1, 1, 0});                     // upper arm 45 degrees off
+    f.bones[int(Bone::right_forearm)] = glm::vec3(0, -1, 0);  // forearm exact
+    EXPECT_NEAR(shape_distance(s, f, UpAxis::y), 22.5, 1e-9);
+    EXPECT_THROW(shape_distance(Sketch{}, f, UpAxis::y), std::invalid_argument);
+}
+
+TEST(BestShapeFit, ClosestFrameEarliestOnTies) {
+    const Sketch s = right_arm_sketch();
+    const std::vector<BoneFrame> frames = {frame_with({0, 0, 1}), frame_with({-1, 1, 0}), frame_with({-2, 0, 0}),
+                                           frame_with({-1, 0, 3}), frame_with({1, 1, 0})};
+    const ShapeFit fit = best_shape_fit(s, frames, 10, UpAxis::y);
+    EXPECT_EQ(fit.best_frame, 12);
+    EXPECT_NEAR(fit.score, 0.0, 1e-12);
+    EXPECT_THROW(best_shape_fit(s, {}, 0, UpAxis::y), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace posesketch
