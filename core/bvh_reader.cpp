@@ -62,6 +62,54 @@ std::string quote(std::string_view token) {
 
 enum class NumberStatus { ok, not_a_number, out_of_range };
 
+// Clinger's fast path: a decimal of at most 19 digits whose integer mantissa m
+// is at most 2^53 and whose power of ten p is at most 22 in magnitude is
+// exactly m * 10^p or m / 10^p, both operands exact, so one IEEE operation
+// gives the correctly rounded double, the same bits std::from_chars gives.
+// Nearly every mocap value qualifies; anything else (a longer token, a tiny
+// exponent, an error, a token cut by the buffer's end) returns false and goes
+// to from_chars. `end` holds a space-like sentinel, which stops every scan.
+constexpr double kPowersOfTen[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                     1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                     1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+inline bool fast_decimal(const char*& p, const char* end, double& out) {
+    const char* s = p;
+    const bool negative = *s == '-';
+    if (negative || *s == '+') ++s;
+    std::uint64_t mantissa = 0;
+    const char* digits_start = s;
+    while (is_digit(*s)) mantissa = mantissa * 10 + std::uint64_t(*s++ - '0');
+    long digits = s - digits_start;
+    long exponent = 0;
+    if (*s == '.') {
+        const char* fraction_start = ++s;
+        while (is_digit(*s)) mantissa = mantissa * 10 + std::uint64_t(*s++ - '0');
+        exponent = -(s - fraction_start);
+        digits -= exponent;
+    }
+    if (digits == 0 || digits > 19) return false;
+    if ((*s | 0x20) == 'e') {
+        ++s;
+        const bool exponent_negative = *s == '-';
+        if (exponent_negative || *s == '+') ++s;
+        if (!is_digit(*s)) return false;
+        long written = 0;
+        while (is_digit(*s)) {
+            if (written < 100000) written = written * 10 + (*s - '0');
+            ++s;
+        }
+        exponent += exponent_negative ? -written : written;
+    }
+    if (s == end || !is_space(*s)) return false;
+    if (mantissa > (std::uint64_t(1) << 53) || exponent < -22 || exponent > 22) return false;
+    double v = double(mantissa);
+    v = exponent < 0 ? v / kPowersOfTen[-exponent] : v * kPowersOfTen[exponent];
+    out = negative ? -v : v;
+    p = s;
+    return true;
+}
+
 // The one number grammar of the format: what std::from_chars reads (so no
 // locale), restricted to finite values written as digits. from_chars alone
 // would take "nan", "inf" and the "-1" of "-1.#IND", and would not take "+1".
@@ -488,6 +536,11 @@ struct BvhReader::Impl {
     // buffer's end is completed by a refill first, so a number is never split
     // and a bad token is only judged once it is seen whole.
     NumberStatus read_value(char*& p, double& value, long at, const char*& token) {
+        const char* fast = p;
+        if (fast_decimal(fast, end, value)) {
+            p = const_cast<char*>(fast);
+            return NumberStatus::ok;
+        }
         for (;;) {
             const char* first = p;
             const char* digits = p;

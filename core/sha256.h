@@ -26,6 +26,10 @@ private:
     std::uint64_t total_ = 0;
 };
 
+// "sha-ni" when the x86 SHA instructions are used, else "portable". Setting
+// POSESKETCH_SHA256_PORTABLE in the environment forces the portable code.
+const char* sha256_implementation();
+
 // Passes bytes through from another source while hashing them, so that a file
 // is hashed in the same single pass that parses it.
 class HashingSource final : public ByteSource {

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -315,6 +318,46 @@ TEST(BvhReader, ValuesMatchAnIndependentParse) {
             ASSERT_EQ(v, expected);
             cursor = next;
         }
+}
+
+TEST(BvhReader, EveryNumberFormIsReadToTheNearestDouble) {
+    // Tokens in the forms exporters write and at the edges of the reader's
+    // fast decimal path (19 digits, 2^53, powers of ten past 22), each
+    // compared bit for bit with strtod of the same token in the C locale.
+    std::mt19937_64 rng(2024);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::uniform_int_distribution<int> exponent(-40, 40), precision(1, 19), form(0, 5);
+    std::vector<std::string> tokens = {
+        "9007199254740992", "9007199254740993", "9007199254740994", "-9007199254740993.0",
+        "1234567890123456789", "12345678901234567890", "0.1234567890123456789", "1e22", "1e23",
+        "123456e-22", "123456e-23", "4.9406564584124654e-324", "2.2250738585072011e-308",
+        "1.7976931348623157e308", "0000000000000000000000000.5", "1.e5", "+.5", "-0.0", "00",
+        "0.30000000000000004", "1E-05", "7e+0", "3.14159265358979323846264338327950288"};
+    char buf[64];
+    for (int i = 0; i < 20000; ++i) {
+        double v = unit(rng) * std::pow(10.0, exponent(rng));
+        int p = precision(rng);
+        switch (form(rng)) {
+            case 0: std::snprintf(buf, sizeof buf, "%.*g", p, v); break;
+            case 1: std::snprintf(buf, sizeof buf, "%.*e", p, v); break;
+            case 2: std::snprintf(buf, sizeof buf, "%.*f", p % 10, v / 1e30); break;
+            case 3: std::snprintf(buf, sizeof buf, "%.6f", v); break;
+            case 4: std::snprintf(buf, sizeof buf, "%.17g", v); break;
+            default: std::snprintf(buf, sizeof buf, "%lldE%d", (long long)(rng() >> (rng() % 64)), exponent(rng) - 5);
+        }
+        tokens.push_back(buf);
+    }
+    while (tokens.size() % 9) tokens.push_back("1");
+    std::string rows;
+    for (std::size_t i = 0; i < tokens.size(); ++i) rows += tokens[i] + (i % 9 == 8 ? "\n" : " ");
+    Parsed parsed = parse(small_clip("Frames: " + std::to_string(tokens.size() / 9) + "\n", rows));
+    ASSERT_EQ(parsed.frames.size() * 9, tokens.size());
+    for (std::size_t i = 0; i < tokens.size(); ++i) {
+        double expected = std::strtod(tokens[i].c_str(), nullptr);
+        double got = parsed.frames[i / 9][i % 9];
+        ASSERT_EQ(std::memcmp(&got, &expected, sizeof got), 0)
+            << tokens[i] << ": " << std::hexfloat << got << " vs " << expected;
+    }
 }
 
 // ---- one test per kind of bad input, with the full message ----------------

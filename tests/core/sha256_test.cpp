@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
 #include <string>
+
+#include "test_data.h"
 
 namespace posesketch {
 namespace {
@@ -110,6 +115,28 @@ TEST(HashingSource, EmptyInput) {
     char buf[16];
     EXPECT_EQ(hashing.read(buf, sizeof buf), 0u);
     EXPECT_EQ(hashing.hex_digest(), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}
+
+TEST(Sha256, ImplementationIsNamed) {
+    std::string impl = sha256_implementation();
+    EXPECT_TRUE(impl == "sha-ni" || impl == "portable") << impl;
+    if (std::getenv("POSESKETCH_SHA256_PORTABLE")) {
+        EXPECT_EQ(impl, "portable");
+    }
+    std::cout << "sha256 implementation: " << impl << "\n";
+}
+
+TEST(Sha256, PortableCodeGivesTheSameDigests) {
+    // Every test above again, in a child process made to use the portable
+    // compression, so that both code paths are checked on machines with the
+    // SHA instructions.
+    if (std::getenv("POSESKETCH_SHA256_PORTABLE")) GTEST_SKIP() << "already the portable run";
+    std::string output;
+    std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    int status = testing::run_command(
+        "POSESKETCH_SHA256_PORTABLE=1 '" + self + "' --gtest_filter='Sha256.*:HashingSource.*'", &output);
+    EXPECT_EQ(status, 0) << output;
+    EXPECT_NE(output.find("sha256 implementation: portable"), std::string::npos) << output;
 }
 
 }  // namespace
