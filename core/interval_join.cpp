@@ -94,6 +94,9 @@ std::vector<MatchInterval> overlay(const std::vector<const std::vector<MatchInte
     };
 
     std::vector<MatchInterval> out;
+    std::size_t total = 0;
+    for (const auto* l : lists) total += l->size();
+    out.reserve(total);
     for (;;) {
         bool any = false;
         std::int64_t clip = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -49,13 +50,14 @@ void check_options(const SearchOptions& options) {
                                     std::to_string(options.tolerance_deg));
 }
 
-using List = std::optional<std::vector<MatchInterval>>;
+// Shared so that a part joined with an undrawn one passes through uncopied.
+using List = std::shared_ptr<const std::vector<MatchInterval>>;
 
-// An unconstrained part (nullopt) restricts nothing.
-List join(List a, List b) {
+// An unconstrained part (null) restricts nothing.
+List join(const List& a, const List& b) {
     if (!a) return b;
     if (!b) return a;
-    return interval_join(*a, *b);
+    return std::make_shared<const std::vector<MatchInterval>>(interval_join(*a, *b));
 }
 
 struct Candidate {
@@ -115,12 +117,12 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
         const auto keys = candidate_keys(sketch, part, config, options.tolerance_deg);
         found.clear();
         for (PartKey key : keys) segments.lookup(part, key, found);
-        per_part[p] = union_of_segments(part, found);
+        per_part[p] = std::make_shared<const std::vector<MatchInterval>>(union_of_segments(part, found));
     }
     if (!drawn)
         throw std::invalid_argument("sketch has nothing to match: no part is fully drawn");
 
-    const auto part_list = [&](Part p) { return per_part[static_cast<int>(p)]; };
+    const auto part_list = [&](Part p) -> const List& { return per_part[static_cast<int>(p)]; };
     const List arms = join(part_list(Part::right_arm), part_list(Part::left_arm));
     const List legs = join(part_list(Part::right_leg), part_list(Part::left_leg));
     const List limbs = join(arms, legs);
@@ -133,7 +135,7 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
     if (static_cast<long>(matches.size()) < options.limit && part_count(drawn) > 1) {
         std::vector<const std::vector<MatchInterval>*> lists;
         for (const auto& l : per_part)
-            if (l) lists.push_back(&*l);
+            if (l) lists.push_back(l.get());
         for (const auto& piece : overlay(lists))
             if (piece.parts != drawn && piece.frame_count() >= options.min_frames)
                 matches.push_back(piece);
