@@ -1,6 +1,145 @@
-// Ingest SQL functions: placeholder until they land.
+// SQL functions that write or describe the database: bvh_import,
+// posesketch_reindex, posesketch_index_config, posesketch_version (and the
+// blob decoders of decode_functions.cpp).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "database.h"
+#include "decode_functions.h"
+#include "ingest.h"
+#include "reindex.h"
 #include "sqlite_api.h"
+#include "version.h"
 
 namespace posesketch {
-int register_ingest_functions(sqlite3*) { return SQLITE_OK; }
+
+namespace {
+
+void result_error(sqlite3_context* ctx, const std::string& message) {
+    sqlite3_result_error(ctx, message.c_str(), static_cast<int>(message.size()));
+}
+
+std::string text_argument(sqlite3_value* value) {
+    const unsigned char* text = sqlite3_value_text(value);
+    return text ? std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_value_bytes(value)))
+                : std::string();
+}
+
+// {"up": "z", "replace": true, "roles": {...}, "name": "..."}
+IngestOptions parse_import_options(const std::string& text) {
+    IngestOptions options;
+    nlohmann::json doc;
+    try {
+        doc = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument(std::string("not JSON: ") + e.what());
+    }
+    if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + doc.dump());
+    for (const auto& [key, value] : doc.items()) {
+        if (key == "up") {
+            const auto up = value.is_string() ? up_axis_from_name(value.get<std::string>()) : std::nullopt;
+            if (!up) throw std::invalid_argument("up: expected \"y\" or \"z\", got " + value.dump());
+            options.up = *up;
+        } else if (key == "replace") {
+            if (!value.is_boolean()) throw std::invalid_argument("replace: expected true or false, got " + value.dump());
+            options.replace = value.get<bool>();
+        } else if (key == "roles") {
+            if (!value.is_object())
+                throw std::invalid_argument("roles: expected an object {\"role\": \"joint name\"}, got " + value.dump());
+            options.roles = parse_role_overrides(value.dump());
+        } else if (key == "name") {
+            if (!value.is_string() || value.get<std::string>().empty())
+                throw std::invalid_argument("name: expected a non-empty string, got " + value.dump());
+            options.name = value.get<std::string>();
+        } else {
+            throw std::invalid_argument("unknown option '" + key + "' (expected up, replace, roles or name)");
+        }
+    }
+    return options;
+}
+
+// bvh_import(path [, options_json]): the new clip's id, NULL when the content
+// is already imported.
+void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
+    if (sqlite3_value_type(argv[0]) == SQLITE_NULL) {
+        result_error(ctx, "bvh_import: path is NULL");
+        return;
+    }
+    const std::string path = text_argument(argv[0]);
+    IngestOptions options;
+    if (argc > 1 && sqlite3_value_type(argv[1]) != SQLITE_NULL) {
+        try {
+            options = parse_import_options(text_argument(argv[1]));
+        } catch (const std::exception& e) {
+            result_error(ctx, std::string("bvh_import options: ") + e.what());
+            return;
+        }
+    }
+#ifdef POSESKETCH_NO_FILE_ACCESS
+    (void)options;
+    result_error(ctx, "bvh_import: this build of posesketch has no file access");
+#else
+    try {
+        Ingester ingester(sqlite3_context_db_handle(ctx));
+        const IngestResult result = ingester.ingest_file(path, options);
+        if (result.imported)
+            sqlite3_result_int64(ctx, result.clip_id);
+        else
+            sqlite3_result_null(ctx);
+    } catch (const std::exception& e) {
+        result_error(ctx, e.what());
+    }
+#endif
+}
+
+// posesketch_reindex(json): the number of frames re-indexed.
+void reindex_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
+    const std::string changes = sqlite3_value_type(argv[0]) == SQLITE_NULL ? "{}" : text_argument(argv[0]);
+    try {
+        sqlite3_result_int64(ctx, reindex(sqlite3_context_db_handle(ctx), changes));
+    } catch (const std::exception& e) {
+        result_error(ctx, std::string("posesketch_reindex: ") + e.what());
+    }
+}
+
+// posesketch_index_config(): the stored settings as canonical JSON.
+void index_config_function(sqlite3_context* ctx, int, sqlite3_value**) {
+    try {
+        sqlite3* db = sqlite3_context_db_handle(ctx);
+        if (has_schema(db)) check_schema(db);
+        const std::string json = read_index_config_json(db);
+        sqlite3_result_text64(ctx, json.data(), json.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
+    } catch (const std::exception& e) {
+        result_error(ctx, std::string("posesketch_index_config: ") + e.what());
+    }
+}
+
+void version_function(sqlite3_context* ctx, int, sqlite3_value**) {
+    sqlite3_result_text(ctx, version(), -1, SQLITE_STATIC);
+}
+
+}  // namespace
+
+int register_ingest_functions(sqlite3* db) {
+    // Functions that write may only be called from top-level SQL, never from
+    // a view, trigger or schema that a database file brings along.
+    const int writes = SQLITE_UTF8 | SQLITE_DIRECTONLY;
+    int rc = sqlite3_create_function_v2(db, "bvh_import", 1, writes, nullptr, bvh_import, nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_create_function_v2(db, "bvh_import", 2, writes, nullptr, bvh_import, nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_create_function_v2(db, "posesketch_reindex", 1, writes, nullptr, reindex_function, nullptr,
+                                        nullptr, nullptr);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_create_function_v2(db, "posesketch_index_config", 0, SQLITE_UTF8, nullptr,
+                                        index_config_function, nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK)
+        rc = sqlite3_create_function_v2(db, "posesketch_version", 0,
+                                        SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, nullptr,
+                                        version_function, nullptr, nullptr, nullptr);
+    if (rc == SQLITE_OK) rc = register_decode_functions(db);
+    return rc;
+}
+
 }  // namespace posesketch

@@ -1,0 +1,190 @@
+#include "clip_writer.h"
+
+#include "frame_encoding.h"
+
+namespace posesketch {
+
+namespace {
+
+constexpr long kProgressEveryFrames = 4096;
+
+// Roles are stored as comma-separated names, in role order.
+std::string join_roles(const std::vector<Role>& roles) {
+    std::string text;
+    for (Role r : roles) {
+        if (!text.empty()) text += ',';
+        text += role_name(r);
+    }
+    return text;
+}
+
+}  // namespace
+
+ClipWriter::ClipWriter(sqlite3* db)
+    : db_(db),
+      insert_frame_(db, "INSERT INTO frames(clip_id, frame, channels) VALUES (?, ?, ?)", true),
+      insert_vectors_(db, "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES (?, ?, ?)", true),
+      insert_keys_(db,
+                   "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                   true),
+      insert_segment_(db, "INSERT INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
+                      true) {}
+
+void ClipWriter::start(const ClipIdentity& identity) {
+    identity_ = identity;
+    skeleton_id_ = 0;
+    frames_written_ = 0;
+    channel_count_ = 0;
+    frame_time_ = 0.0;
+}
+
+std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping) {
+    const std::string signature = skeleton.signature();
+    const char* up = up_axis_name(identity_.up);
+    Statement find(db_,
+                   "SELECT skeleton_id FROM skeletons WHERE signature = ? AND up_axis = ? AND role_overrides = ?");
+    find.bind_text(1, signature).bind_text(2, up).bind_text(3, identity_.role_overrides_json);
+    if (find.step()) {
+        const std::int64_t id = find.column_int64(0);
+        find.reset();
+        return id;
+    }
+
+    Statement next_id(db_, "SELECT coalesce(max(skeleton_id), 0) + 1 FROM skeletons");
+    next_id.step();
+    const std::int64_t id = next_id.column_int64(0);
+    next_id.reset();
+
+    const std::vector<Role> missing = mapping.missing();
+    Statement insert(db_,
+                     "INSERT INTO skeletons(skeleton_id, signature, up_axis, role_overrides, joint_count, "
+                     "channel_count, indexed, missing_roles) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    insert.bind(1, id).bind_text(2, signature).bind_text(3, up).bind_text(4, identity_.role_overrides_json);
+    insert.bind(5, static_cast<std::int64_t>(skeleton.joints.size()));
+    insert.bind(6, static_cast<std::int64_t>(skeleton.channel_count));
+    insert.bind(7, static_cast<std::int64_t>(missing.empty() ? 1 : 0));
+    if (missing.empty())
+        insert.bind_null(8);
+    else
+        insert.bind_text(8, join_roles(missing));
+    insert.run();
+
+    // A joint may hold several roles (a rig whose neck is also the head's
+    // parent, say); they are listed together.
+    std::vector<std::vector<Role>> roles_of(skeleton.joints.size());
+    for (int r = 0; r < kRoleCount; ++r) {
+        const int j = mapping.joint[r];
+        if (j >= 0 && static_cast<std::size_t>(j) < roles_of.size()) roles_of[j].push_back(static_cast<Role>(r));
+    }
+    Statement joint(db_,
+                    "INSERT INTO joints(skeleton_id, joint_index, name, parent_index, offset_x, offset_y, "
+                    "offset_z, channels, first_channel, role) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+        const Joint& jt = skeleton.joints[j];
+        joint.bind(1, id).bind(2, static_cast<std::int64_t>(j));
+        if (jt.end_site)
+            joint.bind_null(3);
+        else
+            joint.bind_text(3, jt.name);
+        if (jt.parent < 0)
+            joint.bind_null(4);
+        else
+            joint.bind(4, static_cast<std::int64_t>(jt.parent));
+        joint.bind(5, jt.offset.x).bind(6, jt.offset.y).bind(7, jt.offset.z);
+        joint.bind_text(8, skeleton.channel_list(static_cast<int>(j)));
+        joint.bind(9, static_cast<std::int64_t>(jt.first_channel));
+        if (roles_of[j].empty())
+            joint.bind_null(10);
+        else
+            joint.bind_text(10, join_roles(roles_of[j]));
+        joint.run();
+    }
+    return id;
+}
+
+void ClipWriter::begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) {
+    channel_count_ = skeleton.channel_count;
+    frame_time_ = motion.frame_time;
+    skeleton_id_ = find_or_insert_skeleton(skeleton, mapping);
+}
+
+void ClipWriter::frame(long index, const double* values, const BoneFrame* features,
+                       const std::array<PartKey, kPartCount>* keys) {
+    encode_channels(values, channel_count_, channel_scratch_);
+    if (features && keys) {
+        unsigned char vectors[kVectorBlobSize];
+        encode_vectors(*features, vectors);
+        encoded_frame(index, channel_scratch_, vectors, keys);
+    } else {
+        encoded_frame(index, channel_scratch_, nullptr, nullptr);
+    }
+}
+
+void ClipWriter::encoded_frame(long index, std::string_view channels, const unsigned char* vectors,
+                               const std::array<PartKey, kPartCount>* keys) {
+    const std::int64_t clip = identity_.clip_id;
+    const std::int64_t frame = index;
+    insert_frame_.bind(1, clip).bind(2, frame).bind_static_blob(3, channels.data(), channels.size());
+    insert_frame_.run();
+    if (vectors && keys) {
+        insert_vectors_.bind(1, clip).bind(2, frame).bind_static_blob(3, vectors, kVectorBlobSize);
+        insert_vectors_.run();
+        insert_keys_.bind(1, clip).bind(2, frame);
+        for (int p = 0; p < kPartCount; ++p) insert_keys_.bind(3 + p, static_cast<std::int64_t>((*keys)[p]));
+        insert_keys_.run();
+    }
+    ++frames_written_;
+    if (progress_ && frames_written_ % kProgressEveryFrames == 0) progress_(frames_written_);
+}
+
+void ClipWriter::segment(const Segment& segment) {
+    insert_segment_.bind(1, static_cast<std::int64_t>(segment.part))
+        .bind(2, static_cast<std::int64_t>(segment.key))
+        .bind(3, identity_.clip_id)
+        .bind(4, static_cast<std::int64_t>(segment.start_frame))
+        .bind(5, static_cast<std::int64_t>(segment.end_frame));
+    insert_segment_.run();
+}
+
+void ClipWriter::end_clip(const ClipSummary& summary) {
+    Statement insert(db_,
+                     "INSERT INTO clips(clip_id, name, source_path, sha256, byte_size, frame_count, frame_time, "
+                     "skeleton_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
+    insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));
+    insert.bind(6, static_cast<std::int64_t>(summary.frame_count)).bind(7, frame_time_).bind(8, skeleton_id_);
+    insert.run();
+    if (progress_) progress_(frames_written_);
+}
+
+void ClipWriter::delete_clip(std::int64_t clip_id) {
+    std::int64_t skeleton = 0;
+    {
+        Statement find(db_, "SELECT skeleton_id FROM clips WHERE clip_id = ?");
+        find.bind(1, clip_id);
+        if (find.step()) skeleton = find.column_int64(0);
+        find.reset();
+    }
+    for (const char* sql : {"DELETE FROM frames WHERE clip_id = ?", "DELETE FROM frame_vectors WHERE clip_id = ?",
+                            "DELETE FROM frame_keys WHERE clip_id = ?", "DELETE FROM segments WHERE clip_id = ?",
+                            "DELETE FROM clips WHERE clip_id = ?"}) {
+        Statement remove(db_, sql);
+        remove.bind(1, clip_id);
+        remove.run();
+    }
+    Statement used(db_, "SELECT 1 FROM clips WHERE skeleton_id = ? LIMIT 1");
+    used.bind(1, skeleton);
+    const bool still_used = used.step();
+    used.reset();
+    // The clip being written may already share it (a replace found at the end).
+    if (!still_used && skeleton != skeleton_id_) {
+        for (const char* sql : {"DELETE FROM joints WHERE skeleton_id = ?", "DELETE FROM skeletons WHERE skeleton_id = ?"}) {
+            Statement remove(db_, sql);
+            remove.bind(1, skeleton);
+            remove.run();
+        }
+    }
+}
+
+}  // namespace posesketch

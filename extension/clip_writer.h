@@ -1,0 +1,70 @@
+// Writes one clip's rows as its events stream in: the skeleton (shared by
+// every clip of the same rig, up axis and role overrides), its joints and
+// roles, each frame's channels, vectors and keys, the segments, and last the
+// clips row. Statements are prepared once and reused for every frame; the
+// caller owns the transaction.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "clip_queue.h"
+#include "sqlite_api.h"
+#include "statement.h"
+
+namespace posesketch {
+
+// What the clips row says beyond the parse's summary.
+struct ClipIdentity {
+    std::int64_t clip_id = 0;
+    std::string name;
+    std::string source_path;
+    UpAxis up = UpAxis::y;
+    std::string role_overrides_json = "{}";  // canonical (role_overrides_to_json)
+};
+
+class ClipWriter final : public EncodedClipSink {
+public:
+    explicit ClipWriter(sqlite3* db);
+
+    // Call before each clip's begin_clip.
+    void start(const ClipIdentity& identity);
+    // Called with the clip's frame count every few thousand frames.
+    void set_progress(std::function<void(long frames)> progress) { progress_ = std::move(progress); }
+
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) override;
+    void frame(long index, const double* values, const BoneFrame* features,
+               const std::array<PartKey, kPartCount>* keys) override;
+    void encoded_frame(long index, std::string_view channels, const unsigned char* vectors,
+                       const std::array<PartKey, kPartCount>* keys) override;
+    void segment(const Segment& segment) override;
+    void end_clip(const ClipSummary& summary) override;
+
+    std::int64_t skeleton_id() const { return skeleton_id_; }
+    long frames_written() const { return frames_written_; }
+
+    // Removes every row of a clip, and its skeleton when no other clip (nor
+    // the one being written) uses it.
+    void delete_clip(std::int64_t clip_id);
+
+private:
+    std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping);
+
+    sqlite3* db_;
+    ClipIdentity identity_;
+    std::int64_t skeleton_id_ = 0;
+    int channel_count_ = 0;
+    long frames_written_ = 0;
+    double frame_time_ = 0.0;
+    std::function<void(long)> progress_;
+    std::string channel_scratch_;
+
+    Statement insert_frame_;
+    Statement insert_vectors_;
+    Statement insert_keys_;
+    Statement insert_segment_;
+};
+
+}  // namespace posesketch

@@ -1,0 +1,80 @@
+#include "database.h"
+
+#include "schema_sql.h"
+#include "statement.h"
+#include "version.h"
+
+namespace posesketch {
+
+namespace {
+
+void rollback(sqlite3* db) {
+    // Best effort: when SQLite has already rolled the transaction back itself,
+    // the savepoint is gone and there is nothing left to undo.
+    sqlite3_exec(db, "ROLLBACK TO posesketch_schema; RELEASE posesketch_schema;", nullptr, nullptr, nullptr);
+}
+
+}  // namespace
+
+bool has_schema(sqlite3* db) {
+    Statement query(db, "SELECT 1 FROM main.sqlite_schema WHERE type = 'table' AND name = 'posesketch_meta'");
+    const bool found = query.step();
+    query.reset();
+    return found;
+}
+
+void check_schema(sqlite3* db) {
+    if (!has_schema(db)) throw SchemaError("no posesketch schema in this database (import a clip first)");
+    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'");
+    if (!query.step()) throw SchemaError("database has posesketch_meta but no schema_version");
+    const bool integer = sqlite3_column_type(query.get(), 0) == SQLITE_INTEGER;
+    const std::string text = query.column_text(0);
+    const std::int64_t version = query.column_int64(0);
+    query.reset();
+    if (!integer || version != kSchemaVersion)
+        throw SchemaError("database schema version " + text + ", this posesketch reads version " +
+                          std::to_string(kSchemaVersion));
+}
+
+void ensure_schema(sqlite3* db) {
+    if (!has_schema(db)) {
+        // WAL only takes effect outside a transaction; inside one the mode
+        // simply stays as it is, which is not an error.
+        if (sqlite3_get_autocommit(db)) sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
+        exec_sql(db, "SAVEPOINT posesketch_schema");
+        try {
+            exec_sql(db, kSchemaSql);
+            write_index_config(db, IndexConfig{});
+            exec_sql(db, "RELEASE posesketch_schema");
+        } catch (const SqliteError& e) {
+            rollback(db);
+            throw SchemaError(std::string("cannot create the posesketch schema: ") + e.what());
+        }
+    }
+    check_schema(db);
+}
+
+std::string read_index_config_json(sqlite3* db) {
+    if (!has_schema(db)) return IndexConfig{}.to_json();
+    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'index_config'");
+    std::string json = query.step() ? query.column_text(0) : IndexConfig{}.to_json();
+    query.reset();
+    return json;
+}
+
+IndexConfig read_index_config(sqlite3* db) {
+    const std::string json = read_index_config_json(db);
+    try {
+        return apply_index_config_json(IndexConfig{}, json);
+    } catch (const std::invalid_argument& e) {
+        throw SchemaError(std::string("stored index_config is not valid: ") + e.what());
+    }
+}
+
+void write_index_config(sqlite3* db, const IndexConfig& config) {
+    Statement write(db, "INSERT OR REPLACE INTO posesketch_meta(key, value) VALUES ('index_config', ?)");
+    write.bind_text(1, config.to_json());
+    write.run();
+}
+
+}  // namespace posesketch

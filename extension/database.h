@@ -1,0 +1,36 @@
+// The posesketch tables of a connection's main database: creating them in a
+// database that has none, refusing a schema of another version, and the index
+// settings stored beside them.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "index_config.h"
+#include "sqlite_api.h"
+
+namespace posesketch {
+
+class SchemaError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// posesketch_meta exists in the main database.
+bool has_schema(sqlite3* db);
+
+// Throws SchemaError: "database schema version N, this posesketch reads
+// version 1", or "no posesketch schema in this database" when it has none.
+void check_schema(sqlite3* db);
+
+// Creates the schema (sql/schema.sql and the default index settings) when the
+// database has none, switching a new file to WAL; then check_schema().
+void ensure_schema(sqlite3* db);
+
+// The settings the index was built with (posesketch_meta 'index_config');
+// the defaults when none are stored.
+IndexConfig read_index_config(sqlite3* db);
+std::string read_index_config_json(sqlite3* db);
+void write_index_config(sqlite3* db, const IndexConfig& config);
+
+}  // namespace posesketch

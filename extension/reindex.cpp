@@ -1,0 +1,102 @@
+#include "reindex.h"
+
+#include <stdexcept>
+
+#include "body_frame.h"
+#include "database.h"
+#include "frame_encoding.h"
+#include "part_keys.h"
+#include "segments.h"
+#include "statement.h"
+
+namespace posesketch {
+
+namespace {
+
+struct IndexedClip {
+    std::int64_t clip_id;
+    long frame_count;
+    double frame_time;
+    UpAxis up;
+};
+
+std::vector<IndexedClip> indexed_clips(sqlite3* db) {
+    Statement query(db,
+                    "SELECT c.clip_id, c.frame_count, c.frame_time, k.up_axis FROM clips AS c "
+                    "JOIN skeletons AS k USING (skeleton_id) WHERE k.indexed ORDER BY c.clip_id");
+    std::vector<IndexedClip> clips;
+    while (query.step()) {
+        const auto up = up_axis_from_name(query.column_text(3));
+        if (!up) throw SchemaError("skeleton with up_axis '" + query.column_text(3) + "'");
+        clips.push_back({query.column_int64(0), static_cast<long>(query.column_int64(1)), query.column_double(2), *up});
+    }
+    return clips;
+}
+
+long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
+    exec_sql(db, "DELETE FROM frame_keys; DELETE FROM segments;");
+    Statement vectors(db, "SELECT frame, vectors FROM frame_vectors WHERE clip_id = ? ORDER BY frame", true);
+    Statement insert_keys(db,
+                          "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
+                          "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                          true);
+    Statement insert_segment(
+        db, "INSERT INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)", true);
+
+    long total = 0;
+    for (const IndexedClip& clip : indexed_clips(db)) {
+        SegmentBuilder segments(min_segment_frames(config.min_segment_seconds, clip.frame_time),
+                                [&](const Segment& s) {
+                                    insert_segment.bind(1, static_cast<std::int64_t>(s.part))
+                                        .bind(2, static_cast<std::int64_t>(s.key))
+                                        .bind(3, clip.clip_id)
+                                        .bind(4, static_cast<std::int64_t>(s.start_frame))
+                                        .bind(5, static_cast<std::int64_t>(s.end_frame));
+                                    insert_segment.run();
+                                });
+        vectors.bind(1, clip.clip_id);
+        long expected = 0;
+        while (vectors.step()) {
+            const std::int64_t frame = vectors.column_int64(0);
+            // Segments are runs of consecutive frames; a gap would join runs
+            // that an import keeps apart.
+            if (frame != expected) {
+                vectors.reset();
+                throw SchemaError("frame_vectors of clip " + std::to_string(clip.clip_id) + " lack frame " +
+                                  std::to_string(expected));
+            }
+            const BoneFrame features = decode_vectors(vectors.column_blob(1), vectors.column_bytes(1));
+            const auto keys = frame_keys(compute_angles(features, clip.up), config);
+            insert_keys.bind(1, clip.clip_id).bind(2, frame);
+            for (int p = 0; p < kPartCount; ++p) insert_keys.bind(3 + p, static_cast<std::int64_t>(keys[p]));
+            insert_keys.run();
+            segments.add_frame(keys);
+            ++expected;
+        }
+        if (expected != clip.frame_count)
+            throw SchemaError("clip " + std::to_string(clip.clip_id) + " has " + std::to_string(clip.frame_count) +
+                              " frames but " + std::to_string(expected) + " frame_vectors");
+        segments.finish();
+        total += expected;
+    }
+    write_index_config(db, config);
+    return total;
+}
+
+}  // namespace
+
+long reindex(sqlite3* db, const std::string& changes_json) {
+    check_schema(db);
+    const IndexConfig config = apply_index_config_json(read_index_config(db), changes_json);
+    exec_sql(db, "SAVEPOINT posesketch_reindex");
+    try {
+        const long frames = reindex_in_transaction(db, config);
+        exec_sql(db, "RELEASE posesketch_reindex");
+        return frames;
+    } catch (...) {
+        sqlite3_exec(db, "ROLLBACK TO posesketch_reindex; RELEASE posesketch_reindex;", nullptr, nullptr, nullptr);
+        throw;
+    }
+}
+
+}  // namespace posesketch
