@@ -1,0 +1,89 @@
+#include "loader_options.h"
+
+#include <charconv>
+#include <cstring>
+
+namespace posesketch {
+
+namespace {
+
+constexpr int kMostJobs = 64;
+
+int parse_jobs(const std::string& text) {
+    int jobs = -1;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), jobs);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || jobs < 0 || jobs > kMostJobs)
+        throw UsageError("--jobs: expected a number of parser threads from 0 to " + std::to_string(kMostJobs) +
+                         ", got '" + text + "'");
+    return jobs;
+}
+
+}  // namespace
+
+const char* loader_usage() {
+    return "usage: posesketch-load [options] DB PATH...\n"
+           "       posesketch-load --reindex JSON DB\n"
+           "Imports BVH files (directories are searched recursively for *.bvh) into the\n"
+           "posesketch database DB, creating it if needed. Files already imported (same\n"
+           "content) are skipped.\n"
+           "  --replace        re-import files whose content is already imported\n"
+           "  --jobs N         parse with N threads while one thread writes (default 1;\n"
+           "                   0 parses on the writing thread)\n"
+           "  --up y|z         the files' up axis (default y)\n"
+           "  --roles FILE     JSON {\"role\": \"joint name\"} overriding the rig mapping\n"
+           "  --reindex JSON   rebuild the index with new settings, e.g.\n"
+           "                   '{\"torso\": {\"vertical_deg\": 30}}' (no files needed)\n"
+           "  --quiet          print only errors\n"
+           "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
+           "(each failure is printed as path:line: reason), 2 for a bad command line.\n";
+}
+
+LoaderOptions parse_loader_options(int argc, const char* const* argv) {
+    LoaderOptions options;
+    std::vector<std::string> positional;
+    bool options_done = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        auto value = [&](const char* name) -> std::string {
+            if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
+            return argv[++i];
+        };
+        if (options_done || arg.empty() || arg[0] != '-' || arg == "-") {
+            positional.push_back(arg);
+        } else if (arg == "--") {
+            options_done = true;
+        } else if (arg == "--help" || arg == "-h") {
+            options.help = true;
+        } else if (arg == "--replace") {
+            options.replace = true;
+        } else if (arg == "--quiet" || arg == "-q") {
+            options.quiet = true;
+        } else if (arg == "--jobs" || arg == "-j") {
+            options.jobs = parse_jobs(value("--jobs"));
+        } else if (arg.rfind("--jobs=", 0) == 0) {
+            options.jobs = parse_jobs(arg.substr(7));
+        } else if (arg == "--up") {
+            const std::string up = value("--up");
+            const auto axis = up_axis_from_name(up);
+            if (!axis) throw UsageError("--up: expected y or z, got '" + up + "'");
+            options.up = *axis;
+        } else if (arg == "--roles") {
+            options.roles_file = value("--roles");
+        } else if (arg == "--reindex") {
+            options.reindex = true;
+            options.reindex_json = value("--reindex");
+        } else {
+            throw UsageError("unknown option " + arg);
+        }
+    }
+    if (options.help) return options;
+    if (positional.empty()) throw UsageError("missing DB");
+    options.database = positional.front();
+    options.paths.assign(positional.begin() + 1, positional.end());
+    if (options.reindex && !options.paths.empty())
+        throw UsageError("--reindex rebuilds the index from the database alone; give no files");
+    if (!options.reindex && options.paths.empty()) throw UsageError("no files or directories to import");
+    return options;
+}
+
+}  // namespace posesketch

@@ -1,0 +1,34 @@
+// The command line of posesketch-load.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "body_frame.h"
+
+namespace posesketch {
+
+struct LoaderOptions {
+    std::string database;
+    std::vector<std::string> paths;  // files and directories, as given
+    bool replace = false;
+    int jobs = 1;                    // parser threads; 0 parses on the writer thread
+    UpAxis up = UpAxis::y;
+    std::string roles_file;          // JSON {role: joint name}, empty for none
+    std::string reindex_json;        // non-empty: re-index instead of importing
+    bool reindex = false;
+    bool quiet = false;
+    bool help = false;
+};
+
+// Thrown for a command line that cannot be run; what() says why.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+LoaderOptions parse_loader_options(int argc, const char* const* argv);
+const char* loader_usage();
+
+}  // namespace posesketch

@@ -1,0 +1,129 @@
+// posesketch-load: imports BVH files into a posesketch database through the
+// same code as SQL's bvh_import(), or re-indexes a database.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "batch_import.h"
+#include "database.h"
+#include "file_list.h"
+#include "loader_options.h"
+#include "progress.h"
+#include "reindex.h"
+#include "sqlite_api.h"
+#include "statement.h"
+
+extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error_message, const sqlite3_api_routines* api);
+
+namespace posesketch {
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+class Connection {
+public:
+    explicit Connection(const std::string& path) {
+        const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+        if (rc != SQLITE_OK) throw_sqlite_error(db_, rc, path);
+    }
+    ~Connection() { sqlite3_close(db_); }
+    Connection(const Connection&) = delete;
+    Connection& operator=(const Connection&) = delete;
+    sqlite3* get() const { return db_; }
+
+private:
+    sqlite3* db_ = nullptr;
+};
+
+std::string read_text_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot open");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+void open_for_import(sqlite3* db) {
+    // Under WAL, NORMAL gives up durability of the last commits on power loss
+    // only, never consistency, and saves a sync per file.
+    exec_sql(db, "PRAGMA synchronous = NORMAL");
+    sqlite3_busy_timeout(db, 5000);
+    const int rc = sqlite3_posesketch_init(db, nullptr, nullptr);
+    if (rc != SQLITE_OK) throw_sqlite_error(db, rc, "cannot register the posesketch functions");
+}
+
+int run_reindex(sqlite3* db, const LoaderOptions& options) {
+    const auto start = std::chrono::steady_clock::now();
+    const long frames = reindex(db, options.reindex_json);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!options.quiet) std::printf("re-indexed %ld frames (%.2f s)\n", frames, seconds);
+    return 0;
+}
+
+int run_import(sqlite3* db, const LoaderOptions& options) {
+    IngestOptions ingest;
+    ingest.up = options.up;
+    ingest.replace = options.replace;
+    if (!options.roles_file.empty()) ingest.roles = parse_role_overrides(read_text_file(options.roles_file));
+
+    Ingester ingester(db);
+    // One writer; readers (a search in the shell, say) may work meanwhile.
+    exec_sql(db, "PRAGMA journal_mode = WAL");
+    const FileList list = list_bvh_files(options.paths);
+    for (const std::string& error : list.errors) std::fprintf(stderr, "%s\n", error.c_str());
+
+    Progress progress(stderr, !options.quiet && isatty(fileno(stderr)), static_cast<long>(list.files.size()));
+    BatchCallbacks callbacks;
+    callbacks.file_done = [&](const std::string& path, const IngestResult* result, const std::string& error) {
+        if (!result) {
+            progress.clear();
+            std::fprintf(stderr, "%s\n", error.c_str());
+        } else if (result->imported && !result->indexed && !options.quiet) {
+            progress.clear();
+            std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
+        }
+    };
+    callbacks.progress = [&](long files_done, long frames) { progress.update(files_done, frames); };
+
+    const auto start = std::chrono::steady_clock::now();
+    BatchTotals totals = import_files(ingester, db, list.files, ingest, options.jobs, callbacks);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    progress.finish();
+    totals.failed += static_cast<long>(list.errors.size());
+    if (!options.quiet)
+        std::printf("imported %ld, skipped %ld, failed %ld (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
+                    totals.skipped, totals.failed, totals.frames, seconds, seconds > 0 ? totals.frames / seconds : 0.0);
+    return totals.failed > 0 ? kExitFailed : 0;
+}
+
+int run(int argc, const char* const* argv) {
+    LoaderOptions options;
+    try {
+        options = parse_loader_options(argc, argv);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "posesketch-load: %s\n%s", e.what(), loader_usage());
+        return kExitUsage;
+    }
+    if (options.help) {
+        std::fputs(loader_usage(), stdout);
+        return 0;
+    }
+    try {
+        Connection connection(options.database);
+        open_for_import(connection.get());
+        return options.reindex ? run_reindex(connection.get(), options) : run_import(connection.get(), options);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "posesketch-load: %s\n", e.what());
+        return kExitFailed;
+    }
+}
+
+}  // namespace
+}  // namespace posesketch
+
+int main(int argc, char** argv) { return posesketch::run(argc, argv); }
