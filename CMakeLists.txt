@@ -73,6 +73,10 @@ if(POSESKETCH_DEMO_SOURCES)
   target_link_libraries(posesketch-demo-clips PRIVATE posesketch_core)
 endif()
 
+if(POSESKETCH_FUZZ)
+  include(${CMAKE_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
+endif()
+
 if(POSESKETCH_BENCH)
   add_subdirectory(bench)
 endif()
