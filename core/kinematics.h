@@ -28,7 +28,8 @@ public:
 
     // values: one frame row (skeleton.channel_count values).
     // world_positions: resized to the joint count, filled in joint order.
-    // Allocates nothing once world_positions has the joint count.
+    // Allocates nothing once world_positions has the joint count. Uses
+    // scratch space of this instance: one instance per thread.
     void solve(const double* values, std::vector<glm::dvec3>& world_positions);
 
     // World rotations of the last solve(), one per joint.
@@ -38,18 +39,23 @@ public:
 
 private:
     struct ChannelStep {
-        int value;         // index into the frame row
+        int value;          // index into the frame row
         std::uint8_t axis;  // 0, 1, 2 for X, Y, Z
     };
     struct JointStep {
         int parent;
         glm::dvec3 offset;
-        int first_step;  // into steps_: position steps, then rotation steps
+        int first_position;  // into position_steps_
+        int first_rotation;  // into rotation_values_ / rotation_axes_
         std::uint8_t position_steps;
         std::uint8_t rotation_steps;
     };
     std::vector<JointStep> joints_;
-    std::vector<ChannelStep> steps_;
+    std::vector<ChannelStep> position_steps_;
+    // Rotation channels of all joints, joint by joint in listed order.
+    std::vector<int> rotation_values_;
+    std::vector<std::uint8_t> rotation_axes_;
+    std::vector<double> sines_, cosines_;  // per rotation channel, this frame
     std::vector<glm::dmat3> rotations_;
 };
 
@@ -57,8 +63,10 @@ private:
 // a whole frame row: the joint's values are read from joint.first_channel on.
 glm::dmat3 channel_rotation(const Joint& joint, const double* values);
 
-// sin and cos of an angle in degrees. The reduction is done in degrees, so
-// multiples of 90 give exact 0 and ±1. Much faster than std::sin + std::cos.
+// sin and cos of an angle in degrees, within about 2 ulp. The reduction is
+// done in degrees, so multiples of 90 give exact 0 and ±1 (and 0 gives exactly
+// 0 and 1, so an unanimated channel rotates nothing). About three times as
+// fast as std::sin + std::cos of the converted angle.
 void sincos_degrees(double degrees, double& sine, double& cosine);
 
 }  // namespace posesketch

@@ -338,6 +338,24 @@ TEST(SinCosDegrees, MatchesTheLibraryEverywhere) {
     EXPECT_LT(worst, 1e-13);
 }
 
+TEST(SinCosDegrees, WithinTwoUlpOfExtendedPrecision) {
+    // long double (64-bit mantissa on x86) as the reference, with the angle
+    // converted to radians in that precision too.
+    const long double pi = 3.14159265358979323846264338327950288L;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> angle(-720.0, 720.0);
+    double worst = 0.0;
+    for (int i = 0; i < 200000; ++i) {
+        const double d = angle(rng);
+        double s, c;
+        sincos_degrees(d, s, c);
+        const long double r = static_cast<long double>(d) * pi / 180.0L;
+        worst = std::max({worst, static_cast<double>(std::fabs(s - std::sin(r))),
+                          static_cast<double>(std::fabs(c - std::cos(r)))});
+    }
+    EXPECT_LT(worst, 2.3e-16);  // 2 ulp of 1
+}
+
 TEST(SinCosDegrees, ExactAtQuarterTurnsAndSaneAtExtremes) {
     for (int k = -8; k <= 8; ++k) {
         double s, c;

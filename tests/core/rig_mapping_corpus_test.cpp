@@ -132,10 +132,11 @@ TEST(RigMappingCorpus, OneFileOfEveryRigByJointName) {
     }
     // Every rig folder of the corpus has a row above.
     for (const auto& entry : fs::directory_iterator(testing::corpus_dir()))
-        if (entry.is_directory())
+        if (entry.is_directory()) {
             EXPECT_NE(std::find(rigs_seen.begin(), rigs_seen.end(), entry.path().filename().string()),
                       rigs_seen.end())
                 << entry.path();
+        }
 }
 
 TEST(RigMappingCorpus, EveryClipMapsCompletely) {
@@ -152,7 +153,9 @@ TEST(RigMappingCorpus, EveryClipMapsCompletely) {
             // Strong torso twists (a run in cmu-daz/09_10 turns the shoulders past
             // 90° from the hips in 14% of its frames) are real; swapped sides
             // would give nearly 0.
-            if (m.complete()) EXPECT_GT(left_arm_on_left(reader, m), 0.75) << entry.path();
+            if (m.complete()) {
+                EXPECT_GT(left_arm_on_left(reader, m), 0.75) << entry.path();
+            }
             ++clips;
         }
     }
