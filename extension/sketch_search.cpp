@@ -1,6 +1,388 @@
-// sketch_search: placeholder until the table-valued function lands.
+// sketch_search(joints_json [, options_json]): the search of METHOD §5 as a
+// table-valued function, an eponymous-only virtual table whose two hidden
+// columns take the arguments (the design of SQLite's generate_series).
+//
+//   SELECT * FROM sketch_search(?);
+//   SELECT s.rank, c.name FROM sketch_search(?, '{"limit": 10}') AS s JOIN clips AS c USING (clip_id);
+//   SELECT q.id, s.* FROM sketches AS q, sketch_search(q.joints) AS s;
+//
+// A NULL sketch gives no rows (as json_each(NULL) does); a bad one is an SQL
+// error naming the problem. Each call runs the whole search in xFilter and
+// the cursor walks the ranked results; the lookup statements are prepared
+// once per connection and kept in the table object.
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "database.h"
+#include "frame_encoding.h"
+#include "search.h"
+#include "sketch.h"
 #include "sqlite_api.h"
+#include "statement.h"
 
 namespace posesketch {
-int register_sketch_search(sqlite3*) { return SQLITE_OK; }
+namespace {
+
+enum Column {
+    kRank, kClipId, kStartFrame, kEndFrame, kFrameCount, kStartSeconds, kDurationSeconds,
+    kMatchedParts, kParts, kFrequency, kScore, kBestFrame, kJointsArgument, kOptionsArgument,
+};
+
+constexpr const char* kDeclaration =
+    "CREATE TABLE x(rank INTEGER, clip_id INTEGER, start_frame INTEGER, end_frame INTEGER, "
+    "frame_count INTEGER, start_s REAL, duration_s REAL, matched_parts INTEGER, parts TEXT, "
+    "frequency INTEGER, score REAL, best_frame INTEGER, joints_json HIDDEN, options HIDDEN)";
+
+// idxNum bits: which arguments xFilter receives, in this order.
+constexpr int kHasJoints = 1;
+constexpr int kHasOptions = 2;
+
+struct ClipInfo {
+    double frame_time = 0.0;
+    UpAxis up = UpAxis::y;
+};
+
+// What the connection keeps between searches.
+class SearchTableState {
+public:
+    explicit SearchTableState(sqlite3* db) : db_(db) {}
+
+    sqlite3* db() const { return db_; }
+
+    // Prepared on the first search rather than at connect time: the schema
+    // may only be created (by the first import) after the extension loads.
+    void prepare() {
+        if (segments_) return;
+        segments_.emplace(db_,
+                          "SELECT clip_id, start_frame, end_frame FROM segments "
+                          "WHERE part = ?1 AND key = ?2 ORDER BY clip_id, start_frame",
+                          true);
+        frames_.emplace(db_,
+                        "SELECT frame, vectors FROM frame_vectors "
+                        "WHERE clip_id = ?1 AND frame BETWEEN ?2 AND ?3 ORDER BY frame",
+                        true);
+        clip_.emplace(db_,
+                      "SELECT c.frame_time, k.up_axis FROM clips AS c "
+                      "JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id WHERE c.clip_id = ?1",
+                      true);
+    }
+
+    Statement& segments() { return *segments_; }
+    Statement& frames() { return *frames_; }
+    Statement& clip() { return *clip_; }
+
+private:
+    sqlite3* db_;
+    std::optional<Statement> segments_, frames_, clip_;
+};
+
+class SqlSegments : public SegmentSource {
+public:
+    explicit SqlSegments(Statement& query) : query_(query) {}
+    void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) override {
+        query_.reset();
+        query_.bind(1, static_cast<std::int64_t>(part)).bind(2, static_cast<std::int64_t>(key));
+        while (query_.step())
+            out.push_back({query_.column_int64(0), static_cast<long>(query_.column_int64(1)),
+                           static_cast<long>(query_.column_int64(2)), key});
+    }
+
+private:
+    Statement& query_;
+};
+
+class SqlFrames : public FrameSource {
+public:
+    SqlFrames(Statement& frames, Statement& clip) : frames_(frames), clip_(clip) {}
+
+    void frames(std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& out) override {
+        frames_.reset();
+        frames_.bind(1, clip_id).bind(2, static_cast<std::int64_t>(start_frame)).bind(3, static_cast<std::int64_t>(end_frame));
+        long expected = start_frame;
+        while (frames_.step()) {
+            // A gap would shift every later frame onto the wrong number.
+            if (frames_.column_int64(0) != expected) {
+                frames_.reset();
+                throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " lack frame " +
+                                         std::to_string(expected) + "; rebuild the index");
+            }
+            out.push_back(decode_vectors(frames_.column_blob(1), frames_.column_bytes(1)));
+            ++expected;
+        }
+    }
+    double frame_time(std::int64_t clip_id) override { return info(clip_id).frame_time; }
+    UpAxis up_axis(std::int64_t clip_id) override { return info(clip_id).up; }
+
+    const ClipInfo& info(std::int64_t clip_id) {
+        auto it = clips_.find(clip_id);
+        if (it != clips_.end()) return it->second;
+        clip_.reset();
+        clip_.bind(1, clip_id);
+        if (!clip_.step())
+            throw std::runtime_error("clip " + std::to_string(clip_id) +
+                                     " has segments but no row in clips; rebuild the index");
+        ClipInfo info;
+        info.frame_time = clip_.column_double(0);
+        const std::string up = clip_.column_text(1);
+        clip_.reset();
+        if (up == "z") info.up = UpAxis::z;
+        else if (up != "y")
+            throw std::runtime_error("clip " + std::to_string(clip_id) + " has an unknown up axis '" + up + "'");
+        return clips_.emplace(clip_id, info).first->second;
+    }
+
+private:
+    Statement& frames_;
+    Statement& clip_;
+    std::unordered_map<std::int64_t, ClipInfo> clips_;
+};
+
+struct ResultRow {
+    SearchResult result;
+    double frame_time;
+};
+
+struct CursorState {
+    std::vector<ResultRow> rows;
+    std::size_t at = 0;
+    std::optional<std::string> joints, options;  // the arguments, for the hidden columns
+};
+
+// SQLite sees only the leading C structs; the C++ state hangs off them.
+struct SearchTable {
+    sqlite3_vtab base;
+    SearchTableState* state;
+};
+
+struct SearchCursor {
+    sqlite3_vtab_cursor base;
+    CursorState* state;
+};
+
+void set_error(sqlite3_vtab* table, const std::string& message) {
+    sqlite3_free(table->zErrMsg);
+    table->zErrMsg = sqlite3_mprintf("sketch_search: %s", message.c_str());
+}
+
+std::optional<std::string> text_of(sqlite3_value* value) {
+    if (sqlite3_value_type(value) == SQLITE_NULL) return std::nullopt;
+    const unsigned char* text = sqlite3_value_text(value);
+    if (!text) return std::string();
+    return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_value_bytes(value)));
+}
+
+int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
+    int rc = sqlite3_declare_vtab(db, kDeclaration);
+    if (rc != SQLITE_OK) return rc;
+    // It only reads the posesketch tables: safe wherever SQL may appear.
+    sqlite3_vtab_config(db, SQLITE_VTAB_INNOCUOUS);
+    auto* table = new (std::nothrow) SearchTable{};
+    if (!table) return SQLITE_NOMEM;
+    table->state = new (std::nothrow) SearchTableState(db);
+    if (!table->state) {
+        delete table;
+        *error = sqlite3_mprintf("sketch_search: out of memory");
+        return SQLITE_NOMEM;
+    }
+    *out = &table->base;
+    return SQLITE_OK;
+}
+
+int search_disconnect(sqlite3_vtab* vtab) {
+    auto* table = reinterpret_cast<SearchTable*>(vtab);
+    delete table->state;  // finalizes the cached statements
+    delete table;
+    return SQLITE_OK;
+}
+
+int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
+    int joints = -1, options = -1;
+    int unusable = 0;
+    bool joints_mentioned = false;
+    for (int i = 0; i < info->nConstraint; ++i) {
+        const auto& c = info->aConstraint[i];
+        if (c.iColumn != kJointsArgument && c.iColumn != kOptionsArgument) continue;
+        const int bit = c.iColumn == kJointsArgument ? kHasJoints : kHasOptions;
+        if (c.iColumn == kJointsArgument && c.op == SQLITE_INDEX_CONSTRAINT_EQ) joints_mentioned = true;
+        if (!c.usable) {
+            unusable |= bit;
+        } else if (c.op == SQLITE_INDEX_CONSTRAINT_EQ) {
+            (bit == kHasJoints ? joints : options) = i;
+        }
+    }
+    if (!joints_mentioned) {
+        set_error(vtab, "the sketch argument is missing: call sketch_search(joints_json [, options_json])");
+        return SQLITE_ERROR;
+    }
+    const int given = (joints >= 0 ? kHasJoints : 0) | (options >= 0 ? kHasOptions : 0);
+    // An argument that depends on a table not yet in the loop: tell the
+    // planner this plan cannot work so that it puts that table first.
+    if (unusable & ~given) return SQLITE_CONSTRAINT;
+
+    int next_argument = 1;
+    for (int i : {joints, options}) {
+        if (i < 0) continue;
+        info->aConstraintUsage[i].argvIndex = next_argument++;
+        info->aConstraintUsage[i].omit = 1;
+    }
+    info->idxNum = given;
+    // One search per call, returning up to `limit` (default 100) rows.
+    info->estimatedCost = 10000.0;
+    info->estimatedRows = 100;
+    if (info->nOrderBy == 1 && info->aOrderBy[0].iColumn == kRank && !info->aOrderBy[0].desc)
+        info->orderByConsumed = 1;
+    return SQLITE_OK;
+}
+
+int search_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
+    auto* cursor = new (std::nothrow) SearchCursor{};
+    if (!cursor) return SQLITE_NOMEM;
+    cursor->state = new (std::nothrow) CursorState;
+    if (!cursor->state) {
+        delete cursor;
+        return SQLITE_NOMEM;
+    }
+    *out = &cursor->base;
+    return SQLITE_OK;
+}
+
+int search_close(sqlite3_vtab_cursor* base) {
+    auto* cursor = reinterpret_cast<SearchCursor*>(base);
+    delete cursor->state;
+    delete cursor;
+    return SQLITE_OK;
+}
+
+std::vector<ResultRow> run_search(SearchTableState& table, const std::string& joints, const std::string& options_text) {
+    const SearchOptions options = parse_search_options(options_text);
+    const Sketch sketch = parse_sketch_json(joints, SketchParseOptions{options.canvas_coordinates});
+    check_schema(table.db());
+    // Always the settings the index was built with, read afresh: a reindex
+    // with other cells may have happened since the last search.
+    const IndexConfig config = read_index_config(table.db());
+    table.prepare();
+    SqlSegments segments(table.segments());
+    SqlFrames frames(table.frames(), table.clip());
+    std::vector<ResultRow> rows;
+    for (auto& r : search(sketch, options, config, segments, &frames)) {
+        const double frame_time = frames.frame_time(r.clip_id);
+        rows.push_back({std::move(r), frame_time});
+    }
+    return rows;
+}
+
+int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc, sqlite3_value** argv) {
+    auto* cursor = reinterpret_cast<SearchCursor*>(base);
+    CursorState& state = *cursor->state;
+    state.rows.clear();
+    state.at = 0;
+    state.joints.reset();
+    state.options.reset();
+    int next = 0;
+    if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
+    if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
+    if (!state.joints) return SQLITE_OK;  // NULL sketch: no rows
+
+    auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
+    try {
+        state.rows = run_search(*table->state, *state.joints, state.options.value_or(""));
+    } catch (const SqliteError& e) {
+        set_error(base->pVtab, e.what());
+        return e.code() == SQLITE_OK ? SQLITE_ERROR : e.code();
+    } catch (const std::bad_alloc&) {
+        return SQLITE_NOMEM;
+    } catch (const std::exception& e) {
+        set_error(base->pVtab, e.what());
+        return SQLITE_ERROR;
+    }
+    return SQLITE_OK;
+}
+
+int search_next(sqlite3_vtab_cursor* base) {
+    ++reinterpret_cast<SearchCursor*>(base)->state->at;
+    return SQLITE_OK;
+}
+
+int search_eof(sqlite3_vtab_cursor* base) {
+    const CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
+    return state.at >= state.rows.size();
+}
+
+void result_text(sqlite3_context* ctx, const std::optional<std::string>& text) {
+    if (text) sqlite3_result_text(ctx, text->c_str(), static_cast<int>(text->size()), SQLITE_TRANSIENT);
+    else sqlite3_result_null(ctx);
+}
+
+int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
+    const CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
+    if (column == kJointsArgument) {
+        result_text(ctx, state.joints);
+        return SQLITE_OK;
+    }
+    if (column == kOptionsArgument) {
+        result_text(ctx, state.options);
+        return SQLITE_OK;
+    }
+    const ResultRow& row = state.rows[state.at];
+    const SearchResult& r = row.result;
+    const long frame_count = r.end_frame - r.start_frame + 1;
+    switch (column) {
+        case kRank: sqlite3_result_int64(ctx, r.rank); break;
+        case kClipId: sqlite3_result_int64(ctx, r.clip_id); break;
+        case kStartFrame: sqlite3_result_int64(ctx, r.start_frame); break;
+        case kEndFrame: sqlite3_result_int64(ctx, r.end_frame); break;
+        case kFrameCount: sqlite3_result_int64(ctx, frame_count); break;
+        case kStartSeconds: sqlite3_result_double(ctx, r.start_frame * row.frame_time); break;
+        case kDurationSeconds: sqlite3_result_double(ctx, frame_count * row.frame_time); break;
+        case kMatchedParts: sqlite3_result_int(ctx, r.matched_parts); break;
+        case kParts: sqlite3_result_text(ctx, r.parts.c_str(), static_cast<int>(r.parts.size()), SQLITE_TRANSIENT); break;
+        case kFrequency: sqlite3_result_int64(ctx, r.frequency); break;
+        case kScore:
+            if (std::isnan(r.score)) sqlite3_result_null(ctx);
+            else sqlite3_result_double(ctx, r.score);
+            break;
+        case kBestFrame: sqlite3_result_int64(ctx, r.best_frame); break;
+        default: sqlite3_result_null(ctx);
+    }
+    return SQLITE_OK;
+}
+
+int search_rowid(sqlite3_vtab_cursor* base, sqlite3_int64* out) {
+    *out = static_cast<sqlite3_int64>(reinterpret_cast<SearchCursor*>(base)->state->at) + 1;
+    return SQLITE_OK;
+}
+
+const sqlite3_module& search_module() {
+    static const sqlite3_module module = [] {
+        sqlite3_module m{};
+        m.iVersion = 0;
+        m.xCreate = nullptr;  // eponymous only: no CREATE VIRTUAL TABLE
+        m.xConnect = search_connect;
+        m.xBestIndex = search_best_index;
+        m.xDisconnect = search_disconnect;
+        m.xDestroy = nullptr;
+        m.xOpen = search_open;
+        m.xClose = search_close;
+        m.xFilter = search_filter;
+        m.xNext = search_next;
+        m.xEof = search_eof;
+        m.xColumn = search_column;
+        m.xRowid = search_rowid;
+        return m;
+    }();
+    return module;
+}
+
+}  // namespace
+
+int register_sketch_search(sqlite3* db) {
+    return sqlite3_create_module_v2(db, "sketch_search", &search_module(), nullptr, nullptr);
+}
+
 }  // namespace posesketch

@@ -61,8 +61,11 @@ TEST(Ranking, IsAStrictOrder) {
     for (RankMode mode : {RankMode::paper, RankMode::shape})
         for (const auto& a : v) {
             EXPECT_FALSE(ranks_before(a, a, mode));
-            for (const auto& b : v)
-                if (&a != &b) EXPECT_NE(ranks_before(a, b, mode), ranks_before(b, a, mode)) << a.parts << b.parts;
+            for (const auto& b : v) {
+                if (&a != &b) {
+                    EXPECT_NE(ranks_before(a, b, mode), ranks_before(b, a, mode)) << a.parts << b.parts;
+                }
+            }
         }
 }
 

@@ -1,0 +1,605 @@
+// sketch_search() on real SQLite database files: against the core search run
+// on the same synthetic clips, in joins and the lateral form, every error,
+// clips imported from the corpus, and Debian's python3 loading posesketch.so.
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include "body_frame.h"
+#include "database.h"
+#include "frame_encoding.h"
+#include "part_keys.h"
+#include "search.h"
+#include "segments.h"
+#include "sketch.h"
+#include "statement.h"
+#include "test_data.h"
+
+extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error, const struct sqlite3_api_routines* api);
+
+namespace posesketch {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- a database of synthetic clips -------------------------------------------
+
+struct SyntheticClip {
+    std::int64_t id = 0;
+    std::string name;
+    double frame_time = 1.0 / 30.0;
+    UpAxis up = UpAxis::y;
+    std::vector<BoneFrame> frames;
+    std::vector<std::array<PartKey, kPartCount>> keys;
+};
+
+glm::dvec3 up_of(UpAxis up) { return up == UpAxis::y ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1); }
+
+// Bone directions that wander and now and then jump, as limbs do.
+std::vector<SyntheticClip> make_clips(std::mt19937& rng, int count, const IndexConfig& config) {
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<SyntheticClip> clips;
+    std::int64_t id = 3;
+    for (int c = 0; c < count; ++c) {
+        SyntheticClip clip;
+        clip.id = id;
+        id += 1 + rng() % 3;
+        clip.name = "clip" + std::to_string(clip.id);
+        clip.frame_time = c % 2 ? 1.0 / 120.0 : 1.0 / 30.0;
+        clip.up = c % 3 == 2 ? UpAxis::z : UpAxis::y;
+        const glm::dvec3 up = up_of(clip.up);
+        std::array<glm::dvec3, kBoneCount> bones;
+        for (auto& b : bones) b = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+        double heading = u(rng) * 6.283;
+        const long frames = 20 + rng() % 150;
+        for (long f = 0; f < frames; ++f) {
+            for (auto& b : bones) {
+                if (u(rng) < 0.01) b = glm::dvec3(g(rng), g(rng), g(rng));
+                b = glm::normalize(b + 0.08 * glm::dvec3(g(rng), g(rng), g(rng)));
+            }
+            heading += 0.02 * g(rng);
+            const glm::dvec3 front = clip.up == UpAxis::y ? glm::dvec3(std::sin(heading), 0, std::cos(heading))
+                                                           : glm::dvec3(std::sin(heading), -std::cos(heading), 0);
+            BoneFrame frame{};
+            frame.root_vector = glm::vec3(front);
+            for (int b = 0; b < kBoneCount; ++b) frame.bones[b] = glm::vec3(bones[b] * 20.0);
+            clip.frames.push_back(frame);
+            clip.keys.push_back(frame_keys(compute_angles(frame, clip.up), config));
+            (void)up;
+        }
+        clips.push_back(std::move(clip));
+    }
+    return clips;
+}
+
+void write_clips(sqlite3* db, const std::vector<SyntheticClip>& clips, const IndexConfig& config) {
+    ensure_schema(db);
+    write_index_config(db, config);
+    exec_sql(db, "BEGIN");
+    exec_sql(db,
+             "INSERT INTO skeletons(skeleton_id, signature, up_axis, joint_count, channel_count, indexed) "
+             "VALUES (1, 'synthetic', 'y', 16, 48, 1), (2, 'synthetic', 'z', 16, 48, 1)");
+    Statement clip_row(db,
+                       "INSERT INTO clips(clip_id, name, source_path, sha256, byte_size, frame_count, frame_time, "
+                       "skeleton_id) VALUES (?1, ?2, ?2, ?2, 0, ?3, ?4, ?5)");
+    Statement vectors(db, "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES (?1, ?2, ?3)");
+    Statement key_row(db, "INSERT INTO frame_keys VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    Statement segment(db, "INSERT INTO segments VALUES (?1, ?2, ?3, ?4, ?5)");
+    for (const auto& c : clips) {
+        clip_row.bind(1, c.id).bind_text(2, c.name).bind(3, std::int64_t(c.frames.size()));
+        clip_row.bind(4, c.frame_time).bind(5, std::int64_t(c.up == UpAxis::y ? 1 : 2)).run();
+        SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, c.frame_time), [&](const Segment& s) {
+            segment.bind(1, std::int64_t(s.part)).bind(2, s.key).bind(3, c.id);
+            segment.bind(4, std::int64_t(s.start_frame)).bind(5, std::int64_t(s.end_frame)).run();
+        });
+        for (std::size_t f = 0; f < c.frames.size(); ++f) {
+            unsigned char blob[kVectorBlobSize];
+            encode_vectors(c.frames[f], blob);
+            vectors.bind(1, c.id).bind(2, std::int64_t(f)).bind_static_blob(3, blob, sizeof blob).run();
+            key_row.bind(1, c.id).bind(2, std::int64_t(f));
+            for (int p = 0; p < kPartCount; ++p) key_row.bind(3 + p, c.keys[f][p]);
+            key_row.run();
+            builder.add_frame(c.keys[f]);
+        }
+        builder.finish();
+    }
+    exec_sql(db, "COMMIT");
+}
+
+// The same clips for the core search, straight from memory.
+class MemoryIndex : public SegmentSource, public FrameSource {
+public:
+    MemoryIndex(const std::vector<SyntheticClip>& clips, const IndexConfig& config) {
+        for (const auto& c : clips) {
+            clips_[c.id] = &c;
+            SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, c.frame_time),
+                                   [&](const Segment& s) {
+                                       segments_[{s.part, s.key}].push_back({c.id, s.start_frame, s.end_frame, s.key});
+                                   });
+            for (const auto& k : c.keys) builder.add_frame(k);
+            builder.finish();
+        }
+    }
+    void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) override {
+        auto it = segments_.find({part, key});
+        if (it != segments_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+    void frames(std::int64_t clip, long start, long end, std::vector<BoneFrame>& out) override {
+        const auto& f = clips_.at(clip)->frames;
+        out.insert(out.end(), f.begin() + start, f.begin() + end + 1);
+    }
+    double frame_time(std::int64_t clip) override { return clips_.at(clip)->frame_time; }
+    UpAxis up_axis(std::int64_t clip) override { return clips_.at(clip)->up; }
+
+private:
+    std::map<std::int64_t, const SyntheticClip*> clips_;
+    std::map<std::pair<Part, PartKey>, std::vector<ClipInterval>> segments_;
+};
+
+// ---- sketches -----------------------------------------------------------------
+
+std::string number(double v) {
+    std::ostringstream s;
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+std::string sketch_json(const std::map<Role, glm::dvec2>& joints) {
+    std::string json = "{";
+    for (const auto& [role, p] : joints) {
+        if (json.size() > 1) json += ", ";
+        json += std::string("\"") + role_name(role) + "\": [" + number(p.x) + ", " + number(p.y) + "]";
+    }
+    return json + "}";
+}
+
+// The drawing of a frame seen from the front: each bone projected on the
+// body's frontal plane (left, up), chained from the pelvis. Empty when a bone
+// points straight at the viewer (it would be drawn with zero length).
+std::optional<std::map<Role, glm::dvec2>> drawing_of(const BoneFrame& frame, UpAxis up_axis, double noise_deg,
+                                                    std::mt19937& rng) {
+    const glm::dvec3 up = up_of(up_axis);
+    const glm::dvec3 left = glm::normalize(glm::cross(up, glm::dvec3(frame.root_vector)));
+    std::normal_distribution<double> g(0.0, noise_deg * M_PI / 180.0);
+    std::map<Role, glm::dvec2> joints;
+    joints[Role::pelvis] = {0.0, 0.0};
+    auto place = [&](Bone b, Role from) -> bool {
+        const glm::dvec3 v(frame.bones[int(b)]);
+        glm::dvec2 p(glm::dot(v, left), glm::dot(v, up));
+        if (glm::length(p) < 1e-3 * glm::length(v)) return false;
+        const double turn = noise_deg > 0 ? g(rng) : 0.0;
+        p = glm::dvec2(p.x * std::cos(turn) - p.y * std::sin(turn), p.x * std::sin(turn) + p.y * std::cos(turn));
+        joints[bone_to(b)] = joints.at(from) + p;
+        return true;
+    };
+    bool ok = place(Bone::torso, Role::pelvis) && place(Bone::head, Role::neck);
+    if (!ok) return std::nullopt;
+    joints[Role::right_shoulder] = joints[Role::neck] + glm::dvec2(-3.0, -1.0);
+    joints[Role::left_shoulder] = joints[Role::neck] + glm::dvec2(3.0, -1.0);
+    joints[Role::right_hip] = glm::dvec2(-2.0, 0.0);
+    joints[Role::left_hip] = glm::dvec2(2.0, 0.0);
+    for (Bone b : {Bone::right_upper_arm, Bone::right_forearm, Bone::left_upper_arm, Bone::left_forearm,
+                   Bone::right_thigh, Bone::right_shin, Bone::left_thigh, Bone::left_shin})
+        ok = ok && place(b, bone_from(b));
+    if (!ok) return std::nullopt;
+    return joints;
+}
+
+// ---- SQL helpers ----------------------------------------------------------------
+
+struct Db {
+    sqlite3* db = nullptr;
+    explicit Db(const fs::path& path) {
+        EXPECT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+        char* error = nullptr;
+        EXPECT_EQ(sqlite3_posesketch_init(db, &error, nullptr), SQLITE_OK) << (error ? error : "");
+        sqlite3_free(error);
+    }
+    ~Db() {
+        // The cached lookup statements must not keep the connection open.
+        EXPECT_EQ(sqlite3_close(db), SQLITE_OK) << sqlite3_errmsg(db);
+    }
+};
+
+using Value = std::optional<std::string>;  // NULL or the text SQLite gives
+using Rows = std::vector<std::vector<Value>>;
+
+// Runs a query with text parameters (nullopt binds NULL); on error returns
+// no rows and puts the message in *error.
+Rows query(sqlite3* db, const std::string& sql, const std::vector<Value>& params = {}, std::string* error = nullptr) {
+    Rows rows;
+    sqlite3_stmt* stmt = nullptr;
+    int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr);
+    if (rc == SQLITE_OK) {
+        for (std::size_t i = 0; i < params.size(); ++i) {
+            if (params[i]) sqlite3_bind_text(stmt, int(i) + 1, params[i]->c_str(), -1, SQLITE_TRANSIENT);
+            else sqlite3_bind_null(stmt, int(i) + 1);
+        }
+        while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+            std::vector<Value> row;
+            for (int c = 0; c < sqlite3_column_count(stmt); ++c) {
+                if (sqlite3_column_type(stmt, c) == SQLITE_NULL) row.push_back(std::nullopt);
+                else row.push_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(stmt, c))));
+            }
+            rows.push_back(std::move(row));
+        }
+        if (rc == SQLITE_DONE) rc = SQLITE_OK;
+    }
+    if (rc != SQLITE_OK) {
+        if (error) *error = sqlite3_errmsg(db);
+        else ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
+        rows.clear();
+    }
+    sqlite3_finalize(stmt);
+    return rows;
+}
+
+std::string text(double v) {
+    // How SQLite itself renders a REAL as text.
+    char* s = sqlite3_mprintf("%!.15g", v);
+    std::string out = s;
+    sqlite3_free(s);
+    return out;
+}
+
+// What sketch_search(joints, options) must return: the core search's rows.
+Rows expected_rows(const std::string& joints, const std::string& options_json, const IndexConfig& config,
+                   MemoryIndex& index) {
+    const SearchOptions options = parse_search_options(options_json);
+    const Sketch sketch = parse_sketch_json(joints, SketchParseOptions{options.canvas_coordinates});
+    Rows rows;
+    for (const auto& r : search(sketch, options, config, index, &index)) {
+        const double ft = index.frame_time(r.clip_id);
+        const long n = r.end_frame - r.start_frame + 1;
+        rows.push_back({std::to_string(r.rank), std::to_string(r.clip_id), std::to_string(r.start_frame),
+                        std::to_string(r.end_frame), std::to_string(n), text(r.start_frame * ft), text(n * ft),
+                        std::to_string(r.matched_parts), r.parts, std::to_string(r.frequency),
+                        std::isnan(r.score) ? Value() : Value(text(r.score)), std::to_string(r.best_frame)});
+    }
+    return rows;
+}
+
+const char* kAllColumns =
+    "rank, clip_id, start_frame, end_frame, frame_count, start_s, duration_s, matched_parts, parts, frequency, "
+    "score, best_frame";
+
+class SketchSearchSql : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = testing::fresh_temp_dir("d-sketch-search");
+        path_ = dir_ / "motion.db";
+        std::mt19937 rng(4242);
+        clips_ = make_clips(rng, 9, config_);
+        sqlite3* db = nullptr;
+        ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+        write_clips(db, clips_, config_);
+        ASSERT_EQ(sqlite3_close(db), SQLITE_OK);
+        index_ = std::make_unique<MemoryIndex>(clips_, config_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    // Sketches drawn from frames of the data (slightly off), and a few made up.
+    std::vector<std::string> sketches(int count, unsigned seed) {
+        std::mt19937 rng(seed);
+        std::vector<std::string> out;
+        std::uniform_real_distribution<double> u(-50.0, 50.0);
+        while (static_cast<int>(out.size()) < count) {
+            if (out.size() % 4 == 3) {
+                std::map<Role, glm::dvec2> joints;
+                for (int r = 0; r < kRoleCount; ++r)
+                    if (rng() % 5) joints[Role(r)] = {u(rng), u(rng)};
+                try {
+                    parse_sketch_json(sketch_json(joints));
+                } catch (const std::invalid_argument&) {
+                    continue;
+                }
+                out.push_back(sketch_json(joints));
+                continue;
+            }
+            const auto& clip = clips_[rng() % clips_.size()];
+            const auto& frame = clip.frames[rng() % clip.frames.size()];
+            if (const auto joints = drawing_of(frame, clip.up, 3.0, rng)) out.push_back(sketch_json(*joints));
+        }
+        return out;
+    }
+
+    fs::path dir_, path_;
+    IndexConfig config_;
+    std::vector<SyntheticClip> clips_;
+    std::unique_ptr<MemoryIndex> index_;
+};
+
+TEST_F(SketchSearchSql, ReturnsWhatTheCoreSearchReturns) {
+    Db db(path_);
+    const char* options[] = {"", "{\"limit\": 7}", "{\"rank\": \"shape\"}", "{\"tolerance_deg\": 0, \"limit\": 500}",
+                             "{\"min_frames\": 4, \"rank\": \"shape\", \"limit\": 30}"};
+    long full = 0, rows_seen = 0;
+    int i = 0;
+    for (const std::string& joints : sketches(60, 1)) {
+        const std::string opts = options[i++ % 5];
+        const Rows want = expected_rows(joints, opts, config_, *index_);
+        const Rows got = opts.empty()
+                             ? query(db.db, std::string("SELECT ") + kAllColumns + " FROM sketch_search(?)", {joints})
+                             : query(db.db, std::string("SELECT ") + kAllColumns + " FROM sketch_search(?, ?)",
+                                     {joints, opts});
+        ASSERT_EQ(got, want) << joints << " " << opts;
+        rows_seen += static_cast<long>(got.size());
+        for (const auto& r : got) full += r[7] == std::string("5");
+    }
+    EXPECT_GT(rows_seen, 500);
+    EXPECT_GT(full, 100) << "sketches drawn from frames should match whole bodies";
+}
+
+TEST_F(SketchSearchSql, CanvasCoordinatesAndHiddenColumns) {
+    Db db(path_);
+    const std::string up = R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14]})";
+    const std::string flipped = R"({"pelvis": [0, 0], "neck": [0, -10], "head": [1, -14]})";
+    EXPECT_EQ(query(db.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?)", {up}),
+              query(db.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?, '{\"y_down\": true}')", {flipped}));
+    const Rows hidden = query(db.db, "SELECT joints_json, options FROM sketch_search(?, '{\"limit\": 1}')", {up});
+    ASSERT_EQ(hidden.size(), 1u);
+    EXPECT_EQ(hidden[0][0], Value(up));
+    EXPECT_EQ(hidden[0][1], Value("{\"limit\": 1}"));
+    // The same through WHERE on the hidden columns.
+    EXPECT_EQ(query(db.db, "SELECT rank FROM sketch_search WHERE joints_json = ?", {up}),
+              query(db.db, "SELECT rank FROM sketch_search(?)", {up}));
+    // NULL sketch: no rows; NULL options: the defaults.
+    EXPECT_TRUE(query(db.db, "SELECT * FROM sketch_search(NULL)").empty());
+    EXPECT_EQ(query(db.db, "SELECT rank, clip_id FROM sketch_search(?, NULL)", {up}),
+              query(db.db, "SELECT rank, clip_id FROM sketch_search(?)", {up}));
+}
+
+TEST_F(SketchSearchSql, JoinsWithMetadata) {
+    Db db(path_);
+    query(db.db, "CREATE TABLE clip_tags(clip_id INTEGER, tag TEXT)");
+    for (const auto& c : clips_)
+        query(db.db, "INSERT INTO clip_tags VALUES (?, ?)", {std::to_string(c.id), c.id % 2 ? "odd" : "even"});
+    for (const std::string& joints : sketches(8, 2)) {
+        const Rows all = query(db.db, "SELECT s.rank, s.clip_id, c.name FROM sketch_search(?) AS s "
+                                      "JOIN clips AS c USING (clip_id) ORDER BY s.rank", {joints});
+        const Rows plain = query(db.db, "SELECT rank, clip_id FROM sketch_search(?)", {joints});
+        ASSERT_EQ(all.size(), plain.size());
+        for (std::size_t i = 0; i < all.size(); ++i) {
+            EXPECT_EQ(all[i][0], plain[i][0]);
+            EXPECT_EQ(all[i][2], Value("clip" + *all[i][1]));
+        }
+        // Metadata written first in FROM: the same rows, whichever loop the planner puts outside.
+        const Rows odd = query(db.db, "SELECT s.rank, s.clip_id FROM clip_tags AS t JOIN sketch_search(?) AS s "
+                                      "ON s.clip_id = t.clip_id WHERE t.tag = 'odd' ORDER BY s.rank", {joints});
+        Rows expected;
+        for (const auto& r : plain)
+            if (std::stol(*r[1]) % 2) expected.push_back(r);
+        EXPECT_EQ(odd, expected) << joints;
+    }
+}
+
+TEST_F(SketchSearchSql, LateralFormOverATableOfSketches) {
+    Db db(path_);
+    query(db.db, "CREATE TABLE sketches(id INTEGER PRIMARY KEY, joints TEXT, options TEXT)");
+    const auto drawn = sketches(6, 3);
+    for (std::size_t i = 0; i < drawn.size(); ++i)
+        query(db.db, "INSERT INTO sketches VALUES (?, ?, ?)",
+              {std::to_string(i + 1), drawn[i], i % 2 ? Value("{\"limit\": 5}") : Value()});
+    Rows expected;
+    for (std::size_t i = 0; i < drawn.size(); ++i)
+        for (auto& r : query(db.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?, ?)",
+                             {drawn[i], i % 2 ? Value("{\"limit\": 5}") : Value()})) {
+            r.insert(r.begin(), std::to_string(i + 1));
+            expected.push_back(r);
+        }
+    ASSERT_GT(expected.size(), 10u);
+    EXPECT_EQ(query(db.db, "SELECT q.id, s.rank, s.clip_id, s.start_frame FROM sketches AS q, "
+                           "sketch_search(q.joints, q.options) AS s ORDER BY q.id, s.rank"),
+              expected);
+    // Written the other way round, the planner has to put sketches first.
+    EXPECT_EQ(query(db.db, "SELECT q.id, s.rank, s.clip_id, s.start_frame FROM sketch_search(q.joints, q.options) "
+                           "AS s, sketches AS q ORDER BY q.id, s.rank"),
+              expected);
+    // Two searches in one statement share the connection's lookup statements.
+    const Rows pairs = query(db.db, "SELECT a.rank, b.rank FROM sketch_search(?1) AS a "
+                                    "JOIN sketch_search(?2) AS b USING (clip_id, start_frame, end_frame)",
+                             {drawn[0], drawn[0]});
+    for (const auto& p : pairs) EXPECT_EQ(p[0], p[1]);
+    EXPECT_FALSE(pairs.empty());
+}
+
+TEST_F(SketchSearchSql, PlanConsumesOrderByRank) {
+    Db db(path_);
+    const std::string joints = sketches(1, 4)[0];
+    std::string plan;
+    for (const auto& r : query(db.db, "EXPLAIN QUERY PLAN SELECT * FROM sketch_search(?) ORDER BY rank", {joints}))
+        plan += *r.back() + "\n";
+    EXPECT_EQ(plan.find("TEMP B-TREE"), std::string::npos) << plan;
+    const Rows ordered = query(db.db, "SELECT rank FROM sketch_search(?) ORDER BY rank", {joints});
+    for (std::size_t i = 0; i < ordered.size(); ++i) EXPECT_EQ(ordered[i][0], Value(std::to_string(i + 1)));
+}
+
+TEST_F(SketchSearchSql, UsesTheSettingsTheIndexWasBuiltWith) {
+    Db db(path_);
+    ASSERT_FALSE(query(db.db, "SELECT posesketch_reindex('{\"torso\": {\"vertical_deg\": 30}, "
+                              "\"polar_cap_deg\": 10}')")
+                     .empty());
+    IndexConfig rebuilt = apply_index_config_json(config_, R"({"torso": {"vertical_deg": 30}, "polar_cap_deg": 10})");
+    for (auto& c : clips_)
+        for (std::size_t f = 0; f < c.frames.size(); ++f)
+            c.keys[f] = frame_keys(compute_angles(c.frames[f], c.up), rebuilt);
+    MemoryIndex index(clips_, rebuilt);
+    for (const std::string& joints : sketches(10, 5))
+        ASSERT_EQ(query(db.db, std::string("SELECT ") + kAllColumns + " FROM sketch_search(?)", {joints}),
+                  expected_rows(joints, "", rebuilt, index))
+            << joints;
+}
+
+std::string error_of(sqlite3* db, const std::string& sql, const std::vector<Value>& params = {}) {
+    std::string error;
+    query(db, sql, params, &error);
+    return error;
+}
+
+TEST_F(SketchSearchSql, ErrorsNameTheProblem) {
+    Db db(path_);
+    const std::string torso = R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14]})";
+    const std::vector<std::pair<std::string, std::string>> sketch_errors = {
+        {"{\"pelvis\": [0, 0],", "sketch_search: sketch is not valid JSON: parse error at line 1, column"},
+        {"[1, 2]", "sketch_search: sketch must be a JSON object"},
+        {R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14], "tail": [0, -3]})",
+         "sketch_search: unknown joint name 'tail'"},
+        {R"({"pelvis": [0, 0], "neck": [0], "head": [1, 14]})", "sketch joint 'neck' must be [x, y]"},
+        {R"({"pelvis": [0, "a"], "neck": [0, 10], "head": [1, 14]})", "joint 'pelvis': y must be a finite number"},
+        {R"({"pelvis": [0, 0], "neck": [0, 1e400], "head": [1, 14]})", "not a finite number"},
+        {R"({"pelvis": [0, 0], "neck": [0, 0], "head": [1, 14]})", "bone 'torso' has zero length"},
+        {R"({"pelvis": [0, 0], "neck": [0, 10]})", "sketch has nothing to match"},
+    };
+    for (const auto& [joints, message] : sketch_errors)
+        EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?)", {joints}).find(message), std::string::npos)
+            << joints << " -> " << error_of(db.db, "SELECT * FROM sketch_search(?)", {joints});
+    const std::vector<std::pair<std::string, std::string>> option_errors = {
+        {"{\"limit\": 0}", "sketch_search: search option 'limit' must be a whole number in [1, 100000], got 0"},
+        {"{\"colour\": 1}", "sketch_search: unknown search option 'colour'"},
+        {"{\"rank\": \"fast\"}", "'rank' must be \"paper\" or \"shape\""},
+        {"{\"tolerance_deg\": 90}", "'tolerance_deg' must be a number of degrees in [0, 45]"},
+        {"limit=3", "sketch_search: search options are not valid JSON"},
+    };
+    for (const auto& [options, message] : option_errors)
+        EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, ?)", {torso, options}).find(message),
+                  std::string::npos)
+            << options << " -> " << error_of(db.db, "SELECT * FROM sketch_search(?, ?)", {torso, options});
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search").find("the sketch argument is missing"),
+              std::string::npos);
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(12)").find("must be a JSON object mapping joint names to [x, y], got a number"),
+              std::string::npos);
+    // A sketch that stands for too many keys under very fine cells.
+    query(db.db, "SELECT posesketch_reindex('{\"all\": {\"horizontal_deg\": 1, \"vertical_deg\": 1}}')");
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"tolerance_deg\": 45}')", {torso})
+                  .find("candidate keys"),
+              std::string::npos);
+}
+
+TEST(SketchSearchSqlNoSchema, ErrorInADatabaseWithoutPosesketchTables) {
+    const fs::path dir = testing::fresh_temp_dir("d-sketch-search-empty");
+    {
+        Db db(dir / "empty.db");
+        const std::string m = error_of(db.db, "SELECT * FROM sketch_search(?)",
+                                       {R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14]})"});
+        EXPECT_NE(m.find("sketch_search: no posesketch schema in this database"), std::string::npos) << m;
+    }
+    fs::remove_all(dir);
+}
+
+// ---- clips imported from the corpus ----------------------------------------------
+
+// A drawing made from a frame's own vectors: that frame's keys are candidates
+// by construction, so its frames must come back as a whole-body match.
+TEST(SketchSearchCorpus, FindsTheFrameADrawingWasMadeFrom) {
+    POSESKETCH_REQUIRE_CORPUS();
+    const fs::path dir = testing::fresh_temp_dir("d-sketch-search-corpus");
+    std::vector<fs::path> files;
+    for (const char* folder : {"bandai-namco-1", "cmu-daz", "xia-style"}) {
+        std::vector<fs::path> in_folder;
+        for (const auto& e : fs::directory_iterator(testing::corpus_dir() / folder))
+            if (e.path().extension() == ".bvh") in_folder.push_back(e.path());
+        std::sort(in_folder.begin(), in_folder.end());
+        files.insert(files.end(), in_folder.begin(), in_folder.begin() + std::min<std::size_t>(2, in_folder.size()));
+    }
+    {
+        Db db(dir / "corpus.db");
+        for (const auto& f : files) ASSERT_FALSE(query(db.db, "SELECT bvh_import(?)", {f.string()}).empty()) << f;
+        const Rows clips = query(db.db, "SELECT c.clip_id, c.frame_count, k.up_axis FROM clips AS c "
+                                        "JOIN skeletons AS k USING (skeleton_id) WHERE k.indexed");
+        ASSERT_EQ(clips.size(), files.size());
+        std::mt19937 rng(8);
+        int checked = 0;
+        for (const auto& clip : clips) {
+            const long frames = std::stol(*clip[1]);
+            const UpAxis up = *clip[2] == "z" ? UpAxis::z : UpAxis::y;
+            for (int k = 0; k < 5; ++k) {
+                const long frame = rng() % frames;
+                sqlite3_stmt* stmt = nullptr;
+                ASSERT_EQ(sqlite3_prepare_v2(db.db, "SELECT vectors FROM frame_vectors WHERE clip_id = ? AND frame = ?",
+                                             -1, &stmt, nullptr),
+                          SQLITE_OK);
+                sqlite3_bind_int64(stmt, 1, std::stoll(*clip[0]));
+                sqlite3_bind_int64(stmt, 2, frame);
+                ASSERT_EQ(sqlite3_step(stmt), SQLITE_ROW);
+                const BoneFrame bf = decode_vectors(sqlite3_column_blob(stmt, 0), sqlite3_column_bytes(stmt, 0));
+                sqlite3_finalize(stmt);
+                const auto joints = drawing_of(bf, up, 0.0, rng);
+                if (!joints) continue;
+                const Rows hits = query(db.db,
+                                        "SELECT matched_parts, score FROM sketch_search(?, '{\"limit\": 100000}') "
+                                        "WHERE clip_id = ? AND start_frame <= ? AND end_frame >= ?",
+                                        {sketch_json(*joints), *clip[0], std::to_string(frame), std::to_string(frame)});
+                ASSERT_EQ(hits.size(), 1u) << "clip " << *clip[0] << " frame " << frame;
+                EXPECT_EQ(hits[0][0], Value("5"));
+                EXPECT_LT(std::stod(*hits[0][1]), 1e-3) << "the frame itself fits its own drawing";
+                ++checked;
+            }
+        }
+        EXPECT_GT(checked, 20);
+    }
+    fs::remove_all(dir);
+}
+
+// ---- Debian's python3 loading the extension -----------------------------------
+
+TEST_F(SketchSearchSql, Python3LoadsTheExtension) {
+    const char* env = std::getenv("POSESKETCH_EXTENSION");
+    const fs::path extension = env ? fs::path(env) : testing::extension_path();
+    ASSERT_TRUE(fs::exists(extension)) << extension << " is missing: build the posesketch target";
+    ASSERT_TRUE(fs::exists("/usr/bin/python3"));
+    const std::string joints = sketches(1, 6)[0];
+    const fs::path script = dir_ / "query.py";
+    {
+        std::ofstream py(script);
+        py << "import sqlite3, sys\n"
+              "con = sqlite3.connect(sys.argv[1])\n"
+              "con.enable_load_extension(True)\n"
+              "con.load_extension(sys.argv[2])\n"
+              "joints = open(sys.argv[3]).read()\n"
+              "for row in con.execute('SELECT s.rank, s.clip_id, s.start_frame, s.end_frame, c.name '\n"
+              "                       'FROM sketch_search(?, \\'{\"limit\": 20}\\') AS s JOIN clips AS c USING (clip_id)',\n"
+              "                       (joints,)):\n"
+              "    print('|'.join(str(v) for v in row))\n"
+              "try:\n"
+              "    con.execute('SELECT * FROM sketch_search(?)', ('{\"wing\": [0, 1]}',)).fetchall()\n"
+              "except sqlite3.Error as e:\n"
+              "    print('error:', e)\n"
+              "con.close()\n";
+    }
+    const fs::path joints_file = dir_ / "joints.json";
+    std::ofstream(joints_file) << joints;
+    std::string output;
+    const int status = testing::run_command("/usr/bin/python3 " + script.string() + " " + path_.string() + " " +
+                                                extension.string() + " " + joints_file.string(),
+                                            &output);
+    ASSERT_EQ(status, 0) << output;
+    std::string expected;
+    {
+        Db db(path_);
+        for (const auto& r : query(db.db, "SELECT s.rank, s.clip_id, s.start_frame, s.end_frame, c.name FROM "
+                                          "sketch_search(?, '{\"limit\": 20}') AS s JOIN clips AS c USING (clip_id)",
+                                   {joints}))
+            expected += *r[0] + "|" + *r[1] + "|" + *r[2] + "|" + *r[3] + "|" + *r[4] + "\n";
+    }
+    ASSERT_FALSE(expected.empty());
+    expected += "error: sketch_search: unknown joint name 'wing'";
+    EXPECT_EQ(output.substr(0, expected.size()), expected) << output;
+}
+
+}  // namespace
+}  // namespace posesketch
