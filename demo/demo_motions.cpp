@@ -213,7 +213,7 @@ PoseSpec side_kick(double t) {
     return p;
 }
 
-// A deep bow from the waist, arms hanging, and back up.
+// A deep bow from the waist, head lowered, arms hanging, and back up.
 PoseSpec bow(double t) {
     static const ScalarTrack bend{{0.5, 0.0}, {1.6, 1.0}, {2.4, 1.0}, {3.5, 0.0}};
     const double b = bend.at(t);
@@ -221,8 +221,9 @@ PoseSpec bow(double t) {
     p.root_position = {0.0, kRelaxedHipsHeight, -6.0 * b};
     p.spine = rot_x(kSpineLean + 45.0 * b);
     p.chest = rot_x(30.0 * b);
-    p.neck = rot_x(kNeckLean + 5.0 * b);
-    p.head = rot_x(5.0 * b);
+    // The head drops below the neck at the bottom: seen from the front, that is
+    // what tells a bow from standing up straight.
+    p.neck = rot_x(kNeckLean + 25.0 * b);
     // Arms hang between straight down and along the bent trunk.
     const glm::dvec3 along_trunk = rot_x(75.0 * b) * glm::dvec3(0, -1, 0);
     const glm::dvec3 hang = slerp_direction(glm::dvec3(0, -1, 0), along_trunk, 0.4);

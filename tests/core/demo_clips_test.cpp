@@ -328,6 +328,10 @@ TEST_F(DemoClipsTest, BowBendsTheTorsoForward) {
         if (c.phi(f, Bone::torso) > c.phi(deepest, Bone::torso)) deepest = f;
     EXPECT_GT(c.phi(deepest, Bone::torso), 45.0);
     EXPECT_LT(circular_distance(c.theta(deepest, Bone::torso), 0.0), 10.0);
+    // The head hangs: below the neck, pointing forward and down.
+    EXPECT_GT(c.phi(deepest, Bone::head), 95.0);
+    EXPECT_LT(c.at(deepest, Role::head).y, c.at(deepest, Role::neck).y);
+    EXPECT_LT(c.phi(0, Bone::head), 20.0);
     // Forward is +Z: the neck is well ahead of the pelvis, and the head lower than standing.
     EXPECT_GT(c.at(deepest, Role::neck).z - c.at(deepest, Role::pelvis).z, 25.0);
     EXPECT_LT(c.at(deepest, Role::head).y, c.at(0, Role::head).y - 15.0);

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# The first thing to run. On a fresh machine: installs what the build needs,
+# builds posesketch, writes the demo clips (no motion data of your own
+# needed), imports them with posesketch-load and shows what the database
+# holds, using the stock sqlite3 shell with the extension loaded. Then, when
+# sketch_search is built in, finds clips by drawn stick figures.
+#
+# Re-running starts from fresh clips and a fresh database each time.
+#   BUILD_DIR (default build)   DEMO_DIR (default out/demo)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD_DIR=${BUILD_DIR:-build}
+DEMO_DIR=${DEMO_DIR:-out/demo}
+CLIPS="$DEMO_DIR/clips"
+DB="$DEMO_DIR/demo.db"
+
+section() { printf '\n== %s ==\n' "$*"; }
+# The real sqlite3 shell, the extension loaded as a user would load it.
+sql() { sqlite3 -bail -box "$DB" -cmd ".load $BUILD_DIR/posesketch" "$@"; }
+
+section "Setup and build ($BUILD_DIR)"
+mkdir -p "$DEMO_DIR"
+scripts/setup-deps.sh
+echo "building (log: $DEMO_DIR/build.log) ..."
+BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch posesketch-load posesketch-demo-clips \
+  >"$DEMO_DIR/build.log" 2>&1 || { tail -n 40 "$DEMO_DIR/build.log"; echo "demo: build failed" >&2; exit 1; }
+echo "built: $BUILD_DIR/posesketch.so, $BUILD_DIR/posesketch-load, $BUILD_DIR/posesketch-demo-clips"
+
+section "Demo clips ($CLIPS)"
+rm -rf "$CLIPS"
+"$BUILD_DIR/posesketch-demo-clips" "$CLIPS"
+
+section "Import ($DB)"
+rm -f "$DB" "$DB-wal" "$DB-shm"
+"$BUILD_DIR/posesketch-load" "$DB" "$CLIPS"/*.bvh
+
+section "Clips"
+sql "SELECT clip_id, name, frame_count AS frames, CAST(round(1.0 / frame_time) AS INTEGER) AS fps,
+            printf('%.1f s', frame_count * frame_time) AS duration, byte_size AS bytes
+     FROM clips ORDER BY clip_id;"
+
+section "Skeleton mapping (role -> joint), shared by every demo clip"
+sql "SELECT s.skeleton_id AS skeleton, s.indexed, j.role, j.name AS joint
+     FROM joints AS j JOIN skeletons AS s USING (skeleton_id)
+     WHERE j.role IS NOT NULL ORDER BY s.skeleton_id, j.joint_index;"
+
+section "bone_vectors: t_pose, frame 0 (world space, cm; the performer's left is +x)"
+sql "SELECT bone, printf('%7.2f', x) AS x, printf('%7.2f', y) AS y, printf('%7.2f', z) AS z
+     FROM bone_vectors
+     WHERE clip_id = (SELECT clip_id FROM clips WHERE name = 't_pose') AND frame = 0;"
+
+section "bone_angles: side_kick at the kick's peak (theta 270 = the performer's right, phi 90 = horizontal)"
+sql "WITH kick AS (SELECT clip_id FROM clips WHERE name = 'side_kick'),
+          peak AS (SELECT frame FROM bone_angles, kick USING (clip_id)
+                   WHERE bone = 'right_thigh' ORDER BY vertical_deg LIMIT 1)
+     SELECT frame, bone, printf('%.1f', horizontal_deg) AS theta, printf('%.1f', vertical_deg) AS phi
+     FROM bone_angles, kick USING (clip_id)
+     WHERE frame = (SELECT frame FROM peak)
+       AND bone IN ('right_thigh', 'right_shin', 'left_thigh', 'left_shin');"
+
+section "part_keys: arms_raised, arms at the top (cells: theta1, phi1, theta2, phi2)"
+sql "WITH c AS (SELECT clip_id FROM clips WHERE name = 'arms_raised')
+     SELECT frame, part, key FROM part_keys, c USING (clip_id)
+     WHERE frame = 60 ORDER BY part;"
+
+section "Segments per part (runs of frames with one key)"
+sql "SELECT p.name AS part, count(*) AS segments, count(DISTINCT s.key) AS distinct_keys,
+            printf('%.1f', avg(s.end_frame - s.start_frame + 1)) AS avg_frames
+     FROM segments AS s JOIN parts AS p USING (part)
+     GROUP BY s.part ORDER BY s.part;"
+
+if [[ -z $(sql -list "SELECT 1 FROM pragma_module_list WHERE name = 'sketch_search';") ]]; then
+  section "Sketch search"
+  echo "sketch_search is not in this build yet; skipping the sketch queries."
+  exit 0
+fi
+
+# Sketches: x to the viewer's right, y up; the figure faces the viewer, so its
+# left side is drawn on the viewer's right (x > 0). Each is ranked two ways:
+# the paper's (full matches first, the most common poses first) and by shape
+# (how close each match's bone directions come to the drawing).
+search() {
+  local title=$1 sketch=$2
+  section "sketch_search: $title"
+  sql "SELECT ranking, r.rank, c.name AS clip, r.start_frame || '-' || r.end_frame AS frames,
+              r.matched_parts AS parts_matched, r.frequency
+       FROM (SELECT 'paper' AS ranking, * FROM sketch_search('$sketch', '{\"limit\": 3}')
+             UNION ALL
+             SELECT 'shape', * FROM sketch_search('$sketch', '{\"limit\": 3, \"rank\": \"shape\"}')) AS r
+       JOIN clips AS c USING (clip_id)
+       ORDER BY ranking, r.rank;"
+}
+legs='"left_hip":[10,95],"left_knee":[11,52],"left_ankle":[12,8],"right_hip":[-10,95],"right_knee":[-11,52],"right_ankle":[-12,8]'
+search "T-pose: arms straight out to the sides" '{"head":[0,175],"neck":[0,150],"pelvis":[0,100],
+  "left_shoulder":[15,145],"left_elbow":[45,145],"left_wrist":[75,145],
+  "right_shoulder":[-15,145],"right_elbow":[-45,145],"right_wrist":[-75,145],'"$legs"'}'
+search "arms raised over the head" '{"head":[0,175],"neck":[0,150],"pelvis":[0,100],
+  "left_shoulder":[15,145],"left_elbow":[22,175],"left_wrist":[26,205],
+  "right_shoulder":[-15,145],"right_elbow":[-22,175],"right_wrist":[-26,205],'"$legs"'}'
+search "side kick: right leg out to the performer's right (the viewer's left), hands up" '{"head":[12,170],"neck":[8,148],"pelvis":[0,100],
+  "left_shoulder":[20,140],"left_elbow":[29,115],"left_wrist":[32,134],
+  "right_shoulder":[-5,145],"right_elbow":[-14,120],"right_wrist":[-17,139],
+  "left_hip":[10,95],"left_knee":[11,52],"left_ankle":[12,8],
+  "right_hip":[-10,95],"right_knee":[-52,98],"right_ankle":[-92,104]}'
+search "bow: from the front the torso looks short and the head hangs below the neck" '{"head":[0,122],"neck":[0,132],"pelvis":[0,100],
+  "left_shoulder":[15,128],"left_elbow":[18,100],"left_wrist":[20,76],
+  "right_shoulder":[-15,128],"right_elbow":[-18,100],"right_wrist":[-20,76],'"$legs"'}'
