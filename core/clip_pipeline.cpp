@@ -17,6 +17,36 @@ void drain(ByteSource& source) {
     }
 }
 
+// The joints the bone vectors depend on: the mapped ones and their ancestors.
+// Fingers, toes, faces and End Sites are often most of a rig (a 100-joint
+// Character Creator rig needs 25), and kinematics over them would be wasted.
+// Joints keep their order and their channels' places in the frame row.
+struct KinematicChain {
+    Skeleton skeleton;
+    RigMapping mapping;  // indices into skeleton
+};
+
+KinematicChain needed_joints(const Skeleton& full, const RigMapping& mapping) {
+    std::vector<bool> needed(full.joints.size(), false);
+    for (int role = 0; role < kRoleCount; ++role)
+        for (int j = mapping.joint[role]; j >= 0 && !needed[j]; j = full.joints[j].parent) needed[j] = true;
+    KinematicChain chain;
+    chain.skeleton.channel_count = full.channel_count;
+    std::vector<int> new_index(full.joints.size(), -1);
+    for (std::size_t j = 0; j < full.joints.size(); ++j) {
+        if (!needed[j]) continue;
+        new_index[j] = static_cast<int>(chain.skeleton.joints.size());
+        Joint joint = full.joints[j];
+        joint.parent = joint.parent >= 0 ? new_index[joint.parent] : -1;
+        chain.skeleton.joints.push_back(std::move(joint));
+    }
+    for (int role = 0; role < kRoleCount; ++role) {
+        const int j = mapping.joint[role];
+        chain.mapping.joint[role] = j >= 0 ? new_index[j] : -1;
+    }
+    return chain;
+}
+
 }  // namespace
 
 ClipSummary process_clip(ByteSource& source, const std::string& display_path,
@@ -33,7 +63,8 @@ ClipSummary process_clip(ByteSource& source, const std::string& display_path,
     std::vector<double> values(static_cast<std::size_t>(skeleton.channel_count));
     long frame = 0;
     if (indexed) {
-        ForwardKinematics kinematics(skeleton);
+        const KinematicChain chain = needed_joints(skeleton, mapping);
+        ForwardKinematics kinematics(chain.skeleton);
         std::vector<glm::dvec3> world;
         SegmentBuilder segments(min_segment_frames(options.index.min_segment_seconds, motion.frame_time),
                                 [&sink](const Segment& s) { sink.segment(s); });
@@ -41,7 +72,8 @@ ClipSummary process_clip(ByteSource& source, const std::string& display_path,
         while (reader.next_frame(values.data())) {
             kinematics.solve(values.data(), world);
             // The front of frame n-1 stands in when frame n's hips give none.
-            features = extract_bone_frame(mapping, world, options.up, frame > 0 ? &features.root_vector : nullptr);
+            features = extract_bone_frame(chain.mapping, world, options.up,
+                                          frame > 0 ? &features.root_vector : nullptr);
             const auto keys = frame_keys(compute_angles(features, options.up), options.index);
             sink.frame(frame, values.data(), &features, &keys);
             segments.add_frame(keys);
