@@ -1,0 +1,257 @@
+// The SQL functions as a user meets them: posesketch.so loaded into the real
+// sqlite3 shell, on BVH files written by the test.
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "test_clips.h"
+#include "test_data.h"
+#include "version.h"
+
+namespace posesketch {
+namespace {
+
+using namespace posesketch::testing;
+namespace fs = std::filesystem;
+
+// The module built beside this test (ctest also passes it in POSESKETCH_EXTENSION).
+fs::path extension() {
+    if (const char* env = std::getenv("POSESKETCH_EXTENSION")) return env;
+    return extension_path();
+}
+
+struct Shell {
+    int status = -1;
+    std::string output;  // stdout and stderr
+};
+
+// sqlite3 DB ".load posesketch" COMMAND...; the shell stops at the first error.
+Shell sqlite(const fs::path& db, const std::vector<std::string>& commands) {
+    std::string command = "sqlite3 " + shell_quote(db.string()) + " " + shell_quote(".load " + extension().string());
+    for (const auto& c : commands) command += " " + shell_quote(c);
+    Shell shell;
+    shell.status = run_command(command, &shell.output);
+    return shell;
+}
+
+// The result of one query, without the trailing newline.
+std::string query(const fs::path& db, const std::string& sql) {
+    Shell shell = sqlite(db, {sql});
+    EXPECT_EQ(shell.status, 0) << sql << "\n" << shell.output;
+    while (!shell.output.empty() && shell.output.back() == '\n') shell.output.pop_back();
+    return shell.output;
+}
+
+std::string sql_text(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string import_sql(const fs::path& path, const std::string& options = "") {
+    return "SELECT bvh_import(" + sql_text(path.string()) + (options.empty() ? "" : ", " + sql_text(options)) + ")";
+}
+
+class IngestFunctionsTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        ASSERT_TRUE(fs::exists(extension())) << extension() << " is missing: build the posesketch target first";
+        dir_ = fresh_temp_dir("sql");
+        db_ = dir_ / "clips.db";
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path clip(const std::string& name, const ClipSpec& spec) { return write_clip(dir_ / name, spec); }
+
+    fs::path dir_;
+    fs::path db_;
+};
+
+TEST_F(IngestFunctionsTest, ImportReturnsTheIdThenNullForTheSameContent) {
+    const fs::path a = clip("a.bvh", {});
+    const fs::path b = clip("b.bvh", ClipSpec{20, 1.0 / 30, 6, 1.0, 1});
+    EXPECT_EQ(query(db_, import_sql(a)), "1");
+    EXPECT_EQ(query(db_, import_sql(b)), "2");
+    EXPECT_EQ(query(db_, "SELECT " + import_sql(a).substr(7) + " IS NULL"), "1");
+    EXPECT_EQ(query(db_, import_sql(a, R"({"replace": true})")), "1");
+    EXPECT_EQ(query(db_, "SELECT group_concat(clip_id || ':' || name || ':' || frame_count, ' ') FROM clips"),
+              "1:a:10 2:b:20");
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM frames"), "30");
+    EXPECT_EQ(query(db_, "PRAGMA journal_mode"), "wal");
+}
+
+TEST_F(IngestFunctionsTest, BrokenFileIsAnSqlErrorNamingPathAndLineAndLeavesNothing) {
+    ClipSpec spec;
+    spec.frames = 9;
+    spec.broken_frame = 4;
+    const GeneratedClip generated = make_clip(spec);
+    const fs::path bad = dir_ / "bad.bvh";
+    write_text(bad, generated.text);
+    const Shell shell = sqlite(db_, {import_sql(bad)});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find(bad.string() + ":" + std::to_string(generated.header_lines + 5) + ": "),
+              std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_,
+                    "SELECT (SELECT count(*) FROM clips) || (SELECT count(*) FROM skeletons) || "
+                    "(SELECT count(*) FROM frames) || (SELECT count(*) FROM frame_vectors) || "
+                    "(SELECT count(*) FROM frame_keys) || (SELECT count(*) FROM segments)"),
+              "000000");
+}
+
+TEST_F(IngestFunctionsTest, ScriptWithABadFileImportsTheOthers) {
+    ClipSpec broken;
+    broken.broken_frame = 2;
+    const fs::path files[] = {clip("one.bvh", {}), clip("two.bvh", broken), clip("three.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 3})};
+    std::ofstream script(dir_ / "import.sql");
+    script << ".load " << extension().string() << "\n";
+    for (const auto& f : files) script << import_sql(f) << ";\n";
+    script.close();
+    std::string output;
+    run_command("sqlite3 " + shell_quote(db_.string()) + " < " + shell_quote((dir_ / "import.sql").string()), &output);
+    EXPECT_NE(output.find("two.bvh:"), std::string::npos) << output;
+    EXPECT_EQ(query(db_, "SELECT group_concat(name, ',') FROM clips"), "one,three");
+}
+
+TEST_F(IngestFunctionsTest, SchemaOfAnotherVersionIsRefusedClearly) {
+    EXPECT_EQ(query(db_, import_sql(clip("a.bvh", {}))), "1");
+    query(db_, "UPDATE posesketch_meta SET value = 2 WHERE key = 'schema_version'");
+    const Shell shell = sqlite(db_, {import_sql(clip("b.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 2}))});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find("database schema version 2, this posesketch reads version 1"), std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
+}
+
+TEST_F(IngestFunctionsTest, OptionsSetUpAxisNameAndRoles) {
+    EXPECT_EQ(query(db_, import_sql(clip("a.bvh", {}), R"({"up": "z", "name": "walk Z"})")), "1");
+    EXPECT_EQ(query(db_, import_sql(clip("b.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1}),
+                                    R"({"roles": {"head": "Neck", "neck": "Spine"}})")),
+              "2");
+    EXPECT_EQ(query(db_, "SELECT group_concat(c.name || ':' || k.up_axis || ':' || k.role_overrides, ' ') FROM clips c "
+                         "JOIN skeletons k USING (skeleton_id)"),
+              R"(walk Z:z:{} b:y:{"neck":"Spine","head":"Neck"})");
+    EXPECT_EQ(query(db_, "SELECT group_concat(name || '=' || coalesce(role, ''), ' ') FROM joints WHERE skeleton_id = 2 AND "
+                         "name IN ('Spine', 'Neck', 'Head')"),
+              "Spine=neck Neck=head Head=");
+
+    for (const char* bad : {R"({"up": "x"})", R"({"colour": 1})", R"({"replace": "yes"})", "[1]", "not json",
+                            R"({"roles": {"wrist": "Hand"}})"}) {
+        const Shell shell = sqlite(db_, {import_sql(dir_ / "a.bvh", bad)});
+        EXPECT_NE(shell.status, 0) << bad;
+        EXPECT_NE(shell.output.find("bvh_import options: "), std::string::npos) << bad << ": " << shell.output;
+    }
+}
+
+TEST_F(IngestFunctionsTest, ViewsDecodeTheStoredVectorsAndKeys) {
+    ClipSpec rest;
+    rest.frames = 4;
+    rest.motion = 0.0;
+    query(db_, import_sql(clip("rest.bvh", rest)));
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM bone_vectors"), "40");
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM bone_angles"), "40");
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM part_keys"), "20");
+    EXPECT_EQ(query(db_, "SELECT x || ',' || y || ',' || z FROM bone_vectors WHERE frame = 2 AND bone = 'left_shin'"),
+              "1.0,-40.0,-3.0");
+    EXPECT_EQ(query(db_, "SELECT x || ',' || y || ',' || z FROM root_vectors WHERE frame = 0"), "0.0,0.0,1.0");
+    // Left forearm (5, -20, 10): θ = atan2(5, 10), φ = atan2(|(5, 10)|, -20).
+    const double theta = std::atan2(5.0, 10.0) * 180 / M_PI;
+    const double phi = std::atan2(std::hypot(5.0, 10.0), -20.0) * 180 / M_PI;
+    const std::string angles = query(
+        db_, "SELECT horizontal_deg || ' ' || vertical_deg FROM bone_angles WHERE frame = 1 AND bone = 'left_forearm'");
+    std::istringstream in(angles);
+    double h = 0, v = 0;
+    in >> h >> v;
+    EXPECT_NEAR(h, theta, 1e-4) << angles;
+    EXPECT_NEAR(v, phi, 1e-4) << angles;
+    EXPECT_EQ(query(db_, "SELECT group_concat(part || '=' || key, ' ') FROM part_keys WHERE frame = 3"),
+              "right_arm=3,1,3,1 left_arm=0,1,0,1 right_leg=3,1,2,1 left_leg=0,1,1,1 torso=0,0,3,0");
+    EXPECT_EQ(query(db_, "SELECT group_concat(part || ':' || key || ':' || frame_count, ' ') FROM part_segments"),
+              "right_arm:3,1,3,1:4 left_arm:0,1,0,1:4 right_leg:3,1,2,1:4 left_leg:0,1,1,1:4 torso:0,0,3,0:4");
+    // A bone given by name works as well as by number.
+    EXPECT_EQ(query(db_, "SELECT posesketch_vertical_deg(vectors, 'torso', 'y') = posesketch_vertical_deg(vectors, 8, 'y') "
+                         "FROM frame_vectors LIMIT 1"),
+              "1");
+}
+
+TEST_F(IngestFunctionsTest, FrameValuesReExportTheFileExactly) {
+    ClipSpec spec;
+    spec.frames = 6;
+    for (int digits : {6, 9, 17}) {
+        spec.digits = digits;
+        spec.seed = digits;
+        const GeneratedClip generated = make_clip(spec);
+        const fs::path path = dir_ / ("d" + std::to_string(digits) + ".bvh");
+        write_text(path, generated.text);
+        const std::string id = query(db_, import_sql(path));
+        const std::string arrays = query(db_, "SELECT posesketch_frame_values(channels) FROM frames WHERE clip_id = " +
+                                                  id + " ORDER BY frame");
+        std::istringstream lines(arrays);
+        std::string line;
+        int frame = 0;
+        while (std::getline(lines, line)) {
+            ASSERT_GE(line.size(), 2u);
+            ASSERT_EQ(line.front(), '[');
+            ASSERT_EQ(line.back(), ']');
+            std::vector<double> values;
+            const char* p = line.c_str() + 1;
+            while (*p && *p != ']') {
+                char* end = nullptr;
+                values.push_back(std::strtod(p, &end));
+                ASSERT_NE(end, p) << line;
+                p = *end == ',' ? end + 1 : end;
+            }
+            ASSERT_LT(frame, spec.frames);
+            ASSERT_EQ(values.size(), generated.values[frame].size());
+            EXPECT_EQ(std::memcmp(values.data(), generated.values[frame].data(), values.size() * sizeof(double)), 0)
+                << "digits " << digits << " frame " << frame << ": " << line;
+            ++frame;
+        }
+        EXPECT_EQ(frame, spec.frames) << arrays;
+    }
+}
+
+TEST_F(IngestFunctionsTest, SmallFunctions) {
+    EXPECT_EQ(query(db_, "SELECT posesketch_version()"), version());
+    EXPECT_EQ(query(db_, "SELECT posesketch_float(x'0000803f00000040', 0) || ',' || posesketch_float(x'0000803f00000040', 1)"),
+              "1.0,2.0");
+    EXPECT_EQ(query(db_, "SELECT posesketch_float(x'0000803f', 1) IS NULL AND posesketch_float(x'0000803f', -1) IS NULL "
+                         "AND posesketch_float(NULL, 0) IS NULL"),
+              "1");
+    EXPECT_EQ(query(db_, "SELECT posesketch_frame_values(x'08000000000000f83f')"), "[1.5]");
+    EXPECT_NE(sqlite(db_, {"SELECT posesketch_frame_values(x'05')"}).output.find("unknown tag 5"), std::string::npos);
+    // Before any import, the settings an import would use.
+    EXPECT_NE(query(db_, "SELECT posesketch_index_config()").find(R"("min_segment_seconds":0)"), std::string::npos);
+}
+
+TEST_F(IngestFunctionsTest, ReindexThroughSqlStoresTheNewSettings) {
+    ClipSpec spec;
+    spec.frames = 40;
+    query(db_, import_sql(clip("a.bvh", spec)));
+    EXPECT_EQ(query(db_, R"(SELECT posesketch_reindex('{"torso": {"vertical_deg": 30}}'))"), "40");
+    EXPECT_NE(query(db_, "SELECT posesketch_index_config()").find(R"("torso":{"horizontal_deg":[90,90],"vertical_deg":[30,30]})"),
+              std::string::npos);
+    const Shell bad = sqlite(db_, {R"(SELECT posesketch_reindex('{"torso": {"vertical_deg": 0}}'))"});
+    EXPECT_NE(bad.status, 0);
+    EXPECT_NE(bad.output.find("posesketch_reindex: index config: torso.vertical_deg"), std::string::npos) << bad.output;
+}
+
+TEST_F(IngestFunctionsTest, SameFilesGiveTheSameDatabase) {
+    std::vector<fs::path> files;
+    for (int i = 0; i < 3; ++i) files.push_back(clip("c" + std::to_string(i) + ".bvh", ClipSpec{30 + i, 1.0 / 30, 6 + i, 1.0, i}));
+    std::vector<std::string> commands;
+    for (const auto& f : files) commands.push_back(import_sql(f));
+    const fs::path other = dir_ / "other.db";
+    ASSERT_EQ(sqlite(db_, commands).status, 0);
+    ASSERT_EQ(sqlite(other, commands).status, 0);
+    std::string a, b;
+    run_command("sqlite3 " + shell_quote(db_.string()) + " .dump", &a);
+    run_command("sqlite3 " + shell_quote(other.string()) + " .dump", &b);
+    EXPECT_GT(a.size(), 1000u);
+    EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace posesketch
