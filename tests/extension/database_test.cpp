@@ -1,0 +1,110 @@
+// Creating the schema, refusing other versions, and the stored settings.
+#include "database.h"
+
+#include <sqlite3.h>
+
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "schema_sql.h"
+#include "statement.h"
+#include "test_data.h"
+#include "version.h"
+
+namespace posesketch {
+namespace {
+
+namespace fs = std::filesystem;
+
+class DatabaseTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = testing::fresh_temp_dir("database");
+        sqlite3_open((dir_ / "db.db").string().c_str(), &db_);
+    }
+    void TearDown() override {
+        sqlite3_close(db_);
+        fs::remove_all(dir_);
+    }
+    std::string text(const char* sql) {
+        Statement query(db_, sql);
+        return query.step() ? query.column_text(0) : std::string("(no row)");
+    }
+    sqlite3* db_ = nullptr;
+    fs::path dir_;
+};
+
+TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
+    EXPECT_FALSE(has_schema(db_));
+    ensure_schema(db_);
+    EXPECT_TRUE(has_schema(db_));
+    EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), std::to_string(kSchemaVersion));
+    EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'index_config'"), IndexConfig{}.to_json());
+    EXPECT_EQ(text("PRAGMA journal_mode"), "wal");
+    EXPECT_EQ(text("SELECT group_concat(name, ',') FROM parts"), "right_arm,left_arm,right_leg,left_leg,torso");
+    for (const char* table : {"skeletons", "joints", "clips", "frames", "frame_vectors", "frame_keys", "segments"})
+        EXPECT_EQ(text((std::string("SELECT count(*) FROM sqlite_schema WHERE name = '") + table + "'").c_str()), "1")
+            << table;
+    // A second call finds it and leaves it alone.
+    ensure_schema(db_);
+    EXPECT_EQ(text("SELECT count(*) FROM parts"), "5");
+}
+
+TEST_F(DatabaseTest, OtherSchemaVersionIsRefusedWithTheVersions) {
+    ensure_schema(db_);
+    exec_sql(db_, "UPDATE posesketch_meta SET value = 7 WHERE key = 'schema_version'");
+    try {
+        ensure_schema(db_);
+        FAIL() << "no error";
+    } catch (const SchemaError& e) {
+        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 1");
+    }
+    EXPECT_THROW(check_schema(db_), SchemaError);
+}
+
+TEST_F(DatabaseTest, NoSchemaIsSaidSo) {
+    try {
+        check_schema(db_);
+        FAIL() << "no error";
+    } catch (const SchemaError& e) {
+        EXPECT_NE(std::string(e.what()).find("no posesketch schema"), std::string::npos) << e.what();
+    }
+}
+
+TEST_F(DatabaseTest, ClashingTableLeavesTheDatabaseAsItWas) {
+    exec_sql(db_, "CREATE TABLE clips(x)");
+    try {
+        ensure_schema(db_);
+        FAIL() << "no error";
+    } catch (const SchemaError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot create the posesketch schema: table clips already exists"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_FALSE(has_schema(db_));
+    EXPECT_EQ(text("SELECT count(*) FROM sqlite_schema"), "1");
+    EXPECT_TRUE(sqlite3_get_autocommit(db_));
+}
+
+TEST_F(DatabaseTest, IndexConfigRoundTrips) {
+    ensure_schema(db_);
+    IndexConfig config;
+    config.cells[4][0].vertical_deg = 30;
+    config.min_segment_seconds = 0.25;
+    write_index_config(db_, config);
+    EXPECT_EQ(read_index_config(db_).to_json(), config.to_json());
+    EXPECT_EQ(read_index_config_json(db_), config.to_json());
+    exec_sql(db_, "UPDATE posesketch_meta SET value = '{\"bogus\": 1}' WHERE key = 'index_config'");
+    EXPECT_THROW(read_index_config(db_), SchemaError);
+}
+
+TEST(SchemaSql, IsTheFileInTheSourceTree) {
+    std::ifstream in(testing::source_dir() / "sql" / "schema.sql", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, kSchemaSql);
+}
+
+}  // namespace
+}  // namespace posesketch
