@@ -124,11 +124,14 @@ bool ClipQueue::send_content_hash(const std::string& sha256) {
 }
 
 void ClipQueue::fail(std::exception_ptr error) {
-    auto batch = std::make_unique<Batch>();
-    batch->error = std::move(error);
-    batch->events.push_back(Event{EventKind::error});
+    // The events before the error go first, as they would have reached a sink
+    // on the parser's own thread: the writer then does exactly the same work,
+    // rolled back the same way, and the database file comes out the same.
+    Batch& batch = producer_->current();
+    batch.error = std::move(error);
+    batch.events.push_back(Event{EventKind::error});
     try {
-        push(std::move(batch));
+        producer_->flush();
     } catch (const ClipQueueCancelled&) {
         // The writer has already given up on this clip; nobody waits for the error.
     }

@@ -23,8 +23,12 @@ FileList list_bvh_files(const std::vector<std::string>& paths) {
     for (const std::string& path : paths) {
         std::error_code error;
         const fs::file_status status = fs::status(path, error);
-        if (error || !fs::exists(status)) {
-            list.errors.push_back(path + ": " + (error ? error.message() : "no such file or directory"));
+        if (!fs::exists(status)) {
+            list.errors.push_back(path + ": no such file or directory");
+            continue;
+        }
+        if (error) {
+            list.errors.push_back(path + ": " + error.message());
             continue;
         }
         if (!fs::is_directory(status)) {

@@ -1,0 +1,214 @@
+// posesketch-load as a user runs it: the real binary, its exit codes, its
+// messages and summary, and the databases it leaves.
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "../extension/test_clips.h"
+#include "test_data.h"
+
+namespace posesketch {
+namespace {
+
+using namespace posesketch::testing;
+namespace fs = std::filesystem;
+
+struct LoadRun {
+    int status = -1;
+    std::string out;  // stdout
+    std::string err;  // stderr
+};
+
+LoadRun load(const std::string& arguments, const fs::path& dir) {
+    const fs::path err = dir / "stderr.txt";
+    LoadRun run;
+    // stderr to a file: a pipe, never a terminal, so no progress line.
+    // run_command adds 2>&1 after the command; the group keeps stderr apart.
+    run.status = run_command("(" + shell_quote(loader_path().string()) + " " + arguments + " 2>" +
+                                 shell_quote(err.string()) + ")",
+                             &run.out);
+    std::ifstream in(err, std::ios::binary);
+    run.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return run;
+}
+
+std::string sql(const fs::path& db, const std::string& query) {
+    std::string out;
+    run_command("sqlite3 " + shell_quote(db.string()) + " " + shell_quote(query), &out);
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
+}
+
+std::string q(const fs::path& p) { return shell_quote(p.string()); }
+
+std::string file_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+class LoaderTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        ASSERT_TRUE(fs::exists(loader_path())) << loader_path() << " is missing: build posesketch-load first";
+        dir_ = fresh_temp_dir("loader");
+        db_ = dir_ / "db" / "clips.db";
+        fs::create_directories(db_.parent_path());
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path clip(const std::string& name, const ClipSpec& spec) { return write_clip(dir_ / "in" / name, spec); }
+
+    fs::path dir_;
+    fs::path db_;
+};
+
+TEST_F(LoaderTest, DirectoriesAreSearchedForBvhFilesInPathOrder) {
+    clip("b.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1});
+    clip("a/z.BVH", ClipSpec{11, 1.0 / 30, 6, 1.0, 2});
+    clip("a/y.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 3});
+    write_text(dir_ / "in" / "notes.txt", "not a clip");
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out.rfind("imported 3, skipped 0, failed 0 (33 frames, ", 0), 0u) << run.out;
+    EXPECT_NE(run.out.find(" frames/s)\n"), std::string::npos) << run.out;
+    EXPECT_EQ(run.err, "");
+    EXPECT_EQ(sql(db_, "SELECT group_concat(clip_id || ':' || name, ' ') FROM clips"), "1:y 2:z 3:b");
+}
+
+TEST_F(LoaderTest, BadFileIsReportedAndTheOthersImported) {
+    ClipSpec broken;
+    broken.broken_frame = 3;
+    const GeneratedClip generated = make_clip(broken);
+    clip("1.bvh", {});
+    write_text(dir_ / "in" / "2.bvh", generated.text);
+    clip("3.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 3});
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in") + " " + q(dir_ / "missing.bvh"), dir_);
+    EXPECT_EQ(run.status, 1);
+    const std::string bad_line = (dir_ / "in" / "2.bvh").string() + ":" + std::to_string(generated.header_lines + 4) +
+                                 ": expected a number in frame row, found '1.5x'\n";
+    EXPECT_NE(run.err.find(bad_line), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find((dir_ / "missing.bvh").string() + ": no such file or directory\n"), std::string::npos)
+        << run.err;
+    EXPECT_EQ(run.out.rfind("imported 2, skipped 0, failed 2 (20 frames, ", 0), 0u) << run.out;
+    EXPECT_EQ(sql(db_, "SELECT group_concat(name) FROM clips"), "1,3");
+}
+
+TEST_F(LoaderTest, RerunSkipsAndReplaceReimports) {
+    clip("a.bvh", {});
+    clip("b.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1});
+    const std::string args = q(db_) + " " + q(dir_ / "in");
+    ASSERT_EQ(load(args, dir_).status, 0);
+    LoadRun again = load(args, dir_);
+    EXPECT_EQ(again.status, 0);
+    EXPECT_EQ(again.out.rfind("imported 0, skipped 2, failed 0 (0 frames, ", 0), 0u) << again.out;
+    LoadRun parallel = load("--jobs 2 " + args, dir_);
+    EXPECT_EQ(parallel.out.rfind("imported 0, skipped 2, failed 0 (0 frames, ", 0), 0u) << parallel.out;
+    LoadRun replaced = load("--replace --jobs 2 " + args, dir_);
+    EXPECT_EQ(replaced.status, 0);
+    EXPECT_EQ(replaced.out.rfind("imported 2, skipped 0, failed 0 (20 frames, ", 0), 0u) << replaced.out;
+    EXPECT_EQ(sql(db_, "SELECT count(*) || ' ' || (SELECT count(*) FROM frames) FROM clips"), "2 20");
+}
+
+TEST_F(LoaderTest, UnmappedRigIsImportedAndSaidNotIndexed) {
+    ClipSpec legless;
+    legless.legs = false;
+    const fs::path path = clip("arms.bvh", legless);
+    const LoadRun run = load(q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(run.status, 0);
+    EXPECT_EQ(run.err, path.string() +
+                           ": not indexed: no joint for pelvis, right_hip, right_knee, right_ankle, left_hip, "
+                           "left_knee, left_ankle\n");
+    EXPECT_EQ(sql(db_, "SELECT indexed FROM skeletons"), "0");
+    const LoadRun quiet = load("--quiet --replace " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(quiet.status, 0);
+    EXPECT_EQ(quiet.err, "");
+    EXPECT_EQ(quiet.out, "");
+}
+
+TEST_F(LoaderTest, UpAxisAndRolesApplyToTheRun) {
+    const fs::path path = clip("a.bvh", {});
+    write_text(dir_ / "roles.json", R"({"left_wrist": "LeftForeArm"})");
+    const LoadRun run = load("--up z --roles " + q(dir_ / "roles.json") + " " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(sql(db_, "SELECT up_axis || ' ' || role_overrides FROM skeletons"), R"(z {"left_wrist":"LeftForeArm"})");
+    EXPECT_EQ(sql(db_, "SELECT role FROM joints WHERE name = 'LeftForeArm'"), "left_wrist");
+
+    write_text(dir_ / "bad_roles.json", R"({"wrist": "LeftForeArm"})");
+    const LoadRun bad = load("--roles " + q(dir_ / "bad_roles.json") + " " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err.rfind("posesketch-load: ", 0), 0u) << bad.err;
+    EXPECT_NE(bad.err.find("wrist"), std::string::npos) << bad.err;
+}
+
+TEST_F(LoaderTest, ReindexRebuildsWithoutFiles) {
+    clip("a.bvh", ClipSpec{50, 1.0 / 30, 6, 1.0, 1});
+    ASSERT_EQ(load(q(db_) + " " + q(dir_ / "in"), dir_).status, 0);
+    const LoadRun run = load("--reindex '{\"all\": {\"vertical_deg\": 45}}' " + q(db_), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out.rfind("re-indexed 50 frames (", 0), 0u) << run.out;
+    EXPECT_NE(sql(db_, "SELECT value FROM posesketch_meta WHERE key = 'index_config'").find("\"vertical_deg\":[45,45]"),
+              std::string::npos);
+    const LoadRun bad = load("--reindex '{\"all\": 3}' " + q(db_), dir_);
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err.rfind("posesketch-load: index config: all: expected an object", 0), 0u) << bad.err;
+    EXPECT_EQ(load("--reindex '{}' " + q(db_) + " " + q(dir_ / "in"), dir_).status, 2);
+}
+
+TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
+    for (const std::string& args : {std::string(""), std::string("--jobs x db.db a.bvh"), std::string("--up w db.db a.bvh"),
+                                   std::string("--frobnicate db.db a.bvh"), std::string("db.db"),
+                                   std::string("--jobs")}) {
+        const LoadRun run = load(args, dir_);
+        EXPECT_EQ(run.status, 2) << args;
+        EXPECT_NE(run.err.find("usage: posesketch-load"), std::string::npos) << args << ": " << run.err;
+    }
+    const LoadRun help = load("--help", dir_);
+    EXPECT_EQ(help.status, 0);
+    EXPECT_NE(help.out.find("--jobs N"), std::string::npos);
+}
+
+TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
+    const fs::path path = clip("a.bvh", {});
+    ASSERT_EQ(load(q(db_) + " " + q(path), dir_).status, 0);
+    sql(db_, "UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'");
+    const LoadRun run = load(q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(run.err, "posesketch-load: database schema version 3, this posesketch reads version 1\n");
+}
+
+// The tables depend on the files and their order only: any number of parser
+// threads gives the same database file, byte for byte.
+TEST_F(LoaderTest, ParserThreadsGiveTheSameDatabaseFile) {
+    for (int i = 0; i < 7; ++i) {
+        ClipSpec spec;
+        spec.frames = 200 + 97 * i;
+        spec.seed = i;
+        spec.digits = 6 + i % 4;
+        spec.legs = i != 4;
+        spec.broken_frame = i == 6 ? 150 : -1;
+        clip("c" + std::to_string(i) + ".bvh", spec);
+    }
+    // Two files whose content is already in the batch.
+    fs::copy_file(dir_ / "in" / "c1.bvh", dir_ / "in" / "c7.bvh");
+    fs::copy_file(dir_ / "in" / "c3.bvh", dir_ / "in" / "c8.bvh");
+    std::string dumps[3];
+    std::string bytes[3];
+    for (int jobs = 0; jobs < 3; ++jobs) {
+        const fs::path db = dir_ / ("jobs" + std::to_string(jobs) + ".db");
+        const LoadRun run = load("--jobs " + std::to_string(jobs) + " " + q(db) + " " + q(dir_ / "in"), dir_);
+        EXPECT_EQ(run.status, 1) << run.err;  // c6 is broken
+        EXPECT_EQ(run.out.rfind("imported 6, skipped 2, failed 1 (", 0), 0u) << jobs << ": " << run.out;
+        run_command("sqlite3 " + q(db) + " .dump", &dumps[jobs]);
+        sql(db, "PRAGMA wal_checkpoint(TRUNCATE)");
+        bytes[jobs] = file_bytes(db);
+    }
+    EXPECT_GT(dumps[0].size(), 10000u);
+    EXPECT_EQ(dumps[1], dumps[0]);
+    EXPECT_EQ(dumps[2], dumps[0]);
+    EXPECT_TRUE(bytes[1] == bytes[0]) << "jobs 1 and 0 differ";
+    EXPECT_TRUE(bytes[2] == bytes[0]) << "jobs 2 and 0 differ";
+}
+
+}  // namespace
+}  // namespace posesketch
