@@ -3,3 +3,5 @@ add_executable(posesketch-bench-ingest-stages ingest_stages.cpp)
 target_link_libraries(posesketch-bench-ingest-stages PRIVATE posesketch_core)
 # Beside the other programs (build/posesketch-load, ...), where the scripts look.
 set_target_properties(posesketch-bench-ingest-stages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_subdirectory(quality)

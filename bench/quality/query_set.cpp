@@ -1,0 +1,84 @@
+#include "query_set.h"
+
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+namespace posesketch::quality {
+namespace {
+
+// A folder whose frames are all undrawable would loop forever.
+constexpr long kMaxTriesPerSource = 10000;
+
+}  // namespace
+
+std::vector<QueryLevel> standard_levels() {
+    return {
+        {"jitter 0°", 0.0, 0.0},
+        {"jitter 10°", 10.0, 0.0},
+        {"jitter 20°", 20.0, 0.0},
+        {"turn 15°, jitter 10°", 10.0, 15.0},
+        {"turn 30°, jitter 10°", 10.0, 30.0},
+    };
+}
+
+SampledSources sample_sources(const Corpus& corpus, int count, std::uint64_t seed,
+                              const std::vector<QueryLevel>& levels) {
+    std::vector<std::vector<int>> clips_of(corpus.folders.size());
+    for (int c = 0; c < static_cast<int>(corpus.clips.size()); ++c) {
+        for (std::size_t f = 0; f < corpus.folders.size(); ++f)
+            if (corpus.clips[c].folder == corpus.folders[f]) clips_of[f].push_back(c);
+    }
+
+    SampledSources out;
+    std::set<std::pair<int, long>> taken;
+    DeterministicRandom random(mix_seed(seed, 0x5A3F1E5ull));
+    const int folders = static_cast<int>(corpus.folders.size());
+    for (int f = 0; f < folders; ++f) {
+        const int share = count / folders + (f < count % folders ? 1 : 0);
+        for (int i = 0; i < share; ++i) {
+            long tries = 0;
+            for (;;) {
+                if (++tries > kMaxTriesPerSource)
+                    throw std::runtime_error("folder " + corpus.folders[f] +
+                                             " has too few drawable frames for the queries asked");
+                QuerySource s;
+                s.clip = clips_of[f][random.below(clips_of[f].size())];
+                const auto& clip = corpus.clips[s.clip];
+                s.frame = static_cast<long>(random.below(clip.poses.size()));
+                s.turn_sign = random.below(2) ? 1.0 : -1.0;
+                if (taken.count({s.clip, s.frame})) continue;
+                bool ok = true;
+                for (const auto& level : levels)
+                    ok = ok && drawable(clip.poses[s.frame], clip.up, s.turn_sign * level.turn_deg);
+                if (!ok) {
+                    ++out.rejected_frames;
+                    continue;
+                }
+                taken.insert({s.clip, s.frame});
+                out.sources.push_back(s);
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+Query make_query(const Corpus& corpus, const QuerySource& source, int index, const QueryLevel& level,
+                 int level_index, std::uint64_t seed) {
+    const auto& clip = corpus.clips.at(source.clip);
+    DrawingStyle style;
+    style.jitter_deg = level.jitter_deg;
+    style.turn_deg = source.turn_sign * level.turn_deg;
+    DeterministicRandom random(
+        mix_seed(seed, (static_cast<std::uint64_t>(level_index + 1) << 32) + static_cast<std::uint64_t>(index)));
+    auto drawn = draw_query(clip.poses.at(source.frame), clip.up, style, random);
+    if (!drawn) throw std::logic_error("a sampled query frame is not drawable");
+    Query q;
+    q.source = source;
+    q.target = {source.clip, source.frame, hit_window_frames(clip.frame_time)};
+    q.drawn = std::move(*drawn);
+    return q;
+}
+
+}  // namespace posesketch::quality
