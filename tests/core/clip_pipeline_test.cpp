@@ -1,0 +1,233 @@
+// process_clip: the order of its events, the digest of every byte, the
+// features and keys it hands on, and segments as the maximal runs of keys.
+#include "clip_pipeline.h"
+
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "../extension/test_clips.h"
+#include "kinematics.h"
+#include "test_data.h"
+
+namespace posesketch {
+namespace {
+
+using namespace posesketch::testing;
+
+struct Recorded {
+    std::string events;  // "B F0 F1 S... E"
+    std::vector<std::vector<double>> values;
+    std::vector<BoneFrame> features;
+    std::vector<std::array<PartKey, kPartCount>> keys;
+    std::vector<Segment> segments;
+    ClipSummary summary;
+    int null_features = 0;
+    RigMapping mapping;
+};
+
+class RecordingSink final : public ClipSink {
+public:
+    Recorded r;
+    int channels = 0;
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader&) override {
+        r.events += "B";
+        channels = skeleton.channel_count;
+        r.mapping = mapping;
+    }
+    void frame(long index, const double* values, const BoneFrame* features,
+               const std::array<PartKey, kPartCount>* keys) override {
+        r.events += " F" + std::to_string(index);
+        r.values.emplace_back(values, values + channels);
+        if (features && keys) {
+            r.features.push_back(*features);
+            r.keys.push_back(*keys);
+        } else {
+            ++r.null_features;
+        }
+    }
+    void segment(const Segment& segment) override {
+        r.events += " S";
+        r.segments.push_back(segment);
+    }
+    void end_clip(const ClipSummary& summary) override {
+        r.events += " E";
+        r.summary = summary;
+    }
+};
+
+Recorded run(const std::string& text, const ClipOptions& options = {}) {
+    MemorySource source(text);
+    RecordingSink sink;
+    const ClipSummary summary = process_clip(source, "clip.bvh", options, sink);
+    EXPECT_EQ(summary.sha256, sink.r.summary.sha256);
+    return sink.r;
+}
+
+// Maximal runs of equal keys per part, computed here from the frame keys.
+std::vector<Segment> runs_of(const std::vector<std::array<PartKey, kPartCount>>& keys, long min_frames) {
+    std::vector<Segment> out;
+    for (int p = 0; p < kPartCount; ++p) {
+        long start = 0;
+        for (long f = 1; f <= static_cast<long>(keys.size()); ++f) {
+            if (f == static_cast<long>(keys.size()) || keys[f][p] != keys[start][p]) {
+                if (f - start >= min_frames) out.push_back({static_cast<Part>(p), keys[start][p], start, f - 1});
+                start = f;
+            }
+        }
+    }
+    return out;
+}
+
+std::string text_of(const std::vector<Segment>& segments) {
+    std::map<std::pair<int, long>, std::string> sorted;
+    for (const auto& s : segments)
+        sorted[{static_cast<int>(s.part), s.start_frame}] =
+            std::to_string(static_cast<int>(s.part)) + ":" + std::to_string(s.key) + ":" +
+            std::to_string(s.start_frame) + "-" + std::to_string(s.end_frame);
+    std::string out;
+    for (const auto& [k, v] : sorted) out += v + " ";
+    return out;
+}
+
+TEST(ClipPipeline, EventsComeInOrderAndTheDigestCoversEveryByte) {
+    ClipSpec spec;
+    spec.frames = 4;
+    spec.motion = 0.0;
+    const std::string text = make_clip(spec).text + "\n\n  \n";  // white space after the last row
+    const Recorded r = run(text);
+    EXPECT_EQ(r.events, "B F0 F1 F2 F3 S S S S S E");
+    EXPECT_EQ(r.summary.frame_count, 4);
+    EXPECT_EQ(r.summary.byte_size, text.size());
+    EXPECT_TRUE(r.summary.indexed);
+
+    const auto dir = fresh_temp_dir("pipeline");
+    write_text(dir / "clip.bvh", text);
+    std::string output;
+    ASSERT_EQ(run_command("sha256sum " + shell_quote((dir / "clip.bvh").string()), &output), 0);
+    EXPECT_EQ(r.summary.sha256, output.substr(0, 64));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(ClipPipeline, RestPoseFeaturesAndKeysAreTheHandWorkedOnes) {
+    ClipSpec spec;
+    spec.frames = 2;
+    spec.motion = 0.0;
+    const Recorded r = run(make_clip(spec).text);
+    ASSERT_EQ(r.features.size(), 2u);
+    EXPECT_EQ(r.features[1].root_vector, glm::vec3(0, 0, 1));
+    EXPECT_EQ(r.features[1].bones[static_cast<int>(Bone::right_thigh)], glm::vec3(-1, -40, 3));
+    EXPECT_EQ(r.features[1].bones[static_cast<int>(Bone::torso)], glm::vec3(1, 50, 2));
+    const std::array<PartKey, kPartCount> expected = {pack_key({3, 1, 3, 1}), pack_key({0, 1, 0, 1}),
+                                                      pack_key({3, 1, 2, 1}), pack_key({0, 1, 1, 1}),
+                                                      pack_key({0, 0, 3, 0})};
+    EXPECT_EQ(r.keys[0], expected);
+    EXPECT_EQ(r.keys[1], expected);
+}
+
+TEST(ClipPipeline, ValuesAreHandedOnAsParsed) {
+    ClipSpec spec;
+    spec.frames = 5;
+    spec.digits = 9;
+    const GeneratedClip clip = make_clip(spec);
+    EXPECT_EQ(run(clip.text).values, clip.values);
+}
+
+// Kinematics runs over the joints the roles need only; the vectors must be
+// those of the whole skeleton's kinematics.
+TEST(ClipPipeline, FeaturesEqualThoseOfTheWholeSkeleton) {
+    ClipSpec spec;
+    spec.frames = 30;
+    const GeneratedClip clip = make_clip(spec);
+    const Recorded r = run(clip.text);
+
+    MemorySource source(clip.text);
+    BvhReader reader(source, "clip.bvh");
+    const Skeleton& skeleton = reader.read_header();
+    const RigMapping mapping = map_rig(skeleton);
+    ForwardKinematics kinematics(skeleton);
+    std::vector<double> values(skeleton.channel_count);
+    std::vector<glm::dvec3> world;
+    BoneFrame previous{};
+    for (int f = 0; reader.next_frame(values.data()); ++f) {
+        kinematics.solve(values.data(), world);
+        const BoneFrame expected = extract_bone_frame(mapping, world, UpAxis::y, f ? &previous.root_vector : nullptr);
+        ASSERT_LT(f, static_cast<int>(r.features.size()));
+        EXPECT_EQ(r.features[f].root_vector, expected.root_vector) << f;
+        for (int b = 0; b < kBoneCount; ++b) EXPECT_EQ(r.features[f].bones[b], expected.bones[b]) << f << " " << b;
+        previous = expected;
+    }
+}
+
+TEST(ClipPipeline, SegmentsAreTheMaximalRunsOfEachPartsKey) {
+    ClipSpec spec;
+    spec.frames = 240;
+    const Recorded r = run(make_clip(spec).text);
+    ASSERT_EQ(r.keys.size(), 240u);
+    EXPECT_GT(r.segments.size(), 5u * 3);  // the motion changes keys
+    EXPECT_EQ(text_of(r.segments), text_of(runs_of(r.keys, 1)));
+}
+
+TEST(ClipPipeline, ShortRunsAreDroppedByTheMinimumDuration) {
+    ClipSpec spec;
+    spec.frames = 240;
+    ClipOptions options;
+    options.index.min_segment_seconds = 0.1;  // 3 frames at 30 fps
+    const Recorded r = run(make_clip(spec).text, options);
+    const auto expected = runs_of(r.keys, 3);
+    EXPECT_LT(expected.size(), runs_of(r.keys, 1).size());
+    EXPECT_EQ(text_of(r.segments), text_of(expected));
+}
+
+TEST(ClipPipeline, IndexSettingsAndUpAxisReachTheKeys) {
+    ClipSpec spec;
+    spec.frames = 3;
+    spec.motion = 0.0;
+    ClipOptions options;
+    options.index.cells[static_cast<int>(Part::left_arm)][0].horizontal_deg = 45;
+    const Recorded r = run(make_clip(spec).text, options);
+    // Left upper arm θ = atan2(10, 5) = 63.4°: cell 1 of 45°.
+    EXPECT_EQ(unpack_key(r.keys[0][static_cast<int>(Part::left_arm)]), (KeyCells{1, 1, 0, 1}));
+
+    options = {};
+    options.up = UpAxis::z;
+    const Recorded z = run(make_clip(spec).text, options);
+    // With Z up the front is -Y and the left +X: the torso (1, 50, 2) has
+    // θ = atan2(1, -50), φ = atan2(|(1, 50)|, 2); the head (-1, 10, 1) has
+    // θ = atan2(-1, -10) + 360, φ = atan2(|(-1, 10)|, 1).
+    EXPECT_EQ(unpack_key(z.keys[0][static_cast<int>(Part::torso)]), (KeyCells{1, 0, 2, 0}));
+}
+
+TEST(ClipPipeline, UnmappedRigStreamsFramesWithoutFeaturesOrSegments) {
+    ClipSpec spec;
+    spec.legs = false;
+    spec.frames = 6;
+    const Recorded r = run(make_clip(spec).text);
+    EXPECT_EQ(r.events, "B F0 F1 F2 F3 F4 F5 E");
+    EXPECT_EQ(r.null_features, 6);
+    EXPECT_FALSE(r.summary.indexed);
+    EXPECT_FALSE(r.mapping.complete());
+}
+
+TEST(ClipPipeline, BadInputThrowsBeforeEndClip) {
+    ClipSpec spec;
+    spec.broken_frame = 2;
+    const std::string broken = make_clip(spec).text;
+    MemorySource source(broken);
+    RecordingSink sink;
+    EXPECT_THROW(process_clip(source, "clip.bvh", {}, sink), BvhError);
+    EXPECT_EQ(sink.r.events.rfind("B F0 F1", 0), 0u) << sink.r.events;
+    EXPECT_EQ(sink.r.events.find("F2"), std::string::npos) << sink.r.events;
+    EXPECT_EQ(sink.r.events.find(" E"), std::string::npos) << sink.r.events;
+
+    ClipOptions options;
+    options.role_overrides = parse_role_overrides(R"({"head": "Hat"})");
+    const std::string text = make_clip({}).text;
+    MemorySource good(text);
+    RecordingSink untouched;
+    EXPECT_THROW(process_clip(good, "clip.bvh", options, untouched), std::invalid_argument);
+    EXPECT_EQ(untouched.r.events, "");
+}
+
+}  // namespace
+}  // namespace posesketch
