@@ -129,6 +129,7 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
     const List full = join(limbs, part_list(Part::torso));
 
     std::vector<MatchInterval> matches;
+    matches.reserve(full->size());
     for (const auto& m : *full)
         if (m.frame_count() >= options.min_frames) matches.push_back(m);
 
@@ -136,7 +137,9 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
         std::vector<const std::vector<MatchInterval>*> lists;
         for (const auto& l : per_part)
             if (l) lists.push_back(l.get());
-        for (const auto& piece : overlay(lists))
+        const auto pieces = overlay(lists);
+        matches.reserve(matches.size() + pieces.size());
+        for (const auto& piece : pieces)
             if (piece.parts != drawn && piece.frame_count() >= options.min_frames)
                 matches.push_back(piece);
     }

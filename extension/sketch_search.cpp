@@ -58,16 +58,19 @@ public:
     // Prepared on the first search rather than at connect time: the schema
     // may only be created (by the first import) after the extension loads.
     void prepare() {
-        if (segments_) return;
-        segments_.emplace(db_,
+        // Each one separately: a failure (a table missing) leaves the others for the next try.
+        if (!segments_)
+            segments_.emplace(db_,
                           "SELECT clip_id, start_frame, end_frame FROM segments "
                           "WHERE part = ?1 AND key = ?2 ORDER BY clip_id, start_frame",
                           true);
-        frames_.emplace(db_,
+        if (!frames_)
+            frames_.emplace(db_,
                         "SELECT frame, vectors FROM frame_vectors "
                         "WHERE clip_id = ?1 AND frame BETWEEN ?2 AND ?3 ORDER BY frame",
                         true);
-        clip_.emplace(db_,
+        if (!clip_)
+            clip_.emplace(db_,
                       "SELECT c.frame_time, k.up_axis FROM clips AS c "
                       "JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id WHERE c.clip_id = ?1",
                       true);

@@ -490,6 +490,18 @@ TEST_F(SketchSearchSql, ErrorsNameTheProblem) {
               std::string::npos);
 }
 
+TEST_F(SketchSearchSql, MissingTableIsAnErrorUntilItIsBack) {
+    Db db(path_);
+    const std::string joints = sketches(1, 7)[0];
+    const Rows before = query(db.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?)", {joints});
+    ASSERT_FALSE(before.empty());
+    Db other(path_);  // a fresh connection, whose statements are not prepared yet
+    query(other.db, "ALTER TABLE frame_vectors RENAME TO frame_vectors_away");
+    EXPECT_NE(error_of(other.db, "SELECT * FROM sketch_search(?)", {joints}).find("frame_vectors"), std::string::npos);
+    query(other.db, "ALTER TABLE frame_vectors_away RENAME TO frame_vectors");
+    EXPECT_EQ(query(other.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?)", {joints}), before);
+}
+
 TEST(SketchSearchSqlNoSchema, ErrorInADatabaseWithoutPosesketchTables) {
     const fs::path dir = testing::fresh_temp_dir("d-sketch-search-empty");
     {
