@@ -51,7 +51,15 @@ constexpr std::size_t kMaxCandidateKeys = 250000;
 std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
                                     double tolerance_deg);
 
-// The cells (θ cell, φ cell) one drawn 2D bone direction may fall in.
+// The cells (θ cell, φ cell) one drawn 2D bone direction (left, up) may fall
+// in: every cell that holds a 3D direction whose frontal projection lies
+// within tolerance_deg of the drawn one (the whole wedge between the half
+// circles of the direction turned by -tolerance and +tolerance), computed
+// exactly (sketch.cpp). Cells count as closed: one that only touches that set
+// on an edge, at a pole or at the front/back point is included. The polar cell
+// (horizontal index = horizontal_cell_count) comes in when the cap is on and
+// the set reaches into it. Sorted. Throws std::invalid_argument for a zero or
+// non-finite direction or a tolerance outside [0, 180].
 std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCells& cells,
                                                 double polar_cap_deg, double tolerance_deg);
 
