@@ -30,13 +30,16 @@ const texts = files.map((f) => readFileSync(f, 'utf8'));
 const bytes = files.reduce((n, f, i) => n + Buffer.byteLength(texts[i], 'utf8'), 0);
 
 const runs = [];
+const cpuRuns = [];
 let frames = 0;
 const failures = [];
 for (let r = 0; r < repeat; ++r) {
   frames = 0;
   let seconds = 0;
+  let cpu = 0;
   for (let i = 0; i < texts.length; ++i) {
     const loader = new BVHLoader();
+    const cpuStart = process.cpuUsage();
     const start = process.hrtime.bigint();
     let result;
     try {
@@ -46,16 +49,22 @@ for (let r = 0; r < repeat; ++r) {
       continue;
     }
     seconds += Number(process.hrtime.bigint() - start) / 1e9;
+    const used = process.cpuUsage(cpuStart);  // all threads: V8's GC helpers too
+    cpu += (used.user + used.system) / 1e6;
     frames += result.clip.tracks.length ? result.clip.tracks[0].times.length : 0;
     result = null;
   }
   runs.push(seconds);
+  cpuRuns.push(cpu);
 }
-const sorted = [...runs].sort((a, b) => a - b);
-const mid = sorted.length >> 1;
-const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+const medianOf = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+const median = medianOf(runs);
 console.log(JSON.stringify({
   three: version, node: process.version, files: files.length, failures, frames, bytes,
-  seconds: median, runs, frames_per_second: frames / median, mb_per_second: bytes / 1e6 / median,
+  seconds: median, runs, cpu_seconds: medianOf(cpuRuns), frames_per_second: frames / median, mb_per_second: bytes / 1e6 / median,
   max_rss_mb: process.memoryUsage().rss / 1e6,
 }));

@@ -1,0 +1,168 @@
+#!/usr/bin/env bash
+# Ingest benchmark, one command, one table (docs/ingest-bench.md explains it):
+#  - end to end: posesketch-load into a fresh database in /tmp (read, kinematics,
+#    index, write), frames/s and MB/s, for the shared corpus with --jobs 1 and 2
+#    and for one large file made here by repeating a 31-joint CMU clip;
+#  - peak memory (max RSS) for the large file and one 4x smaller;
+#  - the baseline: three.js's BVHLoader.parse on the same files under node;
+#  - the index's own cost per frame, stage by stage, in memory;
+#  - database bytes per frame against the BVH text.
+#
+# Settings (environment): BUILD_DIR (build), REPEAT (3: runs per end-to-end case,
+# median reported), THREE_REPEAT (3: three.js corpus runs), THREE_LARGE_REPEAT
+# (1: three.js large-file runs; each takes minutes), LARGE_MB (200),
+# BENCH_TMP (/tmp/posesketch-bench-ingest), THREE_DIR (/tmp/posesketch-bench-node),
+# POSESKETCH_SHARED_DIR (../shared).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD_DIR=${BUILD_DIR:-build}
+REPEAT=${REPEAT:-3}
+THREE_REPEAT=${THREE_REPEAT:-3}
+THREE_LARGE_REPEAT=${THREE_LARGE_REPEAT:-1}
+LARGE_MB=${LARGE_MB:-200}
+TMP=${BENCH_TMP:-/tmp/posesketch-bench-ingest}
+THREE_DIR=${THREE_DIR:-/tmp/posesketch-bench-node}
+THREE_VERSION=${THREE_VERSION:-0.187.0}
+SHARED=${POSESKETCH_SHARED_DIR:-$(cd .. && pwd)/shared}
+CORPUS=$SHARED/data/bvh
+LARGE_SOURCE=$CORPUS/cmu-mb/02_01.bvh
+LOADER=$BUILD_DIR/posesketch-load
+STAGES=$BUILD_DIR/posesketch-bench-ingest-stages
+
+say() { printf '%s\n' "$*" >&2; }
+die() { say "bench/ingest.sh: $*"; exit 1; }
+[[ -d $CORPUS ]] || die "corpus not found at $CORPUS (set POSESKETCH_SHARED_DIR)"
+mkdir -p "$TMP"
+
+# ---- tools ---------------------------------------------------------------------
+scripts/setup-deps.sh
+extra=()
+[[ -x /usr/bin/time ]] || extra+=(time)
+command -v node >/dev/null || extra+=(nodejs)
+command -v npm >/dev/null || extra+=(npm)
+if ((${#extra[@]})); then
+  say "bench: installing ${extra[*]}"
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${extra[@]}" >/dev/null
+fi
+say "bench: building posesketch-load and posesketch-bench-ingest-stages in $BUILD_DIR"
+BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-ingest-stages \
+  >"$TMP/build.log" 2>&1 || { tail -n 30 "$TMP/build.log" >&2; die "build failed"; }
+if [[ $(node -p "try{require('$THREE_DIR/node_modules/three/package.json').version}catch(e){''}") != "$THREE_VERSION" ]]; then
+  say "bench: npm install three@$THREE_VERSION into $THREE_DIR"
+  mkdir -p "$THREE_DIR"
+  npm install --prefix "$THREE_DIR" --no-audit --no-fund --silent "three@$THREE_VERSION" >/dev/null
+fi
+
+# ---- inputs --------------------------------------------------------------------
+mapfile -t CORPUS_FILES < <(find "$CORPUS" -name '*.bvh' | LC_ALL=C sort)
+# The clips of the common CMU 31-joint layout (MANIFEST: cmu-mb, cmu-3dsmax,
+# xia-style, and the two raw-CMU files in cmu-daz).
+mapfile -t CMU31_FILES < <(find "$CORPUS/cmu-mb" "$CORPUS/cmu-3dsmax" "$CORPUS/xia-style" \
+  "$CORPUS/cmu-daz/16_01.bvh" "$CORPUS/cmu-daz/16_02.bvh" -name '*.bvh' | LC_ALL=C sort)
+LARGE=$TMP/large-02_01.bvh
+QUARTER=$TMP/quarter-02_01.bvh
+large_bytes=$((LARGE_MB * 1000000))
+if [[ ! -f $LARGE || $(stat -c %s "$LARGE") -lt $large_bytes ]]; then
+  python3 bench/ingest_make_large.py "$LARGE_SOURCE" "$LARGE" "$large_bytes" >&2
+  python3 bench/ingest_make_large.py "$LARGE_SOURCE" "$QUARTER" "$((large_bytes / 4))" >&2
+fi
+
+median() { sort -g | awk '{v[NR]=$1} END {if (NR % 2) print v[(NR+1)/2]; else print (v[NR/2]+v[NR/2+1])/2}'; }
+bytes_of() { cat "$@" | wc -c; }
+
+# ---- end to end: posesketch-load into a fresh database ------------------------
+# Prints "seconds cpu_seconds max_rss_kb frames db_bytes": the median wall time
+# and CPU time (user + system, every thread) over REPEAT runs, the largest max
+# RSS seen, frames imported, and the database's size.
+load_case() {
+  local jobs=$1; shift
+  local db=$TMP/bench.db walls=() cpus=() rss=0 r wall kb user sys
+  for ((r = 0; r < REPEAT; ++r)); do
+    rm -f "$db" "$db-wal" "$db-shm"
+    /usr/bin/time -f '%e %M %U %S' -o "$TMP/time.txt" "$LOADER" --jobs "$jobs" "$db" "$@" \
+      >"$TMP/load.log" 2>&1 || { tail -n 20 "$TMP/load.log" >&2; die "posesketch-load failed"; }
+    read -r wall kb user sys <"$TMP/time.txt"
+    walls+=("$wall")
+    cpus+=("$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')")
+    ((kb > rss)) && rss=$kb
+  done
+  local frames size
+  frames=$(sqlite3 "$db" "SELECT total(frame_count) FROM clips;" | cut -d. -f1)
+  size=$(cat "$db" "$db-wal" 2>/dev/null | wc -c)
+  printf '%s %s %s %s %s\n' "$(printf '%s\n' "${walls[@]}" | median)" "$(printf '%s\n' "${cpus[@]}" | median)" \
+    "$rss" "$frames" "$size"
+}
+
+# ---- three.js: BVHLoader.parse on strings already read ------------------------
+three_case() {
+  local repeat=$1; shift
+  node --max-old-space-size=12288 bench/ingest_threejs_parse.mjs --three "$THREE_DIR" --repeat "$repeat" "$@" \
+    >"$TMP/three.json" 2>"$TMP/three.log" || { tail -n 20 "$TMP/three.log" >&2; die "three.js run failed"; }
+  node -e 'const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
+           if (r.failures.length) console.error("three.js could not parse: " + r.failures.join("; "));
+           console.log(r.seconds, r.cpu_seconds, r.frames, r.bytes, r.three)' "$TMP/three.json"
+}
+
+say "bench: corpus, --jobs 1 ($REPEAT runs)"; out=$(load_case 1 "${CORPUS_FILES[@]}"); read -r c1_s c1_cpu c1_rss c_frames c_db <<<"$out"
+say "bench: corpus, --jobs 2";                out=$(load_case 2 "${CORPUS_FILES[@]}"); read -r c2_s c2_cpu c2_rss _ _ <<<"$out"
+say "bench: 31-joint clips, --jobs 1";        out=$(load_case 1 "${CMU31_FILES[@]}"); read -r m_s m_cpu m_rss m_frames m_db <<<"$out"
+say "bench: large file, --jobs 1";            out=$(load_case 1 "$LARGE"); read -r l1_s l1_cpu l1_rss l_frames l_db <<<"$out"
+say "bench: large file, --jobs 2";            out=$(load_case 2 "$LARGE"); read -r l2_s l2_cpu l2_rss _ _ <<<"$out"
+say "bench: quarter file, --jobs 1";          out=$(load_case 1 "$QUARTER"); read -r q_s q_cpu q_rss q_frames _ <<<"$out"
+say "bench: three.js, corpus ($THREE_REPEAT runs)"
+out=$(three_case "$THREE_REPEAT" "${CORPUS_FILES[@]}"); read -r tc_s tc_cpu tc_frames _ three_version <<<"$out"
+say "bench: three.js, 31-joint clips"
+out=$(three_case "$THREE_REPEAT" "${CMU31_FILES[@]}"); read -r tm_s tm_cpu tm_frames _ _ <<<"$out"
+say "bench: three.js, large file ($THREE_LARGE_REPEAT run(s); minutes)"
+out=$(three_case "$THREE_LARGE_REPEAT" "$LARGE"); read -r tl_s tl_cpu tl_frames _ _ <<<"$out"
+say "bench: stages in memory"
+"$STAGES" --repeat 5 "$CORPUS" >"$TMP/stages-corpus.txt"
+"$STAGES" --repeat 5 "${CMU31_FILES[@]}" >"$TMP/stages-cmu31.txt"
+
+c_bytes=$(bytes_of "${CORPUS_FILES[@]}")
+m_bytes=$(bytes_of "${CMU31_FILES[@]}")
+l_bytes=$(stat -c %s "$LARGE")
+q_bytes=$(stat -c %s "$QUARTER")
+
+# ---- report --------------------------------------------------------------------
+row() {  # label wall_seconds cpu_seconds frames bytes rss_kb
+  awk -v l="$1" -v s="$2" -v c="$3" -v f="$4" -v b="$5" -v k="$6" 'BEGIN {
+    printf "  %-40s %7d %6.1f %7.2f %8.0f %6.1f %7.2f %9.0f %7s\n", l, f, b / 1e6, s, f / s, b / 1e6 / s,
+           c, f / c, (k == "-" ? "-" : sprintf("%.0f MB", k / 1024)) }'
+}
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", a / b }'; }
+fps() { awk -v f="$1" -v s="$2" 'BEGIN { printf "%.0f", f / s }'; }
+
+echo
+echo "posesketch ingest benchmark  $(date -u '+%Y-%m-%d %H:%M UTC')  commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load average $(cut -d' ' -f1-3 /proc/loadavg) at the end"
+echo "posesketch-load: median of $REPEAT runs, fresh database in $TMP; three.js $three_version under node $(node --version): parse only, strings read beforehand"
+echo "CPU s = user + system time of every thread; frames/CPU-s is the figure least disturbed by other load"
+echo
+printf '  %-40s %7s %6s %7s %8s %6s %7s %9s %7s\n' "case" "frames" "MB" "wall s" "frames/s" "MB/s" "CPU s" "fr/CPU-s" "max RSS"
+row "corpus, posesketch-load --jobs 1"        "$c1_s" "$c1_cpu" "$c_frames" "$c_bytes" "$c1_rss"
+row "corpus, posesketch-load --jobs 2"        "$c2_s" "$c2_cpu" "$c_frames" "$c_bytes" "$c2_rss"
+row "corpus, three.js parse"                  "$tc_s" "$tc_cpu" "$tc_frames" "$c_bytes" "-"
+row "31-joint clips, posesketch-load --jobs 1" "$m_s" "$m_cpu" "$m_frames" "$m_bytes" "$m_rss"
+row "31-joint clips, three.js parse"          "$tm_s" "$tm_cpu" "$tm_frames" "$m_bytes" "-"
+row "large file, posesketch-load --jobs 1"    "$l1_s" "$l1_cpu" "$l_frames" "$l_bytes" "$l1_rss"
+row "large file, posesketch-load --jobs 2"    "$l2_s" "$l2_cpu" "$l_frames" "$l_bytes" "$l2_rss"
+row "large file, three.js parse"              "$tl_s" "$tl_cpu" "$tl_frames" "$l_bytes" "-"
+row "quarter file, posesketch-load --jobs 1" "$q_s" "$q_cpu" "$q_frames" "$q_bytes" "$q_rss"
+echo
+echo "  end to end over three.js parse alone, frames/s (goal >= 20x), --jobs 1:"
+echo "    large file $(ratio "$tl_s" "$l1_s")x (CPU $(ratio "$tl_cpu" "$l1_cpu")x), 31-joint clips $(ratio "$tm_s" "$m_s")x" \
+     "(CPU $(ratio "$tm_cpu" "$m_cpu")x), corpus $(ratio "$tc_s" "$c1_s")x (CPU $(ratio "$tc_cpu" "$c1_cpu")x)"
+echo "  31-joint frames/s end to end (goal >= 100000), --jobs 1: large file $(fps "$l_frames" "$l1_s")" \
+     "($(fps "$l_frames" "$l1_cpu") per CPU-s), 31-joint clips $(fps "$m_frames" "$m_s") ($(fps "$m_frames" "$m_cpu") per CPU-s)"
+echo "  peak memory: large file $((l1_rss / 1024)) MB, quarter-size file $((q_rss / 1024)) MB ($(ratio "$l_bytes" "$q_bytes")x the bytes)"
+echo "  database bytes/frame (BVH text bytes/frame): corpus $(ratio "$c_db" "$c_frames") ($(ratio "$c_bytes" "$c_frames")),"\
+     "large file $(ratio "$l_db" "$l_frames") ($(ratio "$l_bytes" "$l_frames"))"
+echo
+echo "  in memory, per stage (bench/ingest_stages.cpp), corpus:"
+sed 's/^/  /' "$TMP/stages-corpus.txt"
+echo "  31-joint clips:"
+sed 's/^/  /' "$TMP/stages-cmu31.txt"
