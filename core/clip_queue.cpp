@@ -57,18 +57,18 @@ public:
     void frame(long index, const double* values, const BoneFrame* features,
                const std::array<PartKey, kPartCount>* keys) override {
         Batch& batch = current();
-        encode_channels(values, channel_count_, scratch_);
         Event event{EventKind::frame};
         event.index = index;
         event.offset = static_cast<std::uint32_t>(batch.bytes.size());
-        event.channels = static_cast<std::uint32_t>(scratch_.size());
+        append_channels(values, channel_count_, batch.bytes);
+        event.channels = static_cast<std::uint32_t>(batch.bytes.size() - event.offset);
         event.indexed = features != nullptr && keys != nullptr;
-        batch.bytes += scratch_;
         if (event.indexed) {
-            unsigned char vectors[kVectorBlobSize];
-            encode_vectors(*features, vectors);
-            batch.bytes.append(reinterpret_cast<const char*>(vectors), sizeof vectors);
-            batch.bytes.append(reinterpret_cast<const char*>(keys->data()), kKeyBytes);
+            const std::size_t at = batch.bytes.size();
+            batch.bytes.resize(at + kVectorBlobSize + kKeyBytes);
+            auto* out = reinterpret_cast<unsigned char*>(batch.bytes.data()) + at;
+            encode_vectors(*features, out);
+            std::memcpy(out + kVectorBlobSize, keys->data(), kKeyBytes);
         }
         batch.events.push_back(event);
         if (batch.footprint() >= batch_bytes_) flush();
@@ -87,7 +87,11 @@ public:
     }
 
     Batch& current() {
-        if (!batch_) batch_ = std::make_unique<Batch>();
+        if (!batch_) {
+            batch_ = std::make_unique<Batch>();
+            // One allocation per batch instead of a doubling series.
+            batch_->bytes.reserve(batch_bytes_ + (64u << 10));
+        }
         return *batch_;
     }
 
@@ -100,7 +104,6 @@ private:
     std::size_t batch_bytes_;
     int channel_count_ = 0;
     std::unique_ptr<Batch> batch_;
-    std::string scratch_;
 };
 
 ClipQueue::ClipQueue(std::size_t capacity_bytes)

@@ -97,15 +97,18 @@ bool survives_float32(double v) {
     constexpr std::uint64_t kHalfway = std::uint64_t(1) << 28;
     if ((bits_of(a) & kDroppedBits) == kHalfway) return survives_float32_by_text(v);
 
-    int binary_exponent = 0;
-    std::frexp(a, &binary_exponent);  // a in [2^(e-1), 2^e)
-    // floor(log10(2^(e-1))) <= log10(a), so a * 10^(5 - decimal) lies in [1e5, 2.1e6).
-    const int decimal = static_cast<int>(std::floor((binary_exponent - 1) * 0.30102999566398120));
+    // a lies in [2^e, 2^(e+1)) (a normal double). floor(e * log10(2)), by an
+    // integer multiply and an arithmetic shift, is at most log10(a), so
+    // a * 10^(5 - decimal) lies in [1e5, 2.1e6). An estimate only: the test
+    // below is exact whatever digits it tries.
+    const int e = static_cast<int>(bits_of(a) >> 52) - 1023;
+    const int decimal = (e * 78913) >> 18;  // 78913 / 2^18 = 0.3010299...
     int scale = 5 - decimal;
     for (int attempt = 0; attempt < 2; ++attempt, --scale) {
         if (scale > kLargestExactPower || scale < -kLargestExactPower) break;
         const double scaled = scale >= 0 ? a * kExactPowersOfTen[scale] : a / kExactPowersOfTen[-scale];
-        const double digits = std::nearbyint(scaled);
+        // Rounded to the nearest integer (half up): scaled < 2.2e6, far inside int64.
+        const double digits = static_cast<double>(static_cast<std::int64_t>(scaled + 0.5));
         if (digits >= 1e6) continue;  // seven digits: one place fewer
         const double nearest =
             scale >= 0 ? digits / kExactPowersOfTen[scale] : digits * kExactPowersOfTen[-scale];
@@ -116,11 +119,17 @@ bool survives_float32(double v) {
 }
 
 void encode_channels(const double* values, int count, std::string& out) {
+    out.clear();
+    append_channels(values, count, out);
+}
+
+void append_channels(const double* values, int count, std::string& out) {
     bool narrow = true;
     for (int i = 0; i < count && narrow; ++i) narrow = survives_float32(values[i]);
     const std::size_t width = narrow ? 4 : 8;
-    out.resize(1 + width * static_cast<std::size_t>(count < 0 ? 0 : count));
-    auto* p = reinterpret_cast<unsigned char*>(out.data());
+    const std::size_t start = out.size();
+    out.resize(start + 1 + width * static_cast<std::size_t>(count < 0 ? 0 : count));
+    auto* p = reinterpret_cast<unsigned char*>(out.data()) + start;
     *p++ = narrow ? kChannelsFloat32 : kChannelsFloat64;
     for (int i = 0; i < count; ++i, p += width) {
         if (narrow)

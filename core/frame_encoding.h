@@ -29,6 +29,8 @@ bool survives_float32(double v);
 // Replaces out with the blob of one frame row: float32 when every value
 // survives, else float64.
 void encode_channels(const double* values, int count, std::string& out);
+// The same blob appended to out.
+void append_channels(const double* values, int count, std::string& out);
 
 // The values of a channel blob, exactly as they were encoded. Throws
 // std::invalid_argument when the blob is not one (unknown tag, bad length).

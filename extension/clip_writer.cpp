@@ -1,5 +1,7 @@
 #include "clip_writer.h"
 
+#include <cstring>
+
 #include "frame_encoding.h"
 
 namespace posesketch {
@@ -7,6 +9,21 @@ namespace posesketch {
 namespace {
 
 constexpr long kProgressEveryFrames = 4096;
+
+const char* const kInsertFrame = "INSERT INTO frames(clip_id, frame, channels) VALUES ";
+const char* const kInsertVectors = "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES ";
+const char* const kInsertKeys =
+    "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) VALUES ";
+
+// "prefix (?, ?, ?), (?, ?, ?), ..." with rows groups of columns parameters.
+std::string insert_sql(const char* prefix, int columns, int rows) {
+    std::string group = "(?";
+    for (int c = 1; c < columns; ++c) group += ", ?";
+    group += ")";
+    std::string sql = prefix;
+    for (int r = 0; r < rows; ++r) sql += (r ? ", " : "") + group;
+    return sql;
+}
 
 // Roles are stored as comma-separated names, in role order.
 std::string join_roles(const std::vector<Role>& roles) {
@@ -22,12 +39,12 @@ std::string join_roles(const std::vector<Role>& roles) {
 
 ClipWriter::ClipWriter(sqlite3* db)
     : db_(db),
-      insert_frame_(db, "INSERT INTO frames(clip_id, frame, channels) VALUES (?, ?, ?)", true),
-      insert_vectors_(db, "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES (?, ?, ?)", true),
-      insert_keys_(db,
-                   "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                   true),
+      insert_frame_(db, insert_sql(kInsertFrame, 3, 1).c_str(), true),
+      insert_vectors_(db, insert_sql(kInsertVectors, 3, 1).c_str(), true),
+      insert_keys_(db, insert_sql(kInsertKeys, 2 + kPartCount, 1).c_str(), true),
+      insert_frames_batch_(db, insert_sql(kInsertFrame, 3, kRowsPerInsert).c_str(), true),
+      insert_vectors_batch_(db, insert_sql(kInsertVectors, 3, kRowsPerInsert).c_str(), true),
+      insert_keys_batch_(db, insert_sql(kInsertKeys, 2 + kPartCount, kRowsPerInsert).c_str(), true),
       insert_segment_(db, "INSERT INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
                       true) {}
 
@@ -36,6 +53,8 @@ void ClipWriter::start(const ClipIdentity& identity) {
     skeleton_id_ = 0;
     frames_written_ = 0;
     channel_count_ = 0;
+    pending_.clear();
+    pending_bytes_.clear();
     frame_time_ = 0.0;
 }
 
@@ -123,19 +142,63 @@ void ClipWriter::frame(long index, const double* values, const BoneFrame* featur
 
 void ClipWriter::encoded_frame(long index, std::string_view channels, const unsigned char* vectors,
                                const std::array<PartKey, kPartCount>* keys) {
-    const std::int64_t clip = identity_.clip_id;
-    const std::int64_t frame = index;
-    insert_frame_.bind(1, clip).bind(2, frame).bind_static_blob(3, channels.data(), channels.size());
-    insert_frame_.run();
-    if (vectors && keys) {
-        insert_vectors_.bind(1, clip).bind(2, frame).bind_static_blob(3, vectors, kVectorBlobSize);
-        insert_vectors_.run();
-        insert_keys_.bind(1, clip).bind(2, frame);
-        for (int p = 0; p < kPartCount; ++p) insert_keys_.bind(3 + p, static_cast<std::int64_t>((*keys)[p]));
-        insert_keys_.run();
+    PendingFrame& pending = pending_.emplace_back();
+    pending.frame = index;
+    pending.channels_offset = pending_bytes_.size();
+    pending.channels_size = channels.size();
+    pending.indexed = vectors && keys;
+    if (pending.indexed) {
+        std::memcpy(pending.vectors, vectors, kVectorBlobSize);
+        pending.keys = *keys;
     }
+    pending_bytes_.append(channels);
+    if (pending_.size() == static_cast<std::size_t>(kRowsPerInsert)) write_pending();
     ++frames_written_;
     if (progress_ && frames_written_ % kProgressEveryFrames == 0) progress_(frames_written_);
+}
+
+void ClipWriter::write_pending() {
+    bool all_indexed = true;
+    for (const PendingFrame& p : pending_) all_indexed = all_indexed && p.indexed;
+    if (pending_.size() != static_cast<std::size_t>(kRowsPerInsert) || !all_indexed) {
+        write_pending_one_by_one();
+        return;
+    }
+    const std::int64_t clip = identity_.clip_id;
+    // The blobs are bound in place: pending_bytes_ no longer grows until the rows are written.
+    for (int r = 0; r < kRowsPerInsert; ++r) {
+        const PendingFrame& p = pending_[r];
+        insert_frames_batch_.bind(3 * r + 1, clip).bind(3 * r + 2, p.frame);
+        insert_frames_batch_.bind_static_blob(3 * r + 3, pending_bytes_.data() + p.channels_offset, p.channels_size);
+        insert_vectors_batch_.bind(3 * r + 1, clip).bind(3 * r + 2, p.frame);
+        insert_vectors_batch_.bind_static_blob(3 * r + 3, p.vectors, kVectorBlobSize);
+        const int k = (2 + kPartCount) * r;
+        insert_keys_batch_.bind(k + 1, clip).bind(k + 2, p.frame);
+        for (int part = 0; part < kPartCount; ++part)
+            insert_keys_batch_.bind(k + 3 + part, static_cast<std::int64_t>(p.keys[part]));
+    }
+    insert_frames_batch_.run();
+    insert_vectors_batch_.run();
+    insert_keys_batch_.run();
+    pending_.clear();
+    pending_bytes_.clear();
+}
+
+void ClipWriter::write_pending_one_by_one() {
+    const std::int64_t clip = identity_.clip_id;
+    for (const PendingFrame& p : pending_) {
+        insert_frame_.bind(1, clip).bind(2, p.frame);
+        insert_frame_.bind_static_blob(3, pending_bytes_.data() + p.channels_offset, p.channels_size);
+        insert_frame_.run();
+        if (!p.indexed) continue;
+        insert_vectors_.bind(1, clip).bind(2, p.frame).bind_static_blob(3, p.vectors, kVectorBlobSize);
+        insert_vectors_.run();
+        insert_keys_.bind(1, clip).bind(2, p.frame);
+        for (int part = 0; part < kPartCount; ++part) insert_keys_.bind(3 + part, static_cast<std::int64_t>(p.keys[part]));
+        insert_keys_.run();
+    }
+    pending_.clear();
+    pending_bytes_.clear();
 }
 
 void ClipWriter::segment(const Segment& segment) {
@@ -148,6 +211,7 @@ void ClipWriter::segment(const Segment& segment) {
 }
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
+    write_pending_one_by_one();
     Statement insert(db_,
                      "INSERT INTO clips(clip_id, name, source_path, sha256, byte_size, frame_count, frame_time, "
                      "skeleton_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "clip_queue.h"
+#include "frame_encoding.h"
 #include "sqlite_api.h"
 #include "statement.h"
 
@@ -50,7 +51,21 @@ public:
     void delete_clip(std::int64_t clip_id);
 
 private:
+    // Frames are inserted kRowsPerInsert at a time: one multi-row INSERT costs
+    // SQLite far less per row than as many single-row ones.
+    static constexpr int kRowsPerInsert = 64;
+    struct PendingFrame {
+        std::int64_t frame;
+        std::size_t channels_offset;  // into pending_bytes_
+        std::size_t channels_size;
+        bool indexed;
+        unsigned char vectors[kVectorBlobSize];
+        std::array<PartKey, kPartCount> keys;
+    };
+
     std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping);
+    void write_pending();
+    void write_pending_one_by_one();
 
     sqlite3* db_;
     ClipIdentity identity_;
@@ -61,9 +76,15 @@ private:
     std::function<void(long)> progress_;
     std::string channel_scratch_;
 
+    std::vector<PendingFrame> pending_;
+    std::string pending_bytes_;
+
     Statement insert_frame_;
     Statement insert_vectors_;
     Statement insert_keys_;
+    Statement insert_frames_batch_;
+    Statement insert_vectors_batch_;
+    Statement insert_keys_batch_;
     Statement insert_segment_;
 };
 
