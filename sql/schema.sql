@@ -42,7 +42,7 @@ CREATE TABLE skeletons(
   joint_count    INTEGER NOT NULL,          -- including End Sites
   channel_count  INTEGER NOT NULL,
   indexed        INTEGER NOT NULL,          -- 1 when all fifteen roles are mapped
-  missing_roles  TEXT,                      -- comma-separated roles, NULL when indexed
+  missing_roles  TEXT,                      -- comma-separated roles in role order, NULL when indexed
   UNIQUE (signature, up_axis, role_overrides)
 );
 
@@ -56,7 +56,9 @@ CREATE TABLE joints(
   offset_z      REAL NOT NULL,
   channels      TEXT NOT NULL,              -- e.g. 'Xposition Yposition Zposition Zrotation Xrotation Yrotation'
   first_channel INTEGER NOT NULL,           -- index of its first value in a frame's channel row
-  role          TEXT,                       -- METHOD §1 role, NULL if none
+                                            -- (End Sites: where the next joint's values start)
+  role          TEXT,                       -- METHOD §1 role ('left_wrist'), comma-separated when a
+                                            -- joint holds several, NULL if none
   PRIMARY KEY (skeleton_id, joint_index)
 ) WITHOUT ROWID;
 
@@ -74,8 +76,13 @@ CREATE INDEX clips_by_byte_size ON clips(byte_size);
 
 -- Raw channel values of every frame, exactly as parsed, so that a frame range
 -- can be exported again. Blob: one tag byte (4 = float32, 8 = float64), then
--- channel_count little-endian values. float32 is used only when every value of
--- the frame survives the round trip to float32 and back to its shortest text.
+-- channel_count little-endian values. float32 is used only when every value v
+-- of the frame survives the round trip: the shortest text of (float)v parses,
+-- as a double, back to exactly v. That holds for any value written with up to
+-- six significant digits ("93.523", "-2.47945e-15"), though such a value is
+-- rarely a float itself; so a float32 value is read back by writing the float
+-- in its shortest form and parsing that as a double (posesketch_frame_values
+-- does this and returns a frame's values as a JSON array).
 CREATE TABLE frames(
   clip_id  INTEGER NOT NULL,
   frame    INTEGER NOT NULL,                -- 0-based
@@ -142,8 +149,9 @@ CREATE VIEW part_segments(part, key, clip_id, start_frame, end_frame, frame_coun
   FROM segments AS s JOIN parts AS p USING (part);
 
 -- The views below decode frame_vectors and need the extension loaded
--- (posesketch_float reads the i-th float32 of a blob; posesketch_angles
--- computes METHOD §2's angles of one bone from the stored vectors).
+-- (posesketch_float reads the i-th float32 of a blob; posesketch_horizontal_deg
+-- and posesketch_vertical_deg compute METHOD §2's angles of one bone, given by
+-- number or name, from the stored vectors and the skeleton's up axis).
 CREATE VIEW root_vectors(clip_id, frame, x, y, z) AS
   SELECT clip_id, frame, posesketch_float(vectors, 0), posesketch_float(vectors, 1), posesketch_float(vectors, 2)
   FROM frame_vectors;
