@@ -1,11 +1,19 @@
-// The search of METHOD §5 over any SegmentSource. See search.h for how full
-// and partial matches are enumerated.
+// The search of METHOD §5 over a SegmentIndex. See search.h for what full and
+// partial matches are.
+//
+// Full matches are the runs of the drawn parts' combination index whose keys
+// are all candidates: found among the existing combinations, never by walking
+// per-part lists. With the paper ranking their frequencies are the run counts
+// of their combinations, so the top `limit` is read off the combinations in
+// frequency order. A partial level (k of the drawn parts) is the runs of every
+// k-part subset with candidate keys, minus the frames where a drawn part
+// outside the subset also has a candidate key (those belong to a higher
+// level); it is enumerated only when the levels above leave room.
 #include "search.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -13,20 +21,12 @@
 #include <unordered_map>
 #include <utility>
 
+#include "combination_index.h"
 #include "interval_join.h"
 #include "ranking.h"
 
 namespace posesketch {
 namespace {
-
-using Combination = std::pair<PartMask, std::array<PartKey, kPartCount>>;
-
-Combination combination_of(const MatchInterval& m) {
-    Combination c{m.parts, {}};
-    for (int p = 0; p < kPartCount; ++p)
-        if (m.parts & (1u << p)) c.second[p] = m.keys[p];
-    return c;
-}
 
 std::string part_names(PartMask mask) {
     std::string names;
@@ -50,20 +50,32 @@ void check_options(const SearchOptions& options) {
                                     std::to_string(options.tolerance_deg));
 }
 
-// Shared so that a part joined with an undrawn one passes through uncopied.
-using List = std::shared_ptr<const std::vector<MatchInterval>>;
+struct Candidates {
+    PartMask drawn = 0;
+    std::array<std::vector<PartKey>, kPartCount> keys;  // sorted; empty for undrawn parts
 
-// An unconstrained part (null) restricts nothing.
-List join(const List& a, const List& b) {
-    if (!a) return b;
-    if (!b) return a;
-    return std::make_shared<const std::vector<MatchInterval>>(interval_join(*a, *b));
-}
-
-struct Candidate {
-    MatchInterval match;
-    SearchResult result;
+    std::array<const std::vector<PartKey>*, kPartCount> pointers() const {
+        std::array<const std::vector<PartKey>*, kPartCount> out{};
+        for (int p = 0; p < kPartCount; ++p)
+            if (drawn & (1u << p)) out[p] = &keys[p];
+        return out;
+    }
+    bool allows(int part, PartKey key) const {
+        return std::binary_search(keys[part].begin(), keys[part].end(), key);
+    }
 };
+
+Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, double tolerance_deg) {
+    Candidates c;
+    for (int p = 0; p < kPartCount; ++p) {
+        const auto part = static_cast<Part>(p);
+        if (!sketch.constrained(part)) continue;
+        c.drawn |= part_bit(part);
+        c.keys[p] = candidate_keys(sketch, part, config, tolerance_deg);
+    }
+    if (!c.drawn) throw std::invalid_argument("sketch has nothing to match: no part is fully drawn");
+    return c;
+}
 
 // Fetches and scores the frames of a run against the drawing.
 class ShapeScorer {
@@ -83,6 +95,12 @@ public:
         return best_shape_fit(sketch_, buffer_, start_frame, up_axis(clip_id));
     }
 
+    void score(SearchResult& r) {
+        const ShapeFit f = fit(r.clip_id, r.start_frame, r.end_frame);
+        r.score = f.score;
+        r.best_frame = f.best_frame;
+    }
+
 private:
     UpAxis up_axis(std::int64_t clip_id) {
         auto it = up_axes_.find(clip_id);
@@ -96,113 +114,235 @@ private:
     std::unordered_map<std::int64_t, UpAxis> up_axes_;
 };
 
+class IndexSearch {
+public:
+    IndexSearch(const Sketch& sketch, const SearchOptions& options, const Candidates& candidates,
+                const SegmentIndex& index, FrameSource* frames)
+        : options_(options), candidates_(candidates), index_(index) {
+        if (frames) scorer_.emplace(sketch, *frames);
+        limit_ = static_cast<std::size_t>(options.limit);
+    }
+
+    std::vector<SearchResult> run(SearchCounts& counts) {
+        const PartMask drawn = candidates_.drawn;
+        const long full = full_level();
+        counts.full_matches = full;
+        counts.lowest_level = part_count(drawn);
+        long seen = full;
+        for (int level = part_count(drawn) - 1; level >= 1 && seen < options_.limit; --level) {
+            const long n = partial_level(level);
+            counts.partial_matches += n;
+            counts.lowest_level = level;
+            seen += n;
+        }
+        return finish();
+    }
+
+private:
+    SearchResult make(PartMask parts, const CombinationRun& run, long frequency) const {
+        SearchResult r;
+        r.clip_id = index_.clip_id(run.clip);
+        r.start_frame = run.start_frame;
+        r.end_frame = run.end_frame;
+        r.matched_parts = part_count(parts);
+        r.frequency = frequency;
+        r.score = std::numeric_limits<double>::quiet_NaN();
+        r.best_frame = r.start_frame + (r.end_frame - r.start_frame) / 2;
+        return r;
+    }
+
+    std::size_t room() const { return limit_ > out_.size() ? limit_ - out_.size() : 0; }
+
+    // Sorts a level's results and keeps what fits.
+    void take(std::vector<SearchResult>& level, std::vector<PartMask>& masks) {
+        std::vector<std::size_t> order(level.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        const std::size_t keep = std::min(room(), order.size());
+        const auto before = [&](std::size_t a, std::size_t b) {
+            return ranks_before(level[a], level[b], options_.rank);
+        };
+        std::partial_sort(order.begin(), order.begin() + keep, order.end(), before);
+        for (std::size_t i = 0; i < keep; ++i) {
+            out_.push_back(std::move(level[order[i]]));
+            out_masks_.push_back(masks[order[i]]);
+        }
+    }
+
+    long full_level() {
+        const PartMask drawn = candidates_.drawn;
+        const CombinationIndex& combos = index_.combinations(drawn);
+        found_.clear();
+        combos.matching(candidates_.pointers(), found_);
+        struct Group {
+            const Combination* combination;
+            long frequency;
+        };
+        std::vector<Group> groups;
+        long total = 0;
+        for (const Combination* c : found_) {
+            const long n = static_cast<long>(combos.runs_at_least(*c, options_.min_frames));
+            if (n == 0) continue;
+            groups.push_back({c, n});
+            total += n;
+        }
+
+        std::vector<SearchResult> level;
+        std::vector<PartMask> masks;
+        if (options_.rank == RankMode::shape) {
+            // Every full match competes on its score: all are scored.
+            level.reserve(static_cast<std::size_t>(total));
+            for (const Group& g : groups)
+                for (auto r = combos.runs_begin(*g.combination), e = r + g.frequency; r != e; ++r) {
+                    level.push_back(make(drawn, *r, g.frequency));
+                    scorer_->score(level.back());
+                }
+            masks.assign(level.size(), drawn);
+            take(level, masks);
+            return total;
+        }
+
+        // Paper ranking: frequency first, so whole combinations of higher
+        // frequency come before any of lower; only the tier where `limit` is
+        // reached needs its runs compared, and then only each combination's
+        // longest ones (its runs are kept longest first).
+        std::stable_sort(groups.begin(), groups.end(),
+                         [](const Group& a, const Group& b) { return a.frequency > b.frequency; });
+        for (std::size_t i = 0; i < groups.size() && room() > 0;) {
+            std::size_t j = i;
+            while (j < groups.size() && groups[j].frequency == groups[i].frequency) ++j;
+            const std::size_t per_group = std::min<std::size_t>(room(), groups[i].frequency);
+            level.clear();
+            for (std::size_t g = i; g < j; ++g)
+                for (auto r = combos.runs_begin(*groups[g].combination), e = r + per_group; r != e; ++r)
+                    level.push_back(make(drawn, *r, groups[g].frequency));
+            masks.assign(level.size(), drawn);
+            take(level, masks);
+            i = j;
+        }
+        return total;
+    }
+
+    // Enumerates every result with exactly `level` matched parts; returns how many.
+    long partial_level(int level) {
+        const PartMask drawn = candidates_.drawn;
+        std::vector<SearchResult> results;
+        std::vector<PartMask> masks;
+        for (PartMask subset = drawn; subset; subset = (subset - 1) & drawn) {
+            if (part_count(subset) != level) continue;
+            const CombinationIndex& combos = index_.combinations(subset);
+            found_.clear();
+            combos.matching(candidates_.pointers(), found_);
+            const PartMask others = drawn & ~subset;
+            for (const Combination* c : found_) {
+                const std::size_t first = results.size();
+                const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
+                for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r)
+                    pieces_outside(*r, others, subset, results);
+                const long frequency = static_cast<long>(results.size() - first);
+                for (std::size_t i = first; i < results.size(); ++i) results[i].frequency = frequency;
+            }
+            masks.resize(results.size(), subset);
+        }
+        const long n = static_cast<long>(results.size());
+        if (options_.rank == RankMode::shape)
+            for (auto& r : results) scorer_->score(r);
+        take(results, masks);
+        return n;
+    }
+
+    // The frames of a run where no part of `others` has a candidate key, as
+    // results of `subset` (frequency filled in by the caller).
+    void pieces_outside(const CombinationRun& run, PartMask others, PartMask subset,
+                        std::vector<SearchResult>& out) {
+        covered_.clear();
+        for (int q = 0; q < kPartCount; ++q) {
+            if (!(others & (1u << q))) continue;
+            const auto* first = index_.begin(static_cast<Part>(q), run.clip);
+            const auto* last = index_.end(static_cast<Part>(q), run.clip);
+            // A part's segments are disjoint and ordered, so their ends are ordered too.
+            first = std::lower_bound(first, last, run.start_frame,
+                                     [](const IndexedSegment& s, std::int32_t f) { return s.end_frame < f; });
+            for (; first != last && first->start_frame <= run.end_frame; ++first)
+                if (candidates_.allows(q, first->key))
+                    covered_.push_back({std::max(first->start_frame, run.start_frame),
+                                        std::min(first->end_frame, run.end_frame)});
+        }
+        std::sort(covered_.begin(), covered_.end());
+        std::int32_t from = run.start_frame;
+        const auto emit = [&](std::int32_t lo, std::int32_t hi) {
+            if (long(hi) - lo + 1 < options_.min_frames) return;
+            out.push_back(make(subset, CombinationRun{run.clip, lo, hi}, 0));
+        };
+        for (const auto& [lo, hi] : covered_) {
+            if (lo > from) emit(from, lo - 1);
+            from = std::max(from, hi + 1);
+        }
+        if (from <= run.end_frame) emit(from, run.end_frame);
+    }
+
+    std::vector<SearchResult> finish() {
+        const std::string unconstrained = part_names(~candidates_.drawn & ((1u << kPartCount) - 1));
+        for (std::size_t i = 0; i < out_.size(); ++i) {
+            SearchResult& r = out_[i];
+            r.rank = static_cast<long>(i) + 1;
+            r.parts = part_names(out_masks_[i]);
+            r.unconstrained = unconstrained;
+            if (options_.rank == RankMode::paper && scorer_) scorer_->score(r);
+        }
+        return std::move(out_);
+    }
+
+    const SearchOptions& options_;
+    const Candidates& candidates_;
+    const SegmentIndex& index_;
+    std::optional<ShapeScorer> scorer_;
+    std::size_t limit_ = 0;
+    std::vector<SearchResult> out_;
+    std::vector<PartMask> out_masks_;
+    std::vector<const Combination*> found_;
+    std::vector<std::pair<std::int32_t, std::int32_t>> covered_;
+};
+
+void check_frames(const SearchOptions& options, const FrameSource* frames) {
+    if (options.rank == RankMode::shape && !frames)
+        throw std::invalid_argument(
+            "rank \"shape\" needs the frames' bone vectors, and none are available");
+}
+
 }  // namespace
+
+std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
+                                 const IndexConfig& config, const SegmentIndex& index,
+                                 FrameSource* frames, SearchCounts* counts) {
+    check_options(options);
+    check_frames(options, frames);
+    const Candidates candidates = candidates_of(sketch, config, options.tolerance_deg);
+    SearchCounts seen;
+    auto results = IndexSearch(sketch, options, candidates, index, frames).run(seen);
+    if (counts) *counts = seen;
+    return results;
+}
 
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
                                  FrameSource* frames) {
     check_options(options);
-    if (options.rank == RankMode::shape && !frames)
-        throw std::invalid_argument(
-            "rank \"shape\" needs the frames' bone vectors, and none are available");
-
-    // Per drawn part: the union of its segments over every candidate key.
-    PartMask drawn = 0;
-    std::array<List, kPartCount> per_part;
+    check_frames(options, frames);
+    const Candidates candidates = candidates_of(sketch, config, options.tolerance_deg);
+    // Only candidate segments can take part in a match or cover a frame.
+    SegmentIndex index;
     std::vector<ClipInterval> found;
     for (int p = 0; p < kPartCount; ++p) {
-        const auto part = static_cast<Part>(p);
-        if (!sketch.constrained(part)) continue;
-        drawn |= part_bit(part);
-        const auto keys = candidate_keys(sketch, part, config, options.tolerance_deg);
-        found.clear();
-        for (PartKey key : keys) segments.lookup(part, key, found);
-        per_part[p] = std::make_shared<const std::vector<MatchInterval>>(union_of_segments(part, found));
-    }
-    if (!drawn)
-        throw std::invalid_argument("sketch has nothing to match: no part is fully drawn");
-
-    const auto part_list = [&](Part p) -> const List& { return per_part[static_cast<int>(p)]; };
-    const List arms = join(part_list(Part::right_arm), part_list(Part::left_arm));
-    const List legs = join(part_list(Part::right_leg), part_list(Part::left_leg));
-    const List limbs = join(arms, legs);
-    const List full = join(limbs, part_list(Part::torso));
-
-    std::vector<MatchInterval> matches;
-    matches.reserve(full->size());
-    for (const auto& m : *full)
-        if (m.frame_count() >= options.min_frames) matches.push_back(m);
-
-    if (static_cast<long>(matches.size()) < options.limit && part_count(drawn) > 1) {
-        std::vector<const std::vector<MatchInterval>*> lists;
-        for (const auto& l : per_part)
-            if (l) lists.push_back(l.get());
-        const auto pieces = overlay(lists);
-        matches.reserve(matches.size() + pieces.size());
-        for (const auto& piece : pieces)
-            if (piece.parts != drawn && piece.frame_count() >= options.min_frames)
-                matches.push_back(piece);
-    }
-
-    std::map<Combination, long> frequency;
-    for (const auto& m : matches) ++frequency[combination_of(m)];
-
-    // Only the levels (numbers of matched parts) that reach into the first
-    // `limit` results need scoring; every lower level ranks after them all.
-    std::stable_sort(matches.begin(), matches.end(), [](const MatchInterval& a, const MatchInterval& b) {
-        return part_count(a.parts) > part_count(b.parts);
-    });
-    std::size_t needed = 0;
-    while (needed < matches.size()) {
-        const int level = part_count(matches[needed].parts);
-        if (static_cast<long>(needed) >= options.limit) break;
-        while (needed < matches.size() && part_count(matches[needed].parts) == level) ++needed;
-    }
-
-    std::optional<ShapeScorer> scorer;
-    if (frames) scorer.emplace(sketch, *frames);
-
-    std::vector<Candidate> candidates;
-    candidates.reserve(needed);
-    for (std::size_t i = 0; i < needed; ++i) {
-        const MatchInterval& m = matches[i];
-        Candidate c{m, {}};
-        c.result.clip_id = m.clip_id;
-        c.result.start_frame = m.start_frame;
-        c.result.end_frame = m.end_frame;
-        c.result.matched_parts = part_count(m.parts);
-        c.result.frequency = frequency[combination_of(m)];
-        c.result.score = std::numeric_limits<double>::quiet_NaN();
-        c.result.best_frame = m.start_frame + (m.end_frame - m.start_frame) / 2;
-        if (options.rank == RankMode::shape) {
-            const ShapeFit fit = scorer->fit(m.clip_id, m.start_frame, m.end_frame);
-            c.result.score = fit.score;
-            c.result.best_frame = fit.best_frame;
+        for (PartKey key : candidates.keys[p]) {
+            found.clear();
+            segments.lookup(static_cast<Part>(p), key, found);
+            for (const ClipInterval& s : found)
+                index.add(static_cast<Part>(p), s.key, s.clip_id, s.start_frame, s.end_frame);
         }
-        candidates.push_back(std::move(c));
     }
-
-    std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
-        return ranks_before(a.result, b.result, options.rank);
-    });
-    if (static_cast<long>(candidates.size()) > options.limit) candidates.resize(options.limit);
-
-    const std::string unconstrained = part_names(~drawn & ((1u << kPartCount) - 1));
-    std::vector<SearchResult> results;
-    results.reserve(candidates.size());
-    for (auto& c : candidates) {
-        SearchResult r = std::move(c.result);
-        r.rank = static_cast<long>(results.size()) + 1;
-        r.parts = part_names(c.match.parts);
-        r.unconstrained = unconstrained;
-        if (options.rank == RankMode::paper && scorer) {
-            const ShapeFit fit = scorer->fit(r.clip_id, r.start_frame, r.end_frame);
-            r.score = fit.score;
-            r.best_frame = fit.best_frame;
-        }
-        results.push_back(std::move(r));
-    }
-    return results;
+    index.finish();
+    SearchCounts seen;
+    return IndexSearch(sketch, options, candidates, index, frames).run(seen);
 }
 
 }  // namespace posesketch

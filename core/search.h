@@ -12,6 +12,7 @@
 #include "body_frame.h"
 #include "index_config.h"
 #include "part_keys.h"
+#include "segment_index.h"
 #include "sketch.h"
 
 namespace posesketch {
@@ -88,8 +89,31 @@ struct SearchResult {
 // and the same key for each of them. Ranking: ranking.h. Throws
 // std::invalid_argument for bad options or a sketch that constrains nothing,
 // std::runtime_error for an inconsistent index.
+//
+// Levels (numbers of matched parts) are enumerated from the top down and the
+// search stops at the first level that fills `limit`: lower levels rank after
+// every result of it. When a FrameSource is given, the paper ranking scores
+// only the returned results; the shape ranking scores every result of the
+// levels it enumerates.
+//
+// This form looks up every candidate key of every drawn part and indexes only
+// those segments for this one search.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
                                  FrameSource* frames);
+
+// What a search saw, for benchmarks and diagnostics.
+struct SearchCounts {
+    long full_matches = 0;     // over the whole database, after min_frames
+    long partial_matches = 0;  // of the partial levels enumerated (0 when none was needed)
+    int lowest_level = 0;      // fewest matched parts enumerated
+};
+
+// The same search over every segment of a database held in memory
+// (segment_index.h), built once and reused by many searches: its cost follows
+// the number of results at the levels it enumerates, not the database's size.
+std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
+                                 const IndexConfig& config, const SegmentIndex& index,
+                                 FrameSource* frames, SearchCounts* counts = nullptr);
 
 }  // namespace posesketch

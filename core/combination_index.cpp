@@ -1,0 +1,139 @@
+#include "combination_index.h"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace posesketch {
+namespace {
+
+using Keys = std::array<PartKey, kPartCount>;
+
+struct KeysHash {
+    std::size_t operator()(const Keys& k) const {
+        std::uint64_t h = 0x9e3779b97f4a7c15ull;
+        for (PartKey key : k) {
+            h ^= static_cast<std::uint64_t>(key) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+            h *= 0xff51afd7ed558ccdull;
+        }
+        return static_cast<std::size_t>(h ^ (h >> 33));
+    }
+};
+
+bool longer_then_earlier(const CombinationRun& a, const CombinationRun& b) {
+    const long da = a.frame_count(), db = b.frame_count();
+    if (da != db) return da > db;
+    if (a.clip != b.clip) return a.clip < b.clip;
+    return a.start_frame < b.start_frame;
+}
+
+}  // namespace
+
+CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts) : parts_(parts) {
+    std::vector<Part> members;
+    for (int p = 0; p < kPartCount; ++p)
+        if (parts & (1u << p)) members.push_back(static_cast<Part>(p));
+    if (members.empty()) throw std::invalid_argument("CombinationIndex: no parts");
+
+    // Each run tagged with its combination's number in order of appearance.
+    std::unordered_map<Keys, std::uint32_t, KeysHash> numbers;
+    std::vector<Keys> keys_of;
+    std::vector<CombinationRun> runs;
+    std::vector<std::uint32_t> run_combination;
+
+    const std::size_t n = members.size();
+    std::array<const IndexedSegment*, kPartCount> at{}, stop{};
+    for (std::uint32_t clip = 0; clip < segments.clip_count(); ++clip) {
+        bool empty = false;
+        for (std::size_t m = 0; m < n; ++m) {
+            at[m] = segments.begin(members[m], clip);
+            stop[m] = segments.end(members[m], clip);
+            empty |= at[m] == stop[m];
+        }
+        if (empty) continue;
+        for (;;) {
+            std::int32_t lo = at[0]->start_frame, hi = at[0]->end_frame;
+            for (std::size_t m = 1; m < n; ++m) {
+                lo = std::max(lo, at[m]->start_frame);
+                hi = std::min(hi, at[m]->end_frame);
+            }
+            if (lo <= hi) {
+                Keys keys{};
+                for (std::size_t m = 0; m < n; ++m) keys[static_cast<int>(members[m])] = at[m]->key;
+                auto [it, added] = numbers.try_emplace(keys, static_cast<std::uint32_t>(keys_of.size()));
+                if (added) keys_of.push_back(keys);
+                runs.push_back({clip, lo, hi});
+                run_combination.push_back(it->second);
+            }
+            // Segments ending at hi cannot meet anything later; at least one does.
+            bool done = false;
+            for (std::size_t m = 0; m < n; ++m)
+                if (at[m]->end_frame == hi && ++at[m] == stop[m]) done = true;
+            if (done) break;
+        }
+    }
+
+    // Combinations in key order, each one's runs together (a counting sort).
+    std::vector<std::uint32_t> order(keys_of.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys_of[a] < keys_of[b]; });
+    std::vector<std::uint32_t> position(keys_of.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) position[order[i]] = i;
+    std::vector<std::uint32_t> first(keys_of.size() + 1, 0);
+    for (std::uint32_t c : run_combination) ++first[position[c] + 1];
+    for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+    combinations_.resize(keys_of.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i)
+        combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i]};
+    runs_.resize(runs.size());
+    std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t r = 0; r < runs.size(); ++r) runs_[fill[position[run_combination[r]]]++] = runs[r];
+    for (const Combination& c : combinations_)
+        std::sort(runs_.begin() + c.first_run, runs_.begin() + c.first_run + c.run_count, longer_then_earlier);
+}
+
+void CombinationIndex::matching(const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                                std::vector<const Combination*>& out) const {
+    for (int p = 0; p < kPartCount; ++p)
+        if ((parts_ & (1u << p)) && !candidates[p])
+            throw std::invalid_argument("CombinationIndex::matching: no candidates for a part of the set");
+    match_from(0, 0, combinations_.size(), candidates, out);
+}
+
+// Combinations [lo, hi) agree on every part before `part`; narrow by its candidates.
+void CombinationIndex::match_from(int part, std::size_t lo, std::size_t hi,
+                                  const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                                  std::vector<const Combination*>& out) const {
+    while (part < kPartCount && !(parts_ & (1u << part))) ++part;
+    if (lo >= hi) return;
+    if (part == kPartCount) {
+        for (std::size_t i = lo; i < hi; ++i) out.push_back(&combinations_[i]);
+        return;
+    }
+    const auto begin = combinations_.begin();
+    std::size_t from = lo;
+    for (PartKey key : *candidates[part]) {
+        const auto first = std::lower_bound(begin + from, begin + hi, key, [&](const Combination& c, PartKey k) {
+            return c.keys[part] < k;
+        });
+        const auto last = std::upper_bound(first, begin + hi, key, [&](PartKey k, const Combination& c) {
+            return k < c.keys[part];
+        });
+        match_from(part + 1, first - begin, last - begin, candidates, out);
+        from = last - begin;
+        if (from >= hi) break;
+    }
+}
+
+std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frames) const {
+    const auto first = runs_begin(c), last = runs_end(c);
+    return std::partition_point(first, last, [&](const CombinationRun& r) { return r.frame_count() >= min_frames; }) -
+           first;
+}
+
+std::size_t CombinationIndex::memory_bytes() const {
+    return combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
+}
+
+}  // namespace posesketch

@@ -1,0 +1,68 @@
+// The runs of one set of parts, grouped by the keys the parts hold there.
+//
+// A run is a maximal stretch of frames of one clip over which every part of
+// the set has a stored segment and none of them changes its key: the time
+// intersection of those parts' segments (METHOD §5's joins), over the whole
+// database. A database holds few distinct key combinations (they come from
+// the poses people hold), so a search finds the combinations its candidate
+// keys allow among the existing ones and reads only their runs.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "part_keys.h"
+#include "roles.h"
+#include "segment_index.h"
+
+namespace posesketch {
+
+struct CombinationRun {
+    std::uint32_t clip;  // dense clip number (SegmentIndex)
+    std::int32_t start_frame;
+    std::int32_t end_frame;  // inclusive
+
+    long frame_count() const { return long(end_frame) - start_frame + 1; }
+};
+
+struct Combination {
+    std::array<PartKey, kPartCount> keys;  // 0 for parts outside the set
+    std::uint32_t first_run;
+    std::uint32_t run_count;
+};
+
+class CombinationIndex {
+public:
+    CombinationIndex(const SegmentIndex& segments, PartMask parts);
+
+    PartMask parts() const { return parts_; }
+
+    // Combinations whose key of every part of the set is among that part's
+    // candidates (each list sorted); appended in key order.
+    void matching(const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                  std::vector<const Combination*>& out) const;
+
+    // A combination's runs, longest first, then by (clip, start): the paper's
+    // order among results of equal frequency.
+    const CombinationRun* runs_begin(const Combination& c) const { return runs_.data() + c.first_run; }
+    const CombinationRun* runs_end(const Combination& c) const { return runs_begin(c) + c.run_count; }
+    // How many of its runs last at least min_frames.
+    std::size_t runs_at_least(const Combination& c, long min_frames) const;
+
+    std::size_t combination_count() const { return combinations_.size(); }
+    std::size_t run_count() const { return runs_.size(); }
+    std::size_t memory_bytes() const;
+
+private:
+    void match_from(int part, std::size_t lo, std::size_t hi,
+                    const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                    std::vector<const Combination*>& out) const;
+
+    PartMask parts_;
+    std::vector<Combination> combinations_;  // sorted by keys, in Part order
+    std::vector<CombinationRun> runs_;
+};
+
+}  // namespace posesketch

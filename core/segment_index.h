@@ -1,0 +1,80 @@
+// The segments of a database held in memory for searching (METHOD §5): per
+// part, every segment laid out clip by clip in time order, and, built on first
+// use, the runs over which a set of parts keeps its keys, grouped by those
+// keys (combination_index.h).
+//
+// The segments table answers "which segments have this key", one row at a
+// time; a search needs "which runs have one of these key combinations" and
+// "what does part q do in clip c around frames a..b". Holding both layouts in
+// memory makes a search cost what its answer costs, not what the database
+// holds. Clips are numbered densely in increasing clip_id order, so that the
+// dense order is the clip_id order the ranking breaks ties by.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "part_keys.h"
+#include "roles.h"
+
+namespace posesketch {
+
+class CombinationIndex;
+using PartMask = unsigned;  // bit p set = Part p
+
+struct IndexedSegment {
+    std::int32_t start_frame;
+    std::int32_t end_frame;  // inclusive
+    PartKey key;
+};
+
+class SegmentIndex {
+public:
+    SegmentIndex();
+    ~SegmentIndex();
+    SegmentIndex(const SegmentIndex&) = delete;
+    SegmentIndex& operator=(const SegmentIndex&) = delete;
+
+    // Adds one stored segment, in any order. Frames must fit 32 bits.
+    void add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame);
+    // Lays the segments out; call once, after the last add(). Throws
+    // std::runtime_error naming the part, clip and frames when a segment ends
+    // before it starts or two segments of one part overlap (the index is
+    // broken), or std::invalid_argument for frames beyond 32 bits.
+    void finish();
+
+    std::size_t clip_count() const { return clip_ids_.size(); }
+    std::int64_t clip_id(std::uint32_t clip) const { return clip_ids_[clip]; }
+    std::size_t segment_count() const;
+
+    // The segments of one part in one clip (dense number), ordered by start.
+    const IndexedSegment* begin(Part part, std::uint32_t clip) const;
+    const IndexedSegment* end(Part part, std::uint32_t clip) const;
+
+    // The runs of the parts in `parts` (non-empty), built on the first call
+    // for that set and kept. Safe to call from several threads.
+    const CombinationIndex& combinations(PartMask parts) const;
+
+    // Bytes held, the combination indexes built so far included.
+    std::size_t memory_bytes() const;
+
+private:
+    struct Pending {
+        std::int64_t clip_id;
+        std::int32_t start_frame, end_frame;
+        PartKey key;
+    };
+    std::array<std::vector<Pending>, kPartCount> pending_;
+    std::vector<std::int64_t> clip_ids_;
+    std::array<std::vector<IndexedSegment>, kPartCount> segments_;
+    std::array<std::vector<std::uint32_t>, kPartCount> clip_starts_;  // clip_count + 1 offsets
+    mutable std::mutex combinations_mutex_;
+    mutable std::array<std::unique_ptr<CombinationIndex>, 1u << kPartCount> combinations_;
+    bool finished_ = false;
+};
+
+}  // namespace posesketch
