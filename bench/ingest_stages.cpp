@@ -4,11 +4,14 @@
 // vector, angles), keys + segments, and the whole of process_clip with a sink
 // that stores nothing. Each stage is timed over every clip on its own inputs,
 // prepared beforehand, so one stage's figure holds none of another's work.
+// Thread CPU time is reported beside wall time: on a shared machine it is the
+// steadier of the two.
 //
 //   posesketch-bench-ingest-stages [--repeat N] PATH...   (files or folders)
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +38,21 @@ namespace {
 using namespace posesketch;
 using Clock = std::chrono::steady_clock;
 
+// Both clocks at once: wall time, and this thread's CPU time, which a machine
+// shared with other work disturbs far less (time spent descheduled is not in it).
+struct Stamp {
+    Clock::time_point wall;
+    double cpu;
+};
+
+double thread_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + ts.tv_nsec * 1e-9;
+}
+
+Stamp now() { return {Clock::now(), thread_cpu_seconds()}; }
+
 struct LoadedClip {
     std::string path;
     std::string bytes;
@@ -45,8 +63,14 @@ constexpr std::array<const char*, kStageCount> kStageNames = {
     "hash (SHA-256)", "parse", "kinematics", "features (vectors, r, angles)",
     "keys + segments", "process_clip, nothing stored"};
 
-double seconds_since(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
+struct Elapsed {
+    double wall = 0.0, cpu = 0.0;
+};
+
+void add_since(const Stamp& start, Elapsed& total) {
+    const Stamp end = now();
+    total.wall += std::chrono::duration<double>(end.wall - start.wall).count();
+    total.cpu += end.cpu - start.cpu;
 }
 
 // Counts what the pipeline hands over, so that none of it is optimised away.
@@ -66,7 +90,7 @@ public:
 };
 
 struct Totals {
-    std::array<double, kStageCount> seconds{};
+    std::array<Elapsed, kStageCount> elapsed{};
     long frames = 0;
     long indexed_frames = 0;
     long segments = 0;
@@ -81,13 +105,13 @@ void run_once(const std::vector<LoadedClip>& clips, const IndexConfig& config, T
     std::vector<BoneAngles> angles;
 
     for (const LoadedClip& clip : clips) {
-        auto start = Clock::now();
+        auto start = now();
         Sha256 sha;
         sha.update(clip.bytes.data(), clip.bytes.size());
         t.checksum += sha.finish()[0];
-        t.seconds[kHash] += seconds_since(start);
+        add_since(start, t.elapsed[kHash]);
 
-        start = Clock::now();
+        start = now();
         MemorySource source(clip.bytes);
         BvhReader reader(source, clip.path);
         const Skeleton& skeleton = reader.read_header();
@@ -96,7 +120,7 @@ void run_once(const std::vector<LoadedClip>& clips, const IndexConfig& config, T
         values.resize(static_cast<std::size_t>(motion.frame_count) * channels + channels);
         long frames = 0;
         while (reader.next_frame(values.data() + frames * channels)) ++frames;
-        t.seconds[kParse] += seconds_since(start);
+        add_since(start, t.elapsed[kParse]);
         t.frames += frames;
 
         const RigMapping mapping = map_rig(skeleton);
@@ -104,12 +128,12 @@ void run_once(const std::vector<LoadedClip>& clips, const IndexConfig& config, T
         t.indexed_frames += frames;
 
         ForwardKinematics kinematics(skeleton);
-        start = Clock::now();
+        start = now();
         for (long f = 0; f < frames; ++f) {
             kinematics.solve(values.data() + f * channels, world);
             t.checksum += world.back().x;
         }
-        t.seconds[kKinematics] += seconds_since(start);
+        add_since(start, t.elapsed[kKinematics]);
 
         // Untimed: the positions the feature stage reads.
         all_world.resize(static_cast<std::size_t>(frames));
@@ -117,33 +141,33 @@ void run_once(const std::vector<LoadedClip>& clips, const IndexConfig& config, T
 
         features.resize(static_cast<std::size_t>(frames));
         angles.resize(static_cast<std::size_t>(frames));
-        start = Clock::now();
+        start = now();
         for (long f = 0; f < frames; ++f) {
             features[f] = extract_bone_frame(mapping, all_world[f], UpAxis::y,
                                              f > 0 ? &features[f - 1].root_vector : nullptr);
             angles[f] = compute_angles(features[f], UpAxis::y);
         }
-        t.seconds[kFeatures] += seconds_since(start);
+        add_since(start, t.elapsed[kFeatures]);
 
-        start = Clock::now();
+        start = now();
         long segments = 0;
         SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, motion.frame_time),
                                [&segments](const Segment&) { ++segments; });
         for (long f = 0; f < frames; ++f) builder.add_frame(frame_keys(angles[f], config));
         builder.finish();
-        t.seconds[kKeysSegments] += seconds_since(start);
+        add_since(start, t.elapsed[kKeysSegments]);
         t.segments += segments;
     }
 
     CountingSink sink;
     ClipOptions options;
     options.index = config;
-    const auto start = Clock::now();
+    const auto start = now();
     for (const LoadedClip& clip : clips) {
         MemorySource source(clip.bytes);
         process_clip(source, clip.path, options, sink);
     }
-    t.seconds[kPipeline] += seconds_since(start);
+    add_since(start, t.elapsed[kPipeline]);
     t.checksum += sink.checksum + static_cast<double>(sink.segments);
 }
 
@@ -205,34 +229,36 @@ int main(int argc, char** argv) {
         for (const LoadedClip& c : clips) bytes += c.bytes.size();
 
         const IndexConfig config;
-        std::array<std::vector<double>, kStageCount> ns_per_frame;
+        std::array<std::vector<double>, kStageCount> cpu_ns, wall_ns;
         Totals last;
         for (int r = 0; r < repeat; ++r) {
             Totals t;
             run_once(clips, config, t);
             for (int s = 0; s < kStageCount; ++s) {
                 const long frames = (s == kHash || s == kParse || s == kPipeline) ? t.frames : t.indexed_frames;
-                ns_per_frame[s].push_back(frames ? t.seconds[s] * 1e9 / frames : 0.0);
+                cpu_ns[s].push_back(frames ? t.elapsed[s].cpu * 1e9 / frames : 0.0);
+                wall_ns[s].push_back(frames ? t.elapsed[s].wall * 1e9 / frames : 0.0);
             }
             last = t;
         }
 
-        std::printf("%zu clips, %ld frames (%ld indexed), %.1f MB, %d runs; ns per frame:\n",
+        std::printf("%zu clips, %ld frames (%ld indexed), %.1f MB, %d runs; ns per frame, medians:\n",
                     clips.size(), last.frames, last.indexed_frames, bytes / 1e6, repeat);
-        std::printf("  %-34s %9s %9s\n", "stage", "median", "min");
-        std::array<double, kStageCount> med{};
+        std::printf("  %-34s %9s %9s\n", "stage", "CPU", "wall");
+        std::array<double, kStageCount> cpu{}, wall{};
         for (int s = 0; s < kStageCount; ++s) {
-            med[s] = median(ns_per_frame[s]);
-            const double lo = *std::min_element(ns_per_frame[s].begin(), ns_per_frame[s].end());
+            cpu[s] = median(cpu_ns[s]);
+            wall[s] = median(wall_ns[s]);
             if (s == kPipeline) {
-                std::printf("  %-34s %9.1f %9s\n", "index = features + keys + segments",
-                            med[kFeatures] + med[kKeysSegments], "");
+                std::printf("  %-34s %9.1f %9.1f\n", "index = features + keys + segments",
+                            cpu[kFeatures] + cpu[kKeysSegments], wall[kFeatures] + wall[kKeysSegments]);
             }
-            std::printf("  %-34s %9.1f %9.1f\n", kStageNames[s], med[s], lo);
+            std::printf("  %-34s %9.1f %9.1f\n", kStageNames[s], cpu[s], wall[s]);
         }
-        std::printf("  process_clip: %.0f frames/s, %.1f MB/s; %ld segments (checksum %.3g)\n",
-                    1e9 / med[kPipeline], bytes / 1e6 / (med[kPipeline] * last.frames / 1e9),
-                    last.segments, last.checksum);
+        std::printf("  process_clip: %.0f frames per CPU-s (%.0f per wall s), %.1f MB per CPU-s;"
+                    " %ld segments (checksum %.3g)\n",
+                    1e9 / cpu[kPipeline], 1e9 / wall[kPipeline],
+                    bytes / 1e6 / (cpu[kPipeline] * last.frames / 1e9), last.segments, last.checksum);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "posesketch-bench-ingest-stages: %s\n", e.what());
         return 1;
