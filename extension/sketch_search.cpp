@@ -8,8 +8,11 @@
 //
 // A NULL sketch gives no rows (as json_each(NULL) does); a bad one is an SQL
 // error naming the problem. Each call runs the whole search in xFilter and
-// the cursor walks the ranked results; the lookup statements are prepared
-// once per connection and kept in the table object.
+// the cursor walks the ranked results. The segments are read into memory on
+// the first search of a connection and again only after the database changed
+// (segment_index_cache.h); the statements are prepared once per connection
+// and kept in the table object. With the paper ranking, score and best_frame
+// are computed when a row's column is first read.
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -21,7 +24,9 @@
 
 #include "database.h"
 #include "frame_encoding.h"
+#include "ranking.h"
 #include "search.h"
+#include "segment_index_cache.h"
 #include "sketch.h"
 #include "sqlite_api.h"
 #include "statement.h"
@@ -46,58 +51,6 @@ constexpr int kHasOptions = 2;
 struct ClipInfo {
     double frame_time = 0.0;
     UpAxis up = UpAxis::y;
-};
-
-// What the connection keeps between searches.
-class SearchTableState {
-public:
-    explicit SearchTableState(sqlite3* db) : db_(db) {}
-
-    sqlite3* db() const { return db_; }
-
-    // Prepared on the first search rather than at connect time: the schema
-    // may only be created (by the first import) after the extension loads.
-    void prepare() {
-        // Each one separately: a failure (a table missing) leaves the others for the next try.
-        if (!segments_)
-            segments_.emplace(db_,
-                          "SELECT clip_id, start_frame, end_frame FROM segments "
-                          "WHERE part = ?1 AND key = ?2 ORDER BY clip_id, start_frame",
-                          true);
-        if (!frames_)
-            frames_.emplace(db_,
-                        "SELECT frame, vectors FROM frame_vectors "
-                        "WHERE clip_id = ?1 AND frame BETWEEN ?2 AND ?3 ORDER BY frame",
-                        true);
-        if (!clip_)
-            clip_.emplace(db_,
-                      "SELECT c.frame_time, k.up_axis FROM clips AS c "
-                      "JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id WHERE c.clip_id = ?1",
-                      true);
-    }
-
-    Statement& segments() { return *segments_; }
-    Statement& frames() { return *frames_; }
-    Statement& clip() { return *clip_; }
-
-private:
-    sqlite3* db_;
-    std::optional<Statement> segments_, frames_, clip_;
-};
-
-class SqlSegments : public SegmentSource {
-public:
-    explicit SqlSegments(Statement& query) : query_(query) {}
-    void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) override {
-        query_.reset();
-        query_.bind(1, static_cast<std::int64_t>(part)).bind(2, static_cast<std::int64_t>(key));
-        while (query_.step())
-            out.push_back({query_.column_int64(0), static_cast<long>(query_.column_int64(1)),
-                           static_cast<long>(query_.column_int64(2)), key});
-    }
-
-private:
-    Statement& query_;
 };
 
 class SqlFrames : public FrameSource {
@@ -140,21 +93,65 @@ public:
         return clips_.emplace(clip_id, info).first->second;
     }
 
+    void forget_clips() { clips_.clear(); }
+
 private:
     Statement& frames_;
     Statement& clip_;
     std::unordered_map<std::int64_t, ClipInfo> clips_;
 };
 
+// What the connection keeps between searches: the segments in memory
+// (segment_index_cache.h), the clips' details and the lookup statements.
+class SearchTableState {
+public:
+    explicit SearchTableState(sqlite3* db) : db_(db), index_(db) {}
+
+    sqlite3* db() const { return db_; }
+    SegmentIndexCache& index() { return index_; }
+
+    // Prepared on the first search rather than at connect time: the schema
+    // may only be created (by the first import) after the extension loads.
+    // Call with the index acquired: clip details older than it are dropped.
+    SqlFrames& frames() {
+        // Each one separately: a failure (a table missing) leaves the others for the next try.
+        if (!frames_statement_)
+            frames_statement_.emplace(db_,
+                                      "SELECT frame, vectors FROM frame_vectors "
+                                      "WHERE clip_id = ?1 AND frame BETWEEN ?2 AND ?3 ORDER BY frame",
+                                      true);
+        if (!clip_statement_)
+            clip_statement_.emplace(db_,
+                                    "SELECT c.frame_time, k.up_axis FROM clips AS c "
+                                    "JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id WHERE c.clip_id = ?1",
+                                    true);
+        if (!frames_) frames_.emplace(*frames_statement_, *clip_statement_);
+        if (frames_generation_ != index_.generation()) {
+            frames_->forget_clips();
+            frames_generation_ = index_.generation();
+        }
+        return *frames_;
+    }
+
+private:
+    sqlite3* db_;
+    SegmentIndexCache index_;
+    std::optional<Statement> frames_statement_, clip_statement_;
+    std::optional<SqlFrames> frames_;
+    std::uint64_t frames_generation_ = 0;
+};
+
 struct ResultRow {
     SearchResult result;
     double frame_time;
+    bool scored;  // score and best_frame are final
 };
 
 struct CursorState {
     std::vector<ResultRow> rows;
     std::size_t at = 0;
     std::optional<std::string> joints, options;  // the arguments, for the hidden columns
+    Sketch sketch;  // for scoring rows on demand
 };
 
 // SQLite sees only the leading C structs; the C++ state hangs off them.
@@ -262,22 +259,35 @@ int search_close(sqlite3_vtab_cursor* base) {
     return SQLITE_OK;
 }
 
-std::vector<ResultRow> run_search(SearchTableState& table, const std::string& joints, const std::string& options_text) {
-    const SearchOptions options = parse_search_options(options_text);
-    const Sketch sketch = parse_sketch_json(joints, SketchParseOptions{options.canvas_coordinates});
-    check_schema(table.db());
-    // Always the settings the index was built with, read afresh: a reindex
-    // with other cells may have happened since the last search.
-    const IndexConfig config = read_index_config(table.db());
-    table.prepare();
-    SqlSegments segments(table.segments());
-    SqlFrames frames(table.frames(), table.clip());
+// The paper ranking does not need the shape score, so a row is scored only
+// when its score or best_frame column is read: a query that does not ask for
+// them reads no frame vectors.
+std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options) {
+    AcquiredIndex acquired(table.index());
+    SqlFrames& frames = table.frames();
+    const bool shape = options.rank == RankMode::shape;
     std::vector<ResultRow> rows;
-    for (auto& r : search(sketch, options, config, segments, &frames)) {
+    for (auto& r : search(sketch, options, table.index().config(), table.index().index(), shape ? &frames : nullptr)) {
         const double frame_time = frames.frame_time(r.clip_id);
-        rows.push_back({std::move(r), frame_time});
+        rows.push_back({std::move(r), frame_time, shape});
     }
     return rows;
+}
+
+void score_row(SearchTableState& table, const Sketch& sketch, ResultRow& row) {
+    SearchResult& r = row.result;
+    AcquiredIndex acquired(table.index());
+    SqlFrames& frames = table.frames();
+    std::vector<BoneFrame> buffer;
+    frames.frames(r.clip_id, r.start_frame, r.end_frame, buffer);
+    if (buffer.size() != static_cast<std::size_t>(r.end_frame - r.start_frame + 1))
+        throw std::runtime_error("frame vectors of clip " + std::to_string(r.clip_id) + " frames " +
+                                 std::to_string(r.start_frame) + ".." + std::to_string(r.end_frame) +
+                                 " are missing; rebuild the index");
+    const ShapeFit fit = best_shape_fit(sketch, buffer, r.start_frame, frames.up_axis(r.clip_id));
+    r.score = fit.score;
+    r.best_frame = fit.best_frame;
+    row.scored = true;
 }
 
 int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc, sqlite3_value** argv) {
@@ -294,7 +304,9 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
 
     auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
     try {
-        state.rows = run_search(*table->state, *state.joints, state.options.value_or(""));
+        const SearchOptions options = parse_search_options(state.options.value_or(""));
+        state.sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
+        state.rows = run_search(*table->state, state.sketch, options);
     } catch (const SqliteError& e) {
         set_error(base->pVtab, e.what());
         return e.code() == SQLITE_OK ? SQLITE_ERROR : e.code();
@@ -323,7 +335,7 @@ void result_text(sqlite3_context* ctx, const std::optional<std::string>& text) {
 }
 
 int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
-    const CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
+    CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
     if (column == kJointsArgument) {
         result_text(ctx, state.joints);
         return SQLITE_OK;
@@ -332,7 +344,19 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
         result_text(ctx, state.options);
         return SQLITE_OK;
     }
-    const ResultRow& row = state.rows[state.at];
+    ResultRow& row = state.rows[state.at];
+    if ((column == kScore || column == kBestFrame) && !row.scored) {
+        try {
+            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, state.sketch, row);
+        } catch (const std::bad_alloc&) {
+            sqlite3_result_error_nomem(ctx);
+            return SQLITE_NOMEM;
+        } catch (const std::exception& e) {
+            const std::string message = std::string("sketch_search: ") + e.what();
+            sqlite3_result_error(ctx, message.c_str(), static_cast<int>(message.size()));
+            return SQLITE_ERROR;
+        }
+    }
     const SearchResult& r = row.result;
     const long frame_count = r.end_frame - r.start_frame + 1;
     switch (column) {

@@ -1,0 +1,62 @@
+#include "segment_index_cache.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "database.h"
+
+namespace posesketch {
+
+std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
+    auto index = std::make_shared<SegmentIndex>();
+    Statement rows(db, "SELECT part, key, clip_id, start_frame, end_frame FROM segments");
+    while (rows.step()) {
+        const std::int64_t part = rows.column_int64(0);
+        if (part < 0 || part >= kPartCount) {
+            rows.reset();
+            throw std::runtime_error("index is inconsistent: a segment of clip " +
+                                     std::to_string(rows.column_int64(2)) + " has part " + std::to_string(part) +
+                                     "; rebuild the index");
+        }
+        index->add(static_cast<Part>(part), rows.column_int64(1), rows.column_int64(2),
+                   static_cast<long>(rows.column_int64(3)), static_cast<long>(rows.column_int64(4)));
+    }
+    index->finish();
+    return index;
+}
+
+void SegmentIndexCache::acquire() {
+    if (!snapshot_) {
+        check_schema(db_);  // the clear message for a database without the tables
+        // Always one row, so that the read transaction stays open until release().
+        snapshot_.emplace(db_, "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_config')", true);
+    }
+    if (!snapshot_->step()) throw std::logic_error("segment index snapshot statement returned no row");
+    try {
+        Stamp now;
+        // Without a data version nothing tells a change: the cache is never trusted.
+        const bool versioned =
+            sqlite3_file_control(db_, "main", SQLITE_FCNTL_DATA_VERSION, &now.data_version) == SQLITE_OK;
+        if (!sqlite3_get_autocommit(db_)) now.changes = sqlite3_total_changes64(db_);
+        if (index_ && versioned && stamp_ && *stamp_ == now) return;
+        check_schema(db_);
+        IndexConfig config = read_index_config(db_);
+        index_ = load_segment_index(db_);
+        config_ = config;
+        if (versioned) stamp_ = now;
+        else stamp_.reset();
+        ++generation_;
+        ++loads_;
+    } catch (...) {
+        index_.reset();
+        stamp_.reset();
+        snapshot_->reset();
+        throw;
+    }
+}
+
+void SegmentIndexCache::release() {
+    if (snapshot_) snapshot_->reset();
+}
+
+}  // namespace posesketch
