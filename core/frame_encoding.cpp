@@ -73,6 +73,33 @@ double float32_value(float f) {
     return back;
 }
 
+// A tag-1 blob after its tag: the decimals byte, then the varints.
+std::vector<double> decode_decimal(const unsigned char* p, std::size_t size) {
+    if (size == 0) throw std::invalid_argument("channel blob: decimal form without its decimals byte");
+    const int decimals = p[0];
+    if (decimals > kMostDecimals)
+        throw std::invalid_argument("channel blob: " + std::to_string(decimals) + " decimals, at most " +
+                                    std::to_string(kMostDecimals));
+    std::vector<double> values;
+    const unsigned char* end = p + size;
+    for (++p; p < end;) {
+        std::uint64_t x = 0;
+        int shift = 0;
+        for (;;) {
+            if (p == end || shift > 56) throw std::invalid_argument("channel blob: truncated or overlong varint");
+            const unsigned char byte = *p++;
+            x |= std::uint64_t(byte & 0x7f) << shift;
+            shift += 7;
+            if (!(byte & 0x80)) break;
+        }
+        const std::uint64_t magnitude = x >> 1;
+        if (magnitude >= (std::uint64_t(1) << 53)) throw std::invalid_argument("channel blob: decimal value too large");
+        const double a = static_cast<double>(magnitude) / kExactPowersOfTen[decimals];
+        values.push_back(x & 1 ? -a : a);
+    }
+    return values;
+}
+
 }  // namespace
 
 // The text test costs about 100 ns a value, too slow for every value of every
@@ -118,20 +145,86 @@ bool survives_float32(double v) {
     return survives_float32_by_text(v);
 }
 
-void encode_channels(const double* values, int count, std::string& out) {
-    out.clear();
-    append_channels(values, count, out);
+namespace {
+
+constexpr double kTwoTo53 = 9007199254740992.0;
+
+// |v| == magnitude / 10^decimals, as the decoder divides, for an integer
+// magnitude below 2^53.
+bool decimal_magnitude(double v, int decimals, std::uint64_t& magnitude) {
+    const double a = std::fabs(v);
+    const double scaled = a * kExactPowersOfTen[decimals];
+    if (!(scaled < kTwoTo53)) return false;  // too large, or not finite
+    // Rounded half up; a candidate only, the division below decides.
+    const auto digits = static_cast<std::uint64_t>(scaled + 0.5);
+    if (static_cast<double>(digits) / kExactPowersOfTen[decimals] != a) return false;
+    magnitude = digits;
+    return true;
 }
 
-void append_channels(const double* values, int count, std::string& out) {
-    bool narrow = true;
-    for (int i = 0; i < count && narrow; ++i) narrow = survives_float32(values[i]);
+std::uint64_t signed_magnitude(std::uint64_t magnitude, double v) {
+    return magnitude << 1 | (std::signbit(v) ? 1u : 0u);
+}
+
+std::size_t varint_size(std::uint64_t x) {
+    std::size_t n = 1;
+    while (x >= 0x80) {
+        x >>= 7;
+        ++n;
+    }
+    return n;
+}
+
+// The fewest decimals every value of the row has, each value's signed
+// magnitude at that many, and the varints' size. Once a value needs more
+// decimals, the earlier ones have them too (the same rational number, only
+// scaled), so only those before the last increase are computed again.
+bool decimal_form(const double* values, int count, int& decimals, std::vector<std::uint64_t>& digits,
+                  std::size_t& bytes) {
+    decimals = 0;
+    digits.resize(count < 0 ? 0 : static_cast<std::size_t>(count));
+    int settled_from = 0;
+    for (int i = 0; i < count; ++i) {
+        std::uint64_t magnitude = 0;
+        while (!decimal_magnitude(values[i], decimals, magnitude)) {
+            if (++decimals > kMostDecimals) return false;
+            settled_from = i;
+        }
+        digits[i] = signed_magnitude(magnitude, values[i]);
+    }
+    for (int i = 0; i < settled_from; ++i) {
+        std::uint64_t magnitude = 0;
+        if (!decimal_magnitude(values[i], decimals, magnitude)) return false;
+        digits[i] = signed_magnitude(magnitude, values[i]);
+    }
+    bytes = 0;
+    for (int i = 0; i < count; ++i) bytes += varint_size(digits[i]);
+    return true;
+}
+
+}  // namespace
+
+namespace {
+
+void write_decimal(const std::vector<std::uint64_t>& digits, int decimals, std::size_t size, std::string& out) {
+    const std::size_t start = out.size();
+    out.resize(start + size);
+    auto* p = reinterpret_cast<unsigned char*>(out.data()) + start;
+    *p++ = kChannelsDecimal;
+    *p++ = static_cast<unsigned char>(decimals);
+    for (std::uint64_t x : digits) {
+        for (; x >= 0x80; x >>= 7) *p++ = static_cast<unsigned char>(x | 0x80);
+        *p++ = static_cast<unsigned char>(x);
+    }
+}
+
+void write_floats(const double* values, std::size_t n, bool narrow, std::string& out) {
     const std::size_t width = narrow ? 4 : 8;
     const std::size_t start = out.size();
-    out.resize(start + 1 + width * static_cast<std::size_t>(count < 0 ? 0 : count));
+    out.resize(start + 1 + width * n);
     auto* p = reinterpret_cast<unsigned char*>(out.data()) + start;
     *p++ = narrow ? kChannelsFloat32 : kChannelsFloat64;
-    for (int i = 0; i < count; ++i, p += width) {
+    for (std::size_t i = 0; i < n; ++i, p += width) {
         if (narrow)
             put_float(p, static_cast<float>(values[i]));
         else
@@ -139,13 +232,38 @@ void append_channels(const double* values, int count, std::string& out) {
     }
 }
 
+}  // namespace
+
+void encode_channels(const double* values, int count, std::string& out) {
+    out.clear();
+    append_channels(values, count, out);
+}
+
+void append_channels(const double* values, int count, std::string& out) {
+    const std::size_t n = count < 0 ? 0 : static_cast<std::size_t>(count);
+    // Reused by every row this thread encodes.
+    thread_local std::vector<std::uint64_t> digits;
+    int decimals = 0;
+    std::size_t varint_bytes = 0;
+    const bool decimal = decimal_form(values, count, decimals, digits, varint_bytes);
+    const std::size_t decimal_size = 2 + varint_bytes;
+    // The decimal test is the cheaper one, so float32 is only tried when it
+    // could give the smaller blob.
+    if (decimal && decimal_size < 1 + 4 * n) return write_decimal(digits, decimals, decimal_size, out);
+    bool narrow = true;
+    for (std::size_t i = 0; i < n && narrow; ++i) narrow = survives_float32(values[i]);
+    if (!narrow && decimal && decimal_size < 1 + 8 * n) return write_decimal(digits, decimals, decimal_size, out);
+    write_floats(values, n, narrow, out);
+}
+
 std::vector<double> decode_channels(const void* blob, std::size_t size) {
     const auto* p = static_cast<const unsigned char*>(blob);
     if (size == 0 || p == nullptr) throw std::invalid_argument("channel blob: empty (expected a tag byte)");
     const unsigned tag = p[0];
+    if (tag == kChannelsDecimal) return decode_decimal(p + 1, size - 1);
     if (tag != kChannelsFloat32 && tag != kChannelsFloat64)
         throw std::invalid_argument("channel blob: unknown tag " + std::to_string(tag) +
-                                    " (expected 4 for float32 or 8 for float64)");
+                                    " (expected 1 for decimal, 4 for float32 or 8 for float64)");
     if ((size - 1) % tag != 0)
         throw std::invalid_argument("channel blob: " + std::to_string(size - 1) +
                                     " value bytes is not a multiple of " + std::to_string(tag));

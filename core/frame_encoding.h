@@ -12,9 +12,16 @@
 
 namespace posesketch {
 
-// The tag byte that starts a channel blob: the width of each value in bytes.
+// The tag byte that starts a channel blob. 4 and 8: every value as a
+// little-endian float32 or float64. 1: fixed-point decimal, for rows written
+// with a fixed number of decimals ("11.077051 -0.564972 0.000000"), which
+// float32 cannot hold and float64 holds wastefully: a byte d (0..9), then per
+// value a LEB128 varint of (|m| << 1) | sign, the value being ±(|m| / 10^d)
+// divided in double precision (so "-0.000000" keeps its sign).
+constexpr std::uint8_t kChannelsDecimal = 1;
 constexpr std::uint8_t kChannelsFloat32 = 4;
 constexpr std::uint8_t kChannelsFloat64 = 8;
+constexpr int kMostDecimals = 9;
 
 // r.xyz, then bone 0..9 .xyz.
 constexpr int kVectorFloatCount = 3 + 3 * kBoneCount;
@@ -26,8 +33,10 @@ constexpr std::size_t kVectorBlobSize = 4 * kVectorFloatCount;
 // rarely a float itself; decoding therefore goes through that shortest text.
 bool survives_float32(double v);
 
-// Replaces out with the blob of one frame row: float32 when every value
-// survives, else float64.
+// Replaces out with the blob of one frame row: the smallest of the decimal
+// form (when every value has one with at most kMostDecimals decimals) and
+// float32 (when every value survives it), else float64. Every form reads
+// back exactly.
 void encode_channels(const double* values, int count, std::string& out);
 // The same blob appended to out.
 void append_channels(const double* values, int count, std::string& out);

@@ -75,14 +75,20 @@ CREATE TABLE clips(
 CREATE INDEX clips_by_byte_size ON clips(byte_size);
 
 -- Raw channel values of every frame, exactly as parsed, so that a frame range
--- can be exported again. Blob: one tag byte (4 = float32, 8 = float64), then
--- channel_count little-endian values. float32 is used only when every value v
--- of the frame survives the round trip: the shortest text of (float)v parses,
--- as a double, back to exactly v. That holds for any value written with up to
--- six significant digits ("93.523", "-2.47945e-15"), though such a value is
--- rarely a float itself; so a float32 value is read back by writing the float
--- in its shortest form and parsing that as a double (posesketch_frame_values
--- does this and returns a frame's values as a JSON array).
+-- can be exported again (posesketch_frame_values(channels) gives them as a
+-- JSON array). Blob: a tag byte, then the values in the smallest of:
+--   1  decimal: a byte d (0..9), then per value a LEB128 varint of
+--      (|m| << 1) | sign, the value being ±(|m| / 10^d), divided in double
+--      precision. Used when every value has at most d decimals, as in rows
+--      written with a fixed number of them ("11.077051 -0.564972 0.000000").
+--   4  float32, little-endian, when every value v survives the round trip:
+--      the shortest text of (float)v parses, as a double, back to exactly v.
+--      That holds for any value written with up to six significant digits
+--      ("93.523", "-2.47945e-15"), though such a value is rarely a float
+--      itself; so a float32 is read back by writing it in its shortest form
+--      and parsing that as a double.
+--   8  float64, little-endian, otherwise.
+-- Every form reads back to exactly the parsed values, signs of zero included.
 CREATE TABLE frames(
   clip_id  INTEGER NOT NULL,
   frame    INTEGER NOT NULL,                -- 0-based

@@ -121,8 +121,9 @@ TEST(EncodeChannels, SixDigitRowIsFloat32AndReadsBackExactly) {
         EXPECT_EQ(std::memcmp(&back[i], &row[i], sizeof(double)), 0) << i << ": " << back[i];
 }
 
-TEST(EncodeChannels, OneLongValueMakesTheRowFloat64) {
-    const std::vector<double> row = {parse("1.5"), parse("-179.923309"), parse("0.25")};
+TEST(EncodeChannels, TooManyDigitsForBothOtherFormsMakesTheRowFloat64) {
+    // Ten decimals is beyond the decimal form, nine digits beyond float32.
+    const std::vector<double> row = {parse("1.5"), parse("-0.1234567891"), parse("0.25")};
     std::string blob;
     encode_channels(row.data(), 3, blob);
     ASSERT_EQ(blob.size(), 1u + 8 * 3);
@@ -134,32 +135,87 @@ TEST(EncodeChannels, OneLongValueMakesTheRowFloat64) {
 }
 
 TEST(EncodeChannels, Float32IsLittleEndian) {
-    const double one = 1.0;
+    // No decimal form (fourteen decimals): float32, whose 1.5e-12 the test
+    // takes from the compiler's own conversion.
+    const double value = parse("1.5e-12");
     std::string blob;
-    encode_channels(&one, 1, blob);
-    const unsigned char expected[5] = {4, 0x00, 0x00, 0x80, 0x3F};
+    encode_channels(&value, 1, blob);
     ASSERT_EQ(blob.size(), 5u);
-    EXPECT_EQ(std::memcmp(blob.data(), expected, 5), 0);
+    EXPECT_EQ(static_cast<unsigned char>(blob[0]), kChannelsFloat32);
+    const float f = 1.5e-12f;
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, 4);
+    const unsigned char expected[4] = {static_cast<unsigned char>(bits), static_cast<unsigned char>(bits >> 8),
+                                       static_cast<unsigned char>(bits >> 16), static_cast<unsigned char>(bits >> 24)};
+    EXPECT_EQ(std::memcmp(blob.data() + 1, expected, 4), 0);
+    EXPECT_EQ(decode_channels(blob.data(), blob.size()), std::vector<double>{value});
+}
+
+TEST(EncodeChannels, FixedDecimalsMakeTheCompactDecimalForm) {
+    // As CMU's MotionBuilder files write them: six decimals, up to nine digits.
+    const std::vector<double> row = {parse("11.077051"), parse("-0.564972"), parse("0.000000"), parse("-0.000000"),
+                                     parse("-1.065199")};
+    std::string blob;
+    encode_channels(row.data(), static_cast<int>(row.size()), blob);
+    // Tag, 6 decimals, then varints of |m| << 1 | sign: 4 + 3 + 1 + 1 + 4 bytes.
+    ASSERT_EQ(blob.size(), 2u + 13);
+    EXPECT_EQ(static_cast<unsigned char>(blob[0]), kChannelsDecimal);
+    EXPECT_EQ(static_cast<unsigned char>(blob[1]), 6);
+    // 11077051 << 1 = 22154102 as LEB128, low seven bits first.
+    const unsigned char first[4] = {0xF6, 0x96, 0xC8, 0x0A};
+    EXPECT_EQ(std::memcmp(blob.data() + 2, first, 4), 0);
+    EXPECT_EQ(static_cast<unsigned char>(blob[9]), 0);   // 0.000000
+    EXPECT_EQ(static_cast<unsigned char>(blob[10]), 1);  // -0.000000 keeps its sign
+    const auto back = decode_channels(blob.data(), blob.size());
+    ASSERT_EQ(back.size(), row.size());
+    EXPECT_EQ(std::memcmp(back.data(), row.data(), row.size() * sizeof(double)), 0);
+    EXPECT_TRUE(std::signbit(back[3]));
+}
+
+TEST(EncodeChannels, DecimalsAreTheFewestTheRowNeeds) {
+    const std::vector<double> row = {parse("5.2300"), parse("24.3627"), parse("-0.5"), parse("90")};
+    std::string blob;
+    encode_channels(row.data(), 4, blob);
+    ASSERT_EQ(static_cast<unsigned char>(blob[0]), kChannelsDecimal);
+    EXPECT_EQ(static_cast<unsigned char>(blob[1]), 4);
+    EXPECT_EQ(decode_channels(blob.data(), blob.size()), row);
+}
+
+TEST(EncodeChannels, DecimalFormOnlyWhenSmallerThanFloat32) {
+    // Both fit float32; as decimals they need 9 places and large integers.
+    const std::vector<double> row = {parse("123.456"), parse("0.000123456")};
+    std::string blob;
+    encode_channels(row.data(), 2, blob);
+    EXPECT_EQ(static_cast<unsigned char>(blob[0]), kChannelsFloat32);
+    EXPECT_EQ(decode_channels(blob.data(), blob.size()), row);
 }
 
 TEST(EncodeChannels, RandomRowsRoundTripBitForBit) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> angle(-200.0, 200.0);
-    std::uniform_int_distribution<int> precision(2, 9);
+    std::uniform_int_distribution<int> precision(0, 12), chance(0, 9);
     char text[64];
     std::string blob;
-    for (int i = 0; i < 2000; ++i) {
+    int tags[9] = {};
+    for (int i = 0; i < 6000; ++i) {
         const int p = precision(rng);
+        const bool fixed = i % 2 == 0;  // "%.6f" as CMU writes, or "%g" as Bandai does
         std::vector<double> row(40);
         for (double& v : row) {
-            std::snprintf(text, sizeof text, "%.*g", p, angle(rng));
+            const double x = chance(rng) == 0 ? -0.0 : chance(rng) == 1 ? angle(rng) * 1e-9 : angle(rng);
+            std::snprintf(text, sizeof text, fixed ? "%.*f" : "%.*g", p, x);
             v = parse(text);
         }
         encode_channels(row.data(), static_cast<int>(row.size()), blob);
+        ++tags[static_cast<unsigned char>(blob[0]) % 9];
         const auto back = decode_channels(blob.data(), blob.size());
         ASSERT_EQ(back.size(), row.size());
-        ASSERT_EQ(std::memcmp(back.data(), row.data(), row.size() * sizeof(double)), 0) << "precision " << p;
+        ASSERT_EQ(std::memcmp(back.data(), row.data(), row.size() * sizeof(double)), 0)
+            << (fixed ? "%." : "%g ") << p << " tag " << int(blob[0]);
     }
+    EXPECT_GT(tags[kChannelsDecimal], 100);
+    EXPECT_GT(tags[kChannelsFloat32], 100);
+    EXPECT_GT(tags[kChannelsFloat64], 100);
 }
 
 TEST(EncodeChannels, EmptyRowIsJustTheTag) {
@@ -172,6 +228,16 @@ TEST(EncodeChannels, EmptyRowIsJustTheTag) {
 TEST(DecodeChannels, RejectsWhatIsNotAChannelBlob) {
     const unsigned char bad_tag[5] = {5, 0, 0, 0, 0};
     const unsigned char short_row[4] = {4, 0, 0, 0};
+    const unsigned char truncated_varint[4] = {1, 6, 0x05, 0x80};
+    const unsigned char too_many_decimals[3] = {1, 10, 0x05};
+    const unsigned char no_decimals_byte[1] = {1};
+    EXPECT_THROW(decode_channels(truncated_varint, sizeof truncated_varint), std::invalid_argument);
+    EXPECT_THROW(decode_channels(too_many_decimals, sizeof too_many_decimals), std::invalid_argument);
+    EXPECT_THROW(decode_channels(no_decimals_byte, sizeof no_decimals_byte), std::invalid_argument);
+    const unsigned char two_values[4] = {1, 2, 0x05, 0x80 | 0x10};
+    EXPECT_THROW(decode_channels(two_values, sizeof two_values), std::invalid_argument);
+    const unsigned char fine[4] = {1, 2, 0x05, 0x10};  // -0.02, 0.08
+    EXPECT_EQ(decode_channels(fine, sizeof fine), (std::vector<double>{-0.02, 0.08}));
     EXPECT_THROW(decode_channels(bad_tag, 0), std::invalid_argument);
     try {
         decode_channels(bad_tag, sizeof bad_tag);
