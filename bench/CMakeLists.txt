@@ -5,3 +5,4 @@ target_link_libraries(posesketch-bench-ingest-stages PRIVATE posesketch_core)
 set_target_properties(posesketch-bench-ingest-stages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 add_subdirectory(quality)
+add_subdirectory(search)

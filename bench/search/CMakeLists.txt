@@ -1,0 +1,8 @@
+# The search benchmark (docs/search-bench.md): run it with bench/search.sh.
+add_executable(posesketch-bench-search
+    search_bench.cpp
+    bench_sketches.cpp
+    brute_force_query.cpp
+    latency_stats.cpp)
+target_link_libraries(posesketch-bench-search PRIVATE posesketch_sqlite)
+set_target_properties(posesketch-bench-search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

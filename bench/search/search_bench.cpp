@@ -1,0 +1,241 @@
+// posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT]
+//
+// Times sketch_search on one database over the fixed set of drawings
+// (bench_sketches.h), through SQL as a user calls it, and in the same run the
+// plain-SQL scan of frame_keys that answers the same full-match question
+// (brute_force_query.h). Prints markdown table rows (see bench/search.sh):
+// one summary row, then one row per size of answer.
+//
+// The first search of a connection reads the segments into memory; it is
+// reported on its own (cold) and every later search is timed warm.
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench_sketches.h"
+#include "brute_force_query.h"
+#include "database.h"
+#include "latency_stats.h"
+#include "search.h"
+#include "segment_index_cache.h"
+#include "sketch.h"
+#include "statement.h"
+
+extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error, const struct sqlite3_api_routines* api);
+
+namespace posesketch::search_bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+struct Args {
+    std::string db;
+    int repeat = 5;
+    int brute_every = 1;
+    std::string label;
+};
+
+Args parse_args(int argc, char** argv) {
+    Args a;
+    for (int i = 1; i < argc; ++i) {
+        const std::string s = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw std::invalid_argument(s + " needs a value");
+            return argv[++i];
+        };
+        if (s == "--repeat") a.repeat = std::stoi(value());
+        else if (s == "--brute-every") a.brute_every = std::stoi(value());
+        else if (s == "--label") a.label = value();
+        else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
+        else throw std::invalid_argument("unknown argument " + s);
+    }
+    if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
+        throw std::invalid_argument("usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT]");
+    return a;
+}
+
+std::int64_t single_int(sqlite3* db, const char* sql) {
+    Statement q(db, sql);
+    if (!q.step()) return 0;
+    const std::int64_t v = q.column_int64(0);
+    q.reset();
+    return v;
+}
+
+// Runs a query to the end; returns the rows it gave.
+long run_to_end(Statement& q) {
+    long rows = 0;
+    while (q.step()) ++rows;
+    return rows;
+}
+
+// Answer sizes bucketed by powers of ten of full matches.
+std::string answer_bucket(long full) {
+    if (full == 0) return "0";
+    long lo = 1;
+    while (lo * 10 <= full) lo *= 10;
+    return std::to_string(lo) + "–" + std::to_string(lo * 10 - 1);
+}
+
+std::string fmt(double v, int decimals = 2) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    return buf;
+}
+
+std::string grouped(long long v) {
+    std::string s = std::to_string(v), out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (i && (s.size() - i) % 3 == 0) out += ',';
+        out += s[i];
+    }
+    return out;
+}
+
+int run(const Args& args) {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(args.db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
+        throw std::runtime_error("cannot open " + args.db + ": " + sqlite3_errmsg(db));
+    char* error = nullptr;
+    if (sqlite3_posesketch_init(db, &error, nullptr) != SQLITE_OK)
+        throw std::runtime_error(std::string("cannot load posesketch: ") + (error ? error : "?"));
+
+    const long frames = long(single_int(db, "SELECT count(*) FROM frame_keys"));
+    const long clips = long(single_int(db, "SELECT count(*) FROM clips"));
+    const IndexConfig config = read_index_config(db);
+    const auto sketches = make_bench_sketches(db, 40, 8, 375, 20260101u);
+
+    // Answer sizes and the core's own view, from an index of the bench's own.
+    auto t = Clock::now();
+    const auto index = load_segment_index(db);
+    const double load_ms = ms_since(t);
+    std::vector<SearchCounts> counts(sketches.size());
+    std::vector<double> core_ms;
+    for (int r = 0; r < 2; ++r)
+        for (std::size_t i = 0; i < sketches.size(); ++i) {
+            const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
+            t = Clock::now();
+            search(sketch, SearchOptions{}, config, *index, nullptr, &counts[i]);
+            if (r == 1) core_ms.push_back(ms_since(t));  // the first round builds the combination indexes
+        }
+
+    Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
+    Statement all(db, "SELECT * FROM sketch_search(?1)");
+    Statement shape(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"shape\"}')");
+
+    // Cold: the connection's first search reads the segments.
+    plain.bind_text(1, sketches[0].joints_json);
+    t = Clock::now();
+    run_to_end(plain);
+    const double cold_ms = ms_since(t);
+    // Warm-up: every combination index the set needs gets built once.
+    for (const auto& s : sketches) {
+        plain.bind_text(1, s.joints_json);
+        run_to_end(plain);
+    }
+
+    std::vector<double> plain_ms, all_ms, shape_ms;
+    std::vector<std::vector<double>> plain_by_sketch(sketches.size());
+    for (int r = 0; r < args.repeat; ++r)
+        for (std::size_t i = 0; i < sketches.size(); ++i) {
+            const auto& s = sketches[i];
+            plain.bind_text(1, s.joints_json);
+            t = Clock::now();
+            run_to_end(plain);
+            plain_ms.push_back(ms_since(t));
+            plain_by_sketch[i].push_back(plain_ms.back());
+            all.bind_text(1, s.joints_json);
+            t = Clock::now();
+            run_to_end(all);
+            all_ms.push_back(ms_since(t));
+            shape.bind_text(1, s.joints_json);
+            t = Clock::now();
+            run_to_end(shape);
+            shape_ms.push_back(ms_since(t));
+        }
+
+    // The scan, once per drawing (every K-th one on large databases).
+    std::vector<double> brute_ms, ratio;
+    long checked = 0, mismatched = 0;
+    const bool comparable = config.min_segment_seconds == 0.0;
+    for (std::size_t i = 0; i < sketches.size(); i += args.brute_every) {
+        const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
+        Statement scan(db, brute_force_full_matches_sql(sketch, config, SearchOptions{}.tolerance_deg).c_str());
+        t = Clock::now();
+        const long rows = run_to_end(scan);
+        brute_ms.push_back(ms_since(t));
+        ratio.push_back(brute_ms.back() / percentile(plain_by_sketch[i], 0.5));
+        if (comparable) {
+            ++checked;
+            if (rows != counts[i].full_matches) {
+                ++mismatched;
+                std::fprintf(stderr, "bench: %s: scan found %ld full matches, the search %ld\n",
+                             sketches[i].name.c_str(), rows, counts[i].full_matches);
+            }
+        }
+    }
+
+    std::vector<double> full_sizes;
+    for (const auto& c : counts) full_sizes.push_back(double(c.full_matches));
+    const Latency p = summarize(plain_ms), a = summarize(all_ms), s = summarize(shape_ms), c = summarize(core_ms);
+    const std::string label = args.label.empty() ? args.db : args.label;
+    // Summary row: | db | frames | clips | segments | index MB | load | cold | plain p50/p95/p99 | * p50/p95/p99 |
+    //              shape p50/p95/p99 | core p50 | scan p50 | scan/search | full matches median/max | checked |
+    std::printf("SUMMARY| %s | %s | %s | %s | %s | %s | %s | %s / %s / %s | %s / %s / %s | %s / %s / %s | %s | %s | %s× | %s / %s | %s |\n",
+                label.c_str(), grouped(frames).c_str(), grouped(clips).c_str(),
+                grouped(long(index->segment_count())).c_str(), fmt(index->memory_bytes() / 1e6, 0).c_str(),
+                fmt(load_ms, 0).c_str(), fmt(cold_ms, 0).c_str(), fmt(p.p50, 3).c_str(), fmt(p.p95, 3).c_str(),
+                fmt(p.p99, 3).c_str(), fmt(a.p50).c_str(), fmt(a.p95).c_str(), fmt(a.p99).c_str(),
+                fmt(s.p50).c_str(), fmt(s.p95).c_str(), fmt(s.p99).c_str(), fmt(c.p50, 3).c_str(),
+                fmt(percentile(brute_ms, 0.5), 0).c_str(), fmt(percentile(ratio, 0.5), 0).c_str(),
+                grouped(long(percentile(full_sizes, 0.5))).c_str(),
+                grouped(long(percentile(full_sizes, 1.0))).c_str(),
+                comparable ? (std::to_string(checked - mismatched) + " of " + std::to_string(checked) + " equal").c_str()
+                           : "n/a (min segment duration)");
+
+    // By answer size: median over the drawings of each one's median latency.
+    std::map<long, std::vector<std::size_t>> buckets;
+    for (std::size_t i = 0; i < sketches.size(); ++i) {
+        long lo = 0;
+        if (counts[i].full_matches > 0) {
+            lo = 1;
+            while (lo * 10 <= counts[i].full_matches) lo *= 10;
+        }
+        buckets[lo].push_back(i);
+    }
+    for (const auto& [lo, members] : buckets) {
+        std::vector<double> plain_med, partial;
+        for (std::size_t i : members) {
+            plain_med.push_back(percentile(plain_by_sketch[i], 0.5));
+            partial.push_back(double(counts[i].partial_matches));
+        }
+        std::printf("BUCKET| %s | %s | %zu | %s | %s | %s |\n", label.c_str(),
+                    answer_bucket(members.empty() ? 0 : counts[members[0]].full_matches).c_str(), members.size(),
+                    fmt(percentile(plain_med, 0.5), 3).c_str(), fmt(percentile(plain_med, 1.0), 3).c_str(),
+                    grouped(long(percentile(partial, 0.5))).c_str());
+    }
+    sqlite3_close_v2(db);  // the statements above finalize after this
+    return mismatched ? 2 : 0;
+}
+
+}  // namespace
+}  // namespace posesketch::search_bench
+
+int main(int argc, char** argv) {
+    try {
+        return posesketch::search_bench::run(posesketch::search_bench::parse_args(argc, argv));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "posesketch-bench-search: %s\n", e.what());
+        return 1;
+    }
+}
