@@ -4,5 +4,9 @@ target_link_libraries(posesketch-bench-ingest-stages PRIVATE posesketch_core)
 # Beside the other programs (build/posesketch-load, ...), where the scripts look.
 set_target_properties(posesketch-bench-ingest-stages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+add_executable(posesketch-bench-fragmentation fragmentation.cpp)
+target_link_libraries(posesketch-bench-fragmentation PRIVATE posesketch_core)
+set_target_properties(posesketch-bench-fragmentation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
 add_subdirectory(quality)
 add_subdirectory(search)
