@@ -166,21 +166,11 @@ std::uint64_t signed_magnitude(std::uint64_t magnitude, double v) {
     return magnitude << 1 | (std::signbit(v) ? 1u : 0u);
 }
 
-std::size_t varint_size(std::uint64_t x) {
-    std::size_t n = 1;
-    while (x >= 0x80) {
-        x >>= 7;
-        ++n;
-    }
-    return n;
-}
-
-// The fewest decimals every value of the row has, each value's signed
-// magnitude at that many, and the varints' size. Once a value needs more
-// decimals, the earlier ones have them too (the same rational number, only
-// scaled), so only those before the last increase are computed again.
-bool decimal_form(const double* values, int count, int& decimals, std::vector<std::uint64_t>& digits,
-                  std::size_t& bytes) {
+// The fewest decimals every value of the row has, and each value's signed
+// magnitude at that many. Once a value needs more decimals, the earlier ones
+// have them too (the same rational number, only scaled), so only those before
+// the last increase are computed again.
+bool decimal_form(const double* values, int count, int& decimals, std::vector<std::uint64_t>& digits) {
     decimals = 0;
     digits.resize(count < 0 ? 0 : static_cast<std::size_t>(count));
     int settled_from = 0;
@@ -197,8 +187,6 @@ bool decimal_form(const double* values, int count, int& decimals, std::vector<st
         if (!decimal_magnitude(values[i], decimals, magnitude)) return false;
         digits[i] = signed_magnitude(magnitude, values[i]);
     }
-    bytes = 0;
-    for (int i = 0; i < count; ++i) bytes += varint_size(digits[i]);
     return true;
 }
 
@@ -206,16 +194,22 @@ bool decimal_form(const double* values, int count, int& decimals, std::vector<st
 
 namespace {
 
-void write_decimal(const std::vector<std::uint64_t>& digits, int decimals, std::size_t size, std::string& out) {
+// Appends the decimal blob and returns its size.
+std::size_t write_decimal(const std::vector<std::uint64_t>& digits, int decimals, std::string& out) {
     const std::size_t start = out.size();
-    out.resize(start + size);
-    auto* p = reinterpret_cast<unsigned char*>(out.data()) + start;
+    constexpr std::size_t kLongestVarint = 10;
+    out.resize(start + 2 + kLongestVarint * digits.size());
+    auto* const first = reinterpret_cast<unsigned char*>(out.data()) + start;
+    unsigned char* p = first;
     *p++ = kChannelsDecimal;
     *p++ = static_cast<unsigned char>(decimals);
     for (std::uint64_t x : digits) {
         for (; x >= 0x80; x >>= 7) *p++ = static_cast<unsigned char>(x | 0x80);
         *p++ = static_cast<unsigned char>(x);
     }
+    const std::size_t size = static_cast<std::size_t>(p - first);
+    out.resize(start + size);
+    return size;
 }
 
 void write_floats(const double* values, std::size_t n, bool narrow, std::string& out) {
@@ -244,15 +238,18 @@ void append_channels(const double* values, int count, std::string& out) {
     // Reused by every row this thread encodes.
     thread_local std::vector<std::uint64_t> digits;
     int decimals = 0;
-    std::size_t varint_bytes = 0;
-    const bool decimal = decimal_form(values, count, decimals, digits, varint_bytes);
-    const std::size_t decimal_size = 2 + varint_bytes;
-    // The decimal test is the cheaper one, so float32 is only tried when it
-    // could give the smaller blob.
-    if (decimal && decimal_size < 1 + 4 * n) return write_decimal(digits, decimals, decimal_size, out);
+    const std::size_t start = out.size();
+    std::size_t decimal_size = 0;
+    // The decimal test is the cheaper one, so float32 is only tried when the
+    // decimal blob is no smaller.
+    if (decimal_form(values, count, decimals, digits)) {
+        decimal_size = write_decimal(digits, decimals, out);
+        if (decimal_size < 1 + 4 * n) return;
+    }
     bool narrow = true;
     for (std::size_t i = 0; i < n && narrow; ++i) narrow = survives_float32(values[i]);
-    if (!narrow && decimal && decimal_size < 1 + 8 * n) return write_decimal(digits, decimals, decimal_size, out);
+    if (!narrow && decimal_size != 0 && decimal_size < 1 + 8 * n) return;  // the decimal blob stays
+    out.resize(start);
     write_floats(values, n, narrow, out);
 }
 
