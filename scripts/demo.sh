@@ -76,33 +76,11 @@ if [[ -z $(sql -list "SELECT 1 FROM pragma_module_list WHERE name = 'sketch_sear
   exit 0
 fi
 
+# The example searches of sql/examples/, each a file a user can run as it is.
 # Sketches: x to the viewer's right, y up; the figure faces the viewer, so its
-# left side is drawn on the viewer's right (x > 0). Each is ranked two ways:
-# the paper's (full matches first, the most common poses first) and by shape
-# (how close each match's bone directions come to the drawing).
-search() {
-  local title=$1 sketch=$2
-  section "sketch_search: $title"
-  sql "SELECT ranking, r.rank, c.name AS clip, r.start_frame || '-' || r.end_frame AS frames,
-              r.matched_parts AS parts_matched, r.frequency
-       FROM (SELECT 'paper' AS ranking, * FROM sketch_search('$sketch', '{\"limit\": 3}')
-             UNION ALL
-             SELECT 'shape', * FROM sketch_search('$sketch', '{\"limit\": 3, \"rank\": \"shape\"}')) AS r
-       JOIN clips AS c USING (clip_id)
-       ORDER BY ranking, r.rank;"
-}
-legs='"left_hip":[10,95],"left_knee":[11,52],"left_ankle":[12,8],"right_hip":[-10,95],"right_knee":[-11,52],"right_ankle":[-12,8]'
-search "T-pose: arms straight out to the sides" '{"head":[0,175],"neck":[0,150],"pelvis":[0,100],
-  "left_shoulder":[15,145],"left_elbow":[45,145],"left_wrist":[75,145],
-  "right_shoulder":[-15,145],"right_elbow":[-45,145],"right_wrist":[-75,145],'"$legs"'}'
-search "arms raised over the head" '{"head":[0,175],"neck":[0,150],"pelvis":[0,100],
-  "left_shoulder":[15,145],"left_elbow":[22,175],"left_wrist":[26,205],
-  "right_shoulder":[-15,145],"right_elbow":[-22,175],"right_wrist":[-26,205],'"$legs"'}'
-search "side kick: right leg out to the performer's right (the viewer's left), hands up" '{"head":[12,170],"neck":[8,148],"pelvis":[0,100],
-  "left_shoulder":[20,140],"left_elbow":[29,115],"left_wrist":[32,134],
-  "right_shoulder":[-5,145],"right_elbow":[-14,120],"right_wrist":[-17,139],
-  "left_hip":[10,95],"left_knee":[11,52],"left_ankle":[12,8],
-  "right_hip":[-10,95],"right_knee":[-52,98],"right_ankle":[-92,104]}'
-search "bow: from the front the torso looks short and the head hangs below the neck" '{"head":[0,122],"neck":[0,132],"pelvis":[0,100],
-  "left_shoulder":[15,128],"left_elbow":[18,100],"left_wrist":[20,76],
-  "right_shoulder":[-15,128],"right_elbow":[-18,100],"right_wrist":[-20,76],'"$legs"'}'
+# left side is drawn on the viewer's right (x > 0).
+for example in t_pose arms_raised side_kick bow arms_only; do
+  file=sql/examples/$example.sql
+  section "sketch_search: $(head -n 1 "$file" | sed 's/^-- //')  [$file]"
+  sqlite3 -bail "$DB" -cmd ".load $BUILD_DIR/posesketch" <"$file"
+done
