@@ -1,5 +1,5 @@
--- Only the arms drawn (right arm raised, left arm hanging): the legs and torso
--- are unconstrained, and results JOIN with a table of the user's own.
+-- Arms only (right arm raised, left hanging), joined with a table of the user's own.
+-- The legs and torso are not drawn, so they are unconstrained.
 --   sqlite3 out/demo/demo.db -cmd '.load build/posesketch' < sql/examples/arms_only.sql
 .mode box
 CREATE TEMP TABLE my_takes(clip_id INTEGER PRIMARY KEY, project TEXT);
