@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -77,6 +78,7 @@ std::array<double, 2> cell_pair(const json& value, double max_deg, const std::st
 struct PartChange {
     std::string where;  // as the user wrote it, for messages
     std::vector<Part> parts;
+    bool every_part;  // "all"
     const json* settings;
 };
 
@@ -90,7 +92,7 @@ std::string known_parts_text() {
 }
 
 PartChange part_change(const std::string& name, const json& settings, const std::string& where) {
-    PartChange change{where, {}, &settings};
+    PartChange change{where, {}, name == "all", &settings};
     if (name == "all") {
         for (int p = 0; p < kPartCount; ++p) change.parts.push_back(static_cast<Part>(p));
     } else if (auto part = part_from_name(name)) {
@@ -104,12 +106,32 @@ PartChange part_change(const std::string& name, const json& settings, const std:
     return change;
 }
 
+double polar_cap_at(const json& value, const std::string& where) {
+    double cap = number_at(value, where);
+    check_range(cap, 0.0, kMaxPolarCapDeg, false, where, value, "[0, 45) degrees");
+    return cap == 0.0 ? 0.0 : cap;  // folds -0
+}
+
+void set_every_part_cap(double cap, IndexConfig& config) {
+    config.polar_cap_deg = cap;
+    config.part_polar_cap_deg.fill(std::nullopt);
+}
+
 void apply_part_change(const PartChange& change, IndexConfig& config) {
     for (const auto& [setting, value] : change.settings->items()) {
         std::string where = change.where + "." + setting;
+        if (setting == "polar_cap_deg") {
+            double cap = polar_cap_at(value, where);
+            if (change.every_part) {
+                set_every_part_cap(cap, config);
+            } else {
+                for (Part part : change.parts) config.part_polar_cap_deg[static_cast<int>(part)] = cap;
+            }
+            continue;
+        }
         bool horizontal = setting == "horizontal_deg";
         if (!horizontal && setting != "vertical_deg")
-            fail("unknown setting '" + where + "' (expected horizontal_deg or vertical_deg)");
+            fail("unknown setting '" + where + "' (expected horizontal_deg, vertical_deg or polar_cap_deg)");
         auto sizes = cell_pair(value, horizontal ? kMaxHorizontalDeg : kMaxVerticalDeg, where);
         for (Part part : change.parts) {
             for (int bone = 0; bone < 2; ++bone) {
@@ -120,9 +142,27 @@ void apply_part_change(const PartChange& change, IndexConfig& config) {
     }
 }
 
+// The cap most parts use, the smallest of a tie: chosen from the caps alone,
+// so that the stored text does not depend on how they were set.
+double shared_polar_cap(const IndexConfig& config) {
+    double shared = 0.0;
+    int shared_uses = 0;
+    for (int p = 0; p < kPartCount; ++p) {
+        double cap = config.polar_cap_for(static_cast<Part>(p));
+        int uses = 0;
+        for (int q = 0; q < kPartCount; ++q) uses += config.polar_cap_for(static_cast<Part>(q)) == cap;
+        if (uses > shared_uses || (uses == shared_uses && cap < shared)) {
+            shared = cap;
+            shared_uses = uses;
+        }
+    }
+    return shared;
+}
+
 }  // namespace
 
 std::string IndexConfig::to_json() const {
+    const double shared_cap = shared_polar_cap(*this);
     ordered_json parts = ordered_json::object();
     for (int p = 0; p < kPartCount; ++p) {
         ordered_json horizontal = ordered_json::array(), vertical = ordered_json::array();
@@ -130,12 +170,15 @@ std::string IndexConfig::to_json() const {
             horizontal.push_back(canonical_number(cells[p][bone].horizontal_deg));
             vertical.push_back(canonical_number(cells[p][bone].vertical_deg));
         }
-        parts[part_name(static_cast<Part>(p))] = {{"horizontal_deg", horizontal}, {"vertical_deg", vertical}};
+        ordered_json part = {{"horizontal_deg", horizontal}, {"vertical_deg", vertical}};
+        const double cap = polar_cap_for(static_cast<Part>(p));
+        if (cap != shared_cap) part["polar_cap_deg"] = canonical_number(cap);
+        parts[part_name(static_cast<Part>(p))] = part;
     }
     ordered_json doc = ordered_json::object();
     doc["cells"] = parts;
     doc["min_segment_seconds"] = canonical_number(min_segment_seconds);
-    doc["polar_cap_deg"] = canonical_number(polar_cap_deg);
+    doc["polar_cap_deg"] = canonical_number(shared_cap);
     return doc.dump();
 }
 
@@ -151,7 +194,9 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
 
     IndexConfig config = base;
     // "all" is applied before single parts whatever the order in the text, so
-    // {"all": ..., "torso": ...} means "everything, except the torso".
+    // {"all": ..., "torso": ...} means "everything, except the torso". The
+    // top-level cap, which is every part's, comes first of all.
+    std::optional<double> every_part_cap;
     std::vector<PartChange> all_changes, part_changes;
     auto collect = [&](const std::string& name, const json& settings, const std::string& where) {
         PartChange change = part_change(name, settings, where);
@@ -169,9 +214,7 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
             check_range(seconds, 0.0, HUGE_VAL, false, name, value, "(a finite number of seconds >= 0)");
             config.min_segment_seconds = seconds == 0.0 ? 0.0 : seconds;
         } else if (name == "polar_cap_deg") {
-            double cap = number_at(value, name);
-            check_range(cap, 0.0, kMaxPolarCapDeg, false, name, value, "[0, 45) degrees");
-            config.polar_cap_deg = cap == 0.0 ? 0.0 : cap;
+            every_part_cap = polar_cap_at(value, name);
         } else if (name == "all" || part_from_name(name)) {
             collect(name, value, name);
         } else {
@@ -179,6 +222,7 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
                  "), cells, min_segment_seconds or polar_cap_deg)");
         }
     }
+    if (every_part_cap) set_every_part_cap(*every_part_cap, config);
     for (const auto& change : all_changes) apply_part_change(change, config);
     for (const auto& change : part_changes) apply_part_change(change, config);
     return config;

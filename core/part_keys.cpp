@@ -80,12 +80,13 @@ int vertical_cell(double phi_deg, double cell_deg) {
 PartKey part_key(Part part, const BoneAngles& angles, const IndexConfig& config) {
     const auto bones = part_bones(part);
     const auto& part_cells = config.cells[static_cast<int>(part)];
+    const double cap = config.polar_cap_for(part);
     KeyCells cells{};
     for (int i = 0; i < 2; ++i) {
         int bone = static_cast<int>(bones[i]);
         double theta = angles.horizontal_deg[bone];
         double phi = angles.vertical_deg[bone];
-        cells[2 * i] = horizontal_cell(theta, phi, part_cells[i].horizontal_deg, config.polar_cap_deg);
+        cells[2 * i] = horizontal_cell(theta, phi, part_cells[i].horizontal_deg, cap);
         cells[2 * i + 1] = vertical_cell(phi, part_cells[i].vertical_deg);
     }
     return pack_key(cells);

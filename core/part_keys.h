@@ -29,6 +29,7 @@ int vertical_cell_count(double cell_deg);
 int horizontal_cell(double theta_deg, double phi_deg, double cell_deg, double polar_cap_deg);
 int vertical_cell(double phi_deg, double cell_deg);
 
+// With the part's own cells and polar cap (config.polar_cap_for(part)).
 PartKey part_key(Part part, const BoneAngles& angles, const IndexConfig& config);
 std::array<PartKey, kPartCount> frame_keys(const BoneAngles& angles, const IndexConfig& config);
 

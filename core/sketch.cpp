@@ -292,10 +292,10 @@ std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const Index
     if (!sketch.constrained(part)) return {};
     const auto bones = part_bones(part);
     const auto& part_cells = config.cells[static_cast<int>(part)];
-    const auto first = candidate_cells(*sketch.bone(bones[0]), part_cells[0], config.polar_cap_deg,
-                                       tolerance_deg);
-    const auto second = candidate_cells(*sketch.bone(bones[1]), part_cells[1],
-                                        config.polar_cap_deg, tolerance_deg);
+    // The same part's cap as part_key, or the polar cells would not line up.
+    const double cap = config.polar_cap_for(part);
+    const auto first = candidate_cells(*sketch.bone(bones[0]), part_cells[0], cap, tolerance_deg);
+    const auto second = candidate_cells(*sketch.bone(bones[1]), part_cells[1], cap, tolerance_deg);
     if (first.size() * second.size() > kMaxCandidateKeys)
         throw std::invalid_argument(
             std::string("the drawn ") + part_name(part) + " stands for " +

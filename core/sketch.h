@@ -45,9 +45,10 @@ constexpr std::size_t kMaxCandidateKeys = 250000;
 
 // Every key a drawn part may have in the index: every cell crossed by each
 // bone's half great circle of directions, widened by tolerance_deg on both
-// sides of the drawn direction; the product over the part's two bones.
-// Sorted, without duplicates; empty when the part is not constrained. Throws
-// std::invalid_argument beyond kMaxCandidateKeys.
+// sides of the drawn direction; the product over the part's two bones, with
+// the part's cells and polar cap (config.polar_cap_for(part)), as part_key
+// keys it. Sorted, without duplicates; empty when the part is not
+// constrained. Throws std::invalid_argument beyond kMaxCandidateKeys.
 std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
                                     double tolerance_deg);
 

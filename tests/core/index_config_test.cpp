@@ -2,6 +2,7 @@
 // syntax accepts, and the errors it gives.
 #include "index_config.h"
 
+#include <array>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -106,9 +107,21 @@ TEST(IndexConfigJson, RandomConfigsRoundTripExactly) {
         for (auto& part : c.cells)
             for (auto& bone : part) bone = {horizontal(rng), vertical(rng)};
         c.polar_cap_deg = cap(rng);
+        // Some parts with their own cap, some of them equal to the shared one.
+        for (auto& own : c.part_polar_cap_deg) {
+            switch (rng() % 4) {
+                case 0: own = cap(rng); break;
+                case 1: own = c.polar_cap_deg; break;
+                case 2: own = 0.0; break;
+                default: break;
+            }
+        }
         c.min_segment_seconds = seconds(rng);
         IndexConfig back = apply_index_config_json(IndexConfig{}, c.to_json());
         ASSERT_EQ(back, c) << c.to_json();
+        for (int p = 0; p < kPartCount; ++p)
+            ASSERT_EQ(back.polar_cap_for(Part(p)), c.polar_cap_for(Part(p))) << c.to_json();
+        ASSERT_EQ(back.to_json(), c.to_json());
     }
 }
 
@@ -147,6 +160,146 @@ TEST(IndexConfigJson, RangesIncludeTheirLimits) {
     EXPECT_EQ(c.polar_cap_deg, 44.9);
     // A size that does not divide the circle is allowed (it leaves a narrower last cell).
     EXPECT_EQ(apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 70}})").cells[2][1].horizontal_deg, 70.0);
+}
+
+// ---- per-part polar caps ------------------------------------------------------
+
+const std::string kNinetyCells = R"("horizontal_deg":[90,90],"vertical_deg":[90,90])";
+
+// The stored text with 90° cells, given each part's cells entry tail ("" or
+// ",\"polar_cap_deg\":15") and the top-level cap.
+std::string ninety_degree_text(const std::array<std::string, kPartCount>& part_tail, const std::string& top_cap) {
+    std::string text = R"({"cells":{)";
+    for (int p = 0; p < kPartCount; ++p) {
+        if (p) text += ",";
+        text += std::string("\"") + part_name(Part(p)) + "\":{" + kNinetyCells + part_tail[p] + "}";
+    }
+    return text + R"(},"min_segment_seconds":0,"polar_cap_deg":)" + top_cap + "}";
+}
+
+TEST(IndexConfigPartCaps, APartsOwnCapLeavesTheOthersAtTheSharedOne) {
+    for (const char* text : {R"({"torso": {"polar_cap_deg": 15}})", R"({"cells": {"torso": {"polar_cap_deg": 15}}})"}) {
+        IndexConfig c = apply_index_config_json(IndexConfig{}, text);
+        EXPECT_EQ(c.polar_cap_for(Part::torso), 15.0) << text;
+        for (Part p : {Part::right_arm, Part::left_arm, Part::right_leg, Part::left_leg})
+            EXPECT_EQ(c.polar_cap_for(p), 0.0) << text << " " << part_name(p);
+        EXPECT_EQ(c.polar_cap_deg, 0.0);
+        EXPECT_EQ(c.cells, IndexConfig{}.cells);  // the cap is not a cell size
+        EXPECT_EQ(c.to_json(), ninety_degree_text({"", "", "", "", R"(,"polar_cap_deg":15)"}, "0")) << text;
+    }
+}
+
+TEST(IndexConfigPartCaps, WithoutOwnCapsTheStoredTextIsAsBefore) {
+    // Databases written before per-part caps read, and are written, the same.
+    EXPECT_EQ(IndexConfig{}.to_json(), ninety_degree_text({}, "0"));
+    IndexConfig ten = apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10})");
+    EXPECT_EQ(ten.to_json(), ninety_degree_text({}, "10"));
+    for (int p = 0; p < kPartCount; ++p) EXPECT_EQ(ten.polar_cap_for(Part(p)), 10.0);
+}
+
+TEST(IndexConfigPartCaps, TheTopLevelCapIsEveryPartsAndComesBeforeNamedParts) {
+    IndexConfig torso_only = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})");
+    // Onto a base with a part's own cap, a top-level cap replaces it too.
+    IndexConfig c = apply_index_config_json(torso_only, R"({"polar_cap_deg": 10})");
+    for (int p = 0; p < kPartCount; ++p) EXPECT_EQ(c.polar_cap_for(Part(p)), 10.0) << part_name(Part(p));
+    EXPECT_EQ(c, apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10})"));
+    // In one text, named parts win whatever the order, like cell sizes.
+    for (const char* text : {R"({"polar_cap_deg": 20, "torso": {"polar_cap_deg": 15}, "left_leg": {"polar_cap_deg": 0}})",
+                             R"({"left_leg": {"polar_cap_deg": 0}, "torso": {"polar_cap_deg": 15}, "polar_cap_deg": 20})"}) {
+        IndexConfig mixed = apply_index_config_json(torso_only, text);
+        EXPECT_EQ(mixed.polar_cap_for(Part::right_arm), 20.0) << text;
+        EXPECT_EQ(mixed.polar_cap_for(Part::left_arm), 20.0) << text;
+        EXPECT_EQ(mixed.polar_cap_for(Part::right_leg), 20.0) << text;
+        EXPECT_EQ(mixed.polar_cap_for(Part::left_leg), 0.0) << text;
+        EXPECT_EQ(mixed.polar_cap_for(Part::torso), 15.0) << text;
+        EXPECT_EQ(mixed.to_json(),
+                  ninety_degree_text({"", "", "", R"(,"polar_cap_deg":0)", R"(,"polar_cap_deg":15)"}, "20"));
+    }
+    // A change without a cap keeps the parts' own caps.
+    IndexConfig finer = apply_index_config_json(torso_only, R"({"all": {"vertical_deg": 45}, "min_segment_seconds": 0.1})");
+    EXPECT_EQ(finer.polar_cap_for(Part::torso), 15.0);
+    EXPECT_EQ(finer.polar_cap_for(Part::right_arm), 0.0);
+}
+
+TEST(IndexConfigPartCaps, AllSetsEveryPartThenNamedPartsOverrideIt) {
+    for (const char* text : {R"({"all": {"polar_cap_deg": 12}, "torso": {"polar_cap_deg": 18, "vertical_deg": 30}})",
+                             R"({"torso": {"vertical_deg": 30, "polar_cap_deg": 18}, "all": {"polar_cap_deg": 12}})",
+                             R"({"cells": {"torso": {"polar_cap_deg": 18, "vertical_deg": 30}, "all": {"polar_cap_deg": 12}}})"}) {
+        IndexConfig c = apply_index_config_json(apply_index_config_json(IndexConfig{}, R"({"left_arm": {"polar_cap_deg": 5}})"), text);
+        for (int p = 0; p < 4; ++p) EXPECT_EQ(c.polar_cap_for(Part(p)), 12.0) << text << " " << part_name(Part(p));
+        EXPECT_EQ(c.polar_cap_for(Part::torso), 18.0) << text;
+        EXPECT_EQ(c.cells[int(Part::torso)][1].vertical_deg, 30.0) << text;
+        EXPECT_EQ(c.polar_cap_deg, 12.0) << text;
+    }
+    // "all" comes after the top-level cap.
+    IndexConfig c = apply_index_config_json(IndexConfig{}, R"({"all": {"polar_cap_deg": 7}, "polar_cap_deg": 3})");
+    for (int p = 0; p < kPartCount; ++p) EXPECT_EQ(c.polar_cap_for(Part(p)), 7.0);
+}
+
+TEST(IndexConfigPartCaps, ConfigsWhosePartsUseTheSameCapsAreEqualAndWrittenAlike) {
+    // The torso at 15 and the rest at 0, set three ways.
+    IndexConfig own_torso = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})");
+    IndexConfig shared_fifteen;
+    shared_fifteen.polar_cap_deg = 15.0;
+    for (int p = 0; p < 4; ++p) shared_fifteen.part_polar_cap_deg[p] = 0.0;
+    IndexConfig every_part_own;
+    every_part_own.polar_cap_deg = 33.0;  // used by no part
+    every_part_own.part_polar_cap_deg = {0.0, -0.0, 0.0, 0.0, 15.0};
+    EXPECT_EQ(shared_fifteen, own_torso);
+    EXPECT_EQ(every_part_own, own_torso);
+    EXPECT_EQ(shared_fifteen.to_json(), own_torso.to_json());
+    EXPECT_EQ(every_part_own.to_json(), own_torso.to_json());
+    // An own cap equal to the shared one is no own cap.
+    IndexConfig redundant;
+    redundant.polar_cap_deg = 10.0;
+    redundant.part_polar_cap_deg[int(Part::left_leg)] = 10.0;
+    IndexConfig plain;
+    plain.polar_cap_deg = 10.0;
+    EXPECT_EQ(redundant, plain);
+    EXPECT_EQ(redundant.to_json(), ninety_degree_text({}, "10"));
+    // But a different cap on one part is a different config.
+    redundant.part_polar_cap_deg[int(Part::left_leg)] = 10.5;
+    EXPECT_NE(redundant, plain);
+}
+
+TEST(IndexConfigPartCaps, TheTopLevelCapWrittenIsTheOneMostPartsUseTheSmallestOfATie) {
+    IndexConfig c = apply_index_config_json(
+        IndexConfig{}, R"({"right_arm": {"polar_cap_deg": 20}, "left_arm": {"polar_cap_deg": 20},
+                           "right_leg": {"polar_cap_deg": 10}, "left_leg": {"polar_cap_deg": 10},
+                           "torso": {"polar_cap_deg": 15}})");
+    EXPECT_EQ(c.to_json(), ninety_degree_text({R"(,"polar_cap_deg":20)", R"(,"polar_cap_deg":20)", "", "",
+                                               R"(,"polar_cap_deg":15)"},
+                                              "10"));
+    IndexConfig three_alike = apply_index_config_json(
+        IndexConfig{}, R"({"polar_cap_deg": 2.5, "torso": {"polar_cap_deg": 15}, "left_leg": {"polar_cap_deg": 15}})");
+    EXPECT_EQ(three_alike.to_json(),
+              ninety_degree_text({"", "", "", R"(,"polar_cap_deg":15)", R"(,"polar_cap_deg":15)"}, "2.5"));
+    // Read back: the same caps, the same text.
+    for (const IndexConfig& config : {c, three_alike}) {
+        IndexConfig back = apply_index_config_json(IndexConfig{}, config.to_json());
+        EXPECT_EQ(back, config);
+        EXPECT_EQ(back.to_json(), config.to_json());
+        // The stored text names every part's cap, so any base gives the same config.
+        IndexConfig other_base = apply_index_config_json(
+            IndexConfig{}, R"({"polar_cap_deg": 30, "right_arm": {"polar_cap_deg": 1}, "torso": {"polar_cap_deg": 44}})");
+        EXPECT_EQ(apply_index_config_json(other_base, config.to_json()), config);
+    }
+}
+
+TEST(IndexConfigPartCaps, ErrorsNameThePartAndTheSetting) {
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"polar_cap_deg": 45}})", "torso.polar_cap_deg", "out of range", "[0, 45)");
+    EXPECT_ERROR_MENTIONS(R"({"cells": {"left_leg": {"polar_cap_deg": -2}}})", "cells.left_leg.polar_cap_deg", "-2",
+                          "out of range");
+    EXPECT_ERROR_MENTIONS(R"({"all": {"polar_cap_deg": "15"}})", "all.polar_cap_deg", "expected a number", "string");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"polar_cap_deg": [15, 15]}})", "torso.polar_cap_deg", "expected a number");
+    EXPECT_ERROR_MENTIONS(R"({"torso": {"polar_cap": 15}})", "unknown setting", "torso.polar_cap", "polar_cap_deg");
+    // A failed change leaves the base alone.
+    IndexConfig base = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})");
+    IndexConfig copy = base;
+    EXPECT_THROW(apply_index_config_json(base, R"({"polar_cap_deg": 0, "torso": {"polar_cap_deg": 50}})"),
+                 std::invalid_argument);
+    EXPECT_EQ(base, copy);
+    EXPECT_EQ(base.part_polar_cap_deg, copy.part_polar_cap_deg);
 }
 
 TEST(IndexConfigJsonErrors, NotJson) {

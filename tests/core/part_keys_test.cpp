@@ -459,6 +459,60 @@ TEST(HandBuiltPoses, PolarCapMergesNearVerticalBonesWhateverTheirSmallLean) {
     }
 }
 
+TEST(HandBuiltPoses, APartsOwnCapPutsOnlyThatPartsNearVerticalBonesInThePolarCell) {
+    IndexConfig torso_only = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 10}})");
+    IndexConfig all_but_torso =
+        apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10, "torso": {"polar_cap_deg": 3}})");
+    IndexConfig right_leg_only = apply_index_config_json(IndexConfig{}, R"({"right_leg": {"polar_cap_deg": 10}})");
+    for (const auto& facing : all_facings()) {
+        auto keys = [&](const Pose& p, const IndexConfig& c) {
+            return cells_of(frame_keys(compute_angles(bone_frame(p, facing), facing.up), c));
+        };
+        // Standing, torso cap only: torso φ ≈ 2.9 and head φ ≈ 5.7 are polar;
+        // the legs (φ ≈ 176-177) keep their θ cells, as without any cap.
+        auto stand = keys(standing(), torso_only);
+        EXPECT_EQ(text_of(stand[4]), "4,0,4,0") << facing.name;
+        EXPECT_EQ(text_of(stand[2]), "3,1,2,1") << facing.name;
+        EXPECT_EQ(text_of(stand[3]), "0,1,1,1") << facing.name;
+        EXPECT_EQ(text_of(stand[0]), "2,1,3,1") << facing.name;
+        // Arms up (φ ≈ 6.4) are not the torso: no polar cell.
+        EXPECT_EQ(text_of(keys(arms_up(), torso_only)[0]), "3,0,3,0") << facing.name;
+        // 10° for all but the torso, whose 3° cap holds the torso bone (2.9)
+        // but not the head (5.7).
+        auto rest = keys(standing(), all_but_torso);
+        EXPECT_EQ(text_of(rest[2]), "4,1,4,1") << facing.name;
+        EXPECT_EQ(text_of(rest[3]), "4,1,4,1") << facing.name;
+        EXPECT_EQ(text_of(rest[4]), "4,0,3,0") << facing.name;
+        EXPECT_EQ(text_of(keys(arms_up(), all_but_torso)[1]), "4,0,4,0") << facing.name;
+        // One leg capped: the two legs no longer get the same key.
+        auto legs = keys(standing(), right_leg_only);
+        EXPECT_EQ(text_of(legs[2]), "4,1,4,1") << facing.name;
+        EXPECT_EQ(text_of(legs[3]), "0,1,1,1") << facing.name;
+        EXPECT_EQ(text_of(legs[4]), "0,0,3,0") << facing.name;
+    }
+}
+
+TEST(PartKey, ThePolarCellIsCountedInThePartsOwnCells) {
+    // Every bone at θ = 100, φ = 5 (near straight up).
+    BoneAngles angles{};
+    angles.horizontal_deg.fill(100);
+    angles.vertical_deg.fill(5);
+    IndexConfig c = apply_index_config_json(
+        IndexConfig{}, R"({"torso": {"horizontal_deg": [45, 60], "polar_cap_deg": 10}, "left_arm": {"polar_cap_deg": 6}})");
+    // Torso: polar cells 8 (eight 45° cells) and 6 (six 60° cells).
+    EXPECT_EQ(key_text(part_key(Part::torso, angles, c)), "8,0,6,0");
+    EXPECT_EQ(key_text(part_key(Part::left_arm, angles, c)), "4,0,4,0");
+    // No cap: θ 100 is cell 1.
+    EXPECT_EQ(key_text(part_key(Part::right_arm, angles, c)), "1,0,1,0");
+    auto keys = frame_keys(angles, c);
+    for (int p = 0; p < kPartCount; ++p) EXPECT_EQ(keys[p], part_key(Part(p), angles, c)) << p;
+    // φ = 170 is 10° from straight down: inside neither cap, whose edges are
+    // open (φ > 180 - cap).
+    angles.vertical_deg.fill(170);
+    EXPECT_EQ(key_text(part_key(Part::torso, angles, c)), "2,1,1,1");
+    EXPECT_EQ(key_text(part_key(Part::left_arm, angles, c)), "1,1,1,1");
+}
+
 TEST(PartKey, UsesEachBonesOwnCellSizes) {
     // Angles given directly: the left leg's thigh with 45°/30° cells and its
     // shin with 60°/90°.

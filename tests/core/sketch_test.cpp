@@ -7,9 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
 #include "body_frame.h"
+#include "index_config.h"
 #include "part_keys.h"
 
 namespace posesketch {
@@ -337,6 +339,133 @@ TEST(CandidateKeys, AreTheProductOfBothBonesCells) {
             for (const auto& b : second) expected.insert(pack_key({a[0], a[1], b[0], b[1]}));
         const auto keys = candidate_keys(s, part, config, 10.0);
         EXPECT_EQ(std::vector<PartKey>(expected.begin(), expected.end()), keys) << part_name(part);
+    }
+}
+
+TEST(CandidateKeys, EachPartUsesItsOwnPolarCap) {
+    const Sketch s = parse_sketch_json(kFullFigure);
+    const IndexConfig config = apply_index_config_json(
+        IndexConfig{}, R"({"polar_cap_deg": 10, "torso": {"polar_cap_deg": 25}, "left_leg": {"polar_cap_deg": 0},
+                           "right_arm": {"horizontal_deg": 45, "vertical_deg": 30}})");
+    // The caps written out by hand, not read back through the config.
+    const double caps[kPartCount] = {10.0, 10.0, 10.0, 0.0, 25.0};
+    for (double tol : {0.0, 10.0, 30.0}) {
+        for (int p = 0; p < kPartCount; ++p) {
+            const Part part = Part(p);
+            const auto bones = part_bones(part);
+            const Cells first = candidate_cells(*s.bone(bones[0]), config.cells[p][0], caps[p], tol);
+            const Cells second = candidate_cells(*s.bone(bones[1]), config.cells[p][1], caps[p], tol);
+            std::set<PartKey> expected;
+            for (const auto& a : first)
+                for (const auto& b : second) expected.insert(pack_key({a[0], a[1], b[0], b[1]}));
+            EXPECT_EQ(std::vector<PartKey>(expected.begin(), expected.end()), candidate_keys(s, part, config, tol))
+                << part_name(part) << " tol " << tol;
+        }
+    }
+}
+
+TEST(CandidateKeys, HandWorkedTorsoCapWithUncappedArms) {
+    // Torso and head drawn straight up, right arm straight down; only the
+    // torso has a cap (15°).
+    const Sketch s = parse_sketch_json(R"({"pelvis": [0, 0], "neck": [0, 5], "head": [0, 7],
+        "right_shoulder": [-1, 5], "right_elbow": [-1, 2], "right_wrist": [-1, -1]})");
+    const IndexConfig config = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})");
+    // Each torso bone: the four θ cells up and the polar cell 4, so 5 x 5.
+    std::vector<PartKey> torso;
+    for (int h1 = 0; h1 <= 4; ++h1)
+        for (int h2 = 0; h2 <= 4; ++h2) torso.push_back(pack_key({h1, 0, h2, 0}));
+    std::sort(torso.begin(), torso.end());
+    EXPECT_EQ(candidate_keys(s, Part::torso, config, 5.0), torso);
+    // Each arm bone: the four θ cells down, and no polar cell: 4 x 4.
+    std::vector<PartKey> arm;
+    for (int h1 = 0; h1 < 4; ++h1)
+        for (int h2 = 0; h2 < 4; ++h2) arm.push_back(pack_key({h1, 1, h2, 1}));
+    std::sort(arm.begin(), arm.end());
+    EXPECT_EQ(candidate_keys(s, Part::right_arm, config, 5.0), arm);
+    // The same arm under an arm cap gains the polar cell.
+    const IndexConfig arm_cap = apply_index_config_json(IndexConfig{}, R"({"right_arm": {"polar_cap_deg": 15}})");
+    EXPECT_EQ(candidate_keys(s, Part::right_arm, arm_cap, 5.0).size(), 25u);
+    EXPECT_EQ(candidate_keys(s, Part::torso, arm_cap, 5.0).size(), 16u);
+}
+
+// A direction (left, up, front) whose frontal projection lies within tol of
+// the drawn angle: on the half circles of the drawn direction and of its
+// turns by ±tol, or anywhere inside the wedge.
+glm::dvec3 direction_within(double drawn_deg, double tol, std::mt19937& rng) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const int kind = rng() % 4;
+    const double turn = kind == 0 ? -tol : kind == 1 ? tol : kind == 2 ? 0.0 : (2.0 * unit(rng) - 1.0) * tol;
+    const double psi = (drawn_deg + turn) * kPi / 180.0;
+    // Half the time crowded toward the middle of the half circle, the drawn
+    // direction itself: for a bone drawn straight up or down, that is the
+    // pole and its cap's edge.
+    double t = (unit(rng) - 0.5) * kPi;
+    if (rng() % 2) t *= std::pow(unit(rng), 3.0);
+    return {std::cos(t) * std::cos(psi), std::cos(t) * std::sin(psi), std::sin(t)};
+}
+
+// The brute-force check of CandidateCells.CoverEveryDirectionWithinTheTolerance,
+// for whole parts under per-part caps: every pose whose two bones project
+// within the tolerance of the drawn ones gets, through the index's own
+// part_key (the part's cap), a key among the part's candidate keys.
+TEST(CandidateKeys, CoverEveryPoseWithinTheToleranceUnderPerPartCaps) {
+    const std::vector<IndexConfig> configs = {
+        apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})"),
+        apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10, "torso": {"polar_cap_deg": 25},
+                                                   "left_leg": {"polar_cap_deg": 0}})"),
+        apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 45, "vertical_deg": 30},
+            "right_arm": {"polar_cap_deg": 20}, "right_leg": {"polar_cap_deg": 8},
+            "torso": {"horizontal_deg": [60, 36], "vertical_deg": [20, 45], "polar_cap_deg": 12}})"),
+    };
+    std::mt19937 rng(20240612);
+    std::uniform_real_distribution<double> angle(-180.0, 180.0);
+    for (std::size_t c = 0; c < configs.size(); ++c) {
+        const IndexConfig& config = configs[c];
+        for (double tol : {0.0, 5.0, 20.0}) {
+            for (int figure = 0; figure < 6; ++figure) {
+                for (int p = 0; p < kPartCount; ++p) {
+                    const Part part = Part(p);
+                    const auto bones = part_bones(part);
+                    // Straight up and down first (into the caps), then anywhere.
+                    double drawn[2];
+                    for (double& d : drawn) d = figure < 2 ? (figure == 0 ? 90.0 : -90.0) : angle(rng);
+                    Sketch sketch;
+                    const glm::dvec2 origin(0.0, 0.0);
+                    const glm::dvec2 first(std::cos(drawn[0] * kPi / 180), std::sin(drawn[0] * kPi / 180));
+                    const glm::dvec2 second(std::cos(drawn[1] * kPi / 180), std::sin(drawn[1] * kPi / 180));
+                    sketch.joints[int(bone_from(bones[0]))] = origin;
+                    sketch.joints[int(bone_to(bones[0]))] = first;
+                    sketch.joints[int(bone_to(bones[1]))] = first + second;
+                    const auto keys = candidate_keys(sketch, part, config, tol);
+                    const std::set<PartKey> candidates(keys.begin(), keys.end());
+                    ASSERT_FALSE(candidates.empty());
+
+                    BoneFrame frame{};
+                    frame.root_vector = glm::vec3(0.0f, 0.0f, 1.0f);
+                    frame.bones.fill(glm::vec3(1.0f, 0.0f, 0.0f));
+                    for (int i = 0; i < 3000; ++i) {
+                        glm::dvec3 d[2] = {direction_within(drawn[0], tol, rng), direction_within(drawn[1], tol, rng)};
+                        bool usable = true;
+                        for (int b = 0; b < 2; ++b) {
+                            const glm::vec3 v(float(d[b].x), float(d[b].y), float(d[b].z));
+                            // Straight at the viewer has no drawn direction; float
+                            // rounding may also move a direction on the wedge's edge.
+                            if ((v.x == 0.0f && v.y == 0.0f) || plane_angle(std::cos(drawn[b] * kPi / 180),
+                                                                          std::sin(drawn[b] * kPi / 180), v.x, v.y) > tol)
+                                usable = false;
+                            frame.bones[int(bones[b])] = v;
+                        }
+                        if (!usable) continue;
+                        const PartKey key = part_key(part, compute_angles(frame, UpAxis::y), config);
+                        ASSERT_TRUE(candidates.count(key))
+                            << "config " << c << " tol " << tol << " " << part_name(part) << " drawn " << drawn[0]
+                            << ", " << drawn[1] << ": key " << key_text(key) << " of directions (" << d[0].x << ", "
+                            << d[0].y << ", " << d[0].z << ") and (" << d[1].x << ", " << d[1].y << ", " << d[1].z
+                            << ") is missing";
+                    }
+                }
+            }
+        }
     }
 }
 
