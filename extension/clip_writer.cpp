@@ -10,10 +10,13 @@ namespace {
 
 constexpr long kProgressEveryFrames = 4096;
 
-const char* const kInsertFrame = "INSERT INTO frames(clip_id, frame, channels) VALUES ";
-const char* const kInsertVectors = "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES ";
+// OR FAIL: a row that breaks a constraint stops the statement without undoing
+// its earlier rows, which spares SQLite a statement journal (a copy of every
+// page each INSERT touches); the whole clip is rolled back on any error anyway.
+const char* const kInsertFrame = "INSERT OR FAIL INTO frames(clip_id, frame, channels) VALUES ";
+const char* const kInsertVectors = "INSERT OR FAIL INTO frame_vectors(clip_id, frame, vectors) VALUES ";
 const char* const kInsertKeys =
-    "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) VALUES ";
+    "INSERT OR FAIL INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) VALUES ";
 
 // "prefix (?, ?, ?), (?, ?, ?), ..." with rows groups of columns parameters.
 std::string insert_sql(const char* prefix, int columns, int rows) {
@@ -45,7 +48,7 @@ ClipWriter::ClipWriter(sqlite3* db)
       insert_frames_batch_(db, insert_sql(kInsertFrame, 3, kRowsPerInsert).c_str(), true),
       insert_vectors_batch_(db, insert_sql(kInsertVectors, 3, kRowsPerInsert).c_str(), true),
       insert_keys_batch_(db, insert_sql(kInsertKeys, 2 + kPartCount, kRowsPerInsert).c_str(), true),
-      insert_segment_(db, "INSERT INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
+      insert_segment_(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
                       true) {}
 
 void ClipWriter::start(const ClipIdentity& identity) {

@@ -5,6 +5,7 @@
 
 #include "database.h"
 #include "sha256.h"
+#include "transaction.h"
 
 namespace posesketch {
 
@@ -62,12 +63,6 @@ private:
     FindContent find_;
     bool checked_ = false;
 };
-
-void rollback_clip(sqlite3* db) {
-    // When SQLite has rolled the whole transaction back itself (a full disk,
-    // say), the savepoint is already gone; that is fine.
-    sqlite3_exec(db, "ROLLBACK TO posesketch_clip; RELEASE posesketch_clip;", nullptr, nullptr, nullptr);
-}
 
 bool starts_with(const std::string& s, const std::string& prefix) {
     return s.size() >= prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
@@ -153,12 +148,14 @@ IngestResult Ingester::ingest(const std::string& path, const IngestOptions& opti
 
     IngestResult skipped;
     bool skip = false;
+    std::unique_ptr<Transaction> transaction;
     try {
         identity.role_overrides_json = role_overrides_to_json(options.roles);
-        exec_sql(db_, "SAVEPOINT posesketch_clip");
+        transaction = std::make_unique<Transaction>(db_, "posesketch_clip");
     } catch (const std::exception& e) {
         throw IngestError(with_path(path, e.what()));
     }
+    // Every way out but commit() rolls the clip back.
     try {
         next_clip_id_.step();
         identity.clip_id = next_clip_id_.column_int64(0);
@@ -183,23 +180,19 @@ IngestResult Ingester::ingest(const std::string& path, const IngestOptions& opti
             return true;
         };
         producer(content_hash, sink);
-        if (skip) {
-            rollback_clip(db_);
-            return skipped;
-        }
+        if (skip) return skipped;
         if (!sink.ended) throw std::logic_error("the clip's events ended before end_clip");
-        exec_sql(db_, "RELEASE posesketch_clip");
+        transaction->commit();
         sink.result.clip_id = identity.clip_id;
         return sink.result;
     } catch (const AlreadyImported& found) {
-        rollback_clip(db_);
         skipped.clip_id = found.clip_id;
         return skipped;
     } catch (const BvhError& e) {
-        rollback_clip(db_);
+        transaction->rollback();
         throw IngestError(e.what());
     } catch (const std::exception& e) {
-        rollback_clip(db_);
+        transaction->rollback();
         throw IngestError(with_path(path, e.what()));
     }
 }

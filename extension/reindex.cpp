@@ -8,6 +8,7 @@
 #include "part_keys.h"
 #include "segments.h"
 #include "statement.h"
+#include "transaction.h"
 
 namespace posesketch {
 
@@ -37,11 +38,11 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
     exec_sql(db, "DELETE FROM frame_keys; DELETE FROM segments;");
     Statement vectors(db, "SELECT frame, vectors FROM frame_vectors WHERE clip_id = ? ORDER BY frame", true);
     Statement insert_keys(db,
-                          "INSERT INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
+                          "INSERT OR FAIL INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
                           "VALUES (?, ?, ?, ?, ?, ?, ?)",
                           true);
     Statement insert_segment(
-        db, "INSERT INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)", true);
+        db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)", true);
 
     long total = 0;
     for (const IndexedClip& clip : indexed_clips(db)) {
@@ -88,15 +89,10 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
 long reindex(sqlite3* db, const std::string& changes_json) {
     check_schema(db);
     const IndexConfig config = apply_index_config_json(read_index_config(db), changes_json);
-    exec_sql(db, "SAVEPOINT posesketch_reindex");
-    try {
-        const long frames = reindex_in_transaction(db, config);
-        exec_sql(db, "RELEASE posesketch_reindex");
-        return frames;
-    } catch (...) {
-        sqlite3_exec(db, "ROLLBACK TO posesketch_reindex; RELEASE posesketch_reindex;", nullptr, nullptr, nullptr);
-        throw;
-    }
+    Transaction transaction(db, "posesketch_reindex");
+    const long frames = reindex_in_transaction(db, config);
+    transaction.commit();
+    return frames;
 }
 
 }  // namespace posesketch

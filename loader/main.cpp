@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "background_checkpoint.h"
 #include "batch_import.h"
 #include "database.h"
 #include "file_list.h"
@@ -91,7 +92,11 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     callbacks.progress = [&](long files_done, long frames) { progress.update(files_done, frames); };
 
     const auto start = std::chrono::steady_clock::now();
-    BatchTotals totals = import_files(ingester, db, list.files, ingest, options.jobs, callbacks);
+    BatchTotals totals;
+    {
+        const BackgroundCheckpoint checkpoint(db);
+        totals = import_files(ingester, db, list.files, ingest, options.jobs, callbacks);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     totals.failed += static_cast<long>(list.errors.size());

@@ -43,6 +43,7 @@ TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
     EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), std::to_string(kSchemaVersion));
     EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'index_config'"), IndexConfig{}.to_json());
     EXPECT_EQ(text("PRAGMA journal_mode"), "wal");
+    EXPECT_EQ(text("PRAGMA page_size"), "8192");
     EXPECT_EQ(text("SELECT group_concat(name, ',') FROM parts"), "right_arm,left_arm,right_leg,left_leg,torso");
     for (const char* table : {"skeletons", "joints", "clips", "frames", "frame_vectors", "frame_keys", "segments"})
         EXPECT_EQ(text((std::string("SELECT count(*) FROM sqlite_schema WHERE name = '") + table + "'").c_str()), "1")
@@ -50,6 +51,15 @@ TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
     // A second call finds it and leaves it alone.
     ensure_schema(db_);
     EXPECT_EQ(text("SELECT count(*) FROM parts"), "5");
+}
+
+TEST_F(DatabaseTest, DatabaseWithTablesOfItsOwnKeepsItsPageSize) {
+    exec_sql(db_, "CREATE TABLE notes(x); INSERT INTO notes VALUES (1)");
+    const std::string page_size = text("PRAGMA page_size");
+    ensure_schema(db_);
+    EXPECT_TRUE(has_schema(db_));
+    EXPECT_EQ(text("PRAGMA page_size"), page_size);
+    EXPECT_EQ(text("SELECT x FROM notes"), "1");
 }
 
 TEST_F(DatabaseTest, OtherSchemaVersionIsRefusedWithTheVersions) {

@@ -1,0 +1,80 @@
+#include "background_checkpoint.h"
+
+#include <cstring>
+
+namespace posesketch {
+
+namespace {
+
+// SQLite's own automatic checkpoint size.
+constexpr int kCheckpointPages = 1000;
+
+bool in_wal_mode(sqlite3* db) {
+    sqlite3_stmt* stmt = nullptr;
+    bool wal = false;
+    if (sqlite3_prepare_v2(db, "PRAGMA main.journal_mode", -1, &stmt, nullptr) == SQLITE_OK &&
+        sqlite3_step(stmt) == SQLITE_ROW) {
+        const auto* mode = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+        wal = mode && std::strcmp(mode, "wal") == 0;
+    }
+    sqlite3_finalize(stmt);
+    return wal;
+}
+
+}  // namespace
+
+BackgroundCheckpoint::BackgroundCheckpoint(sqlite3* db) : db_(db) {
+    const char* file = sqlite3_db_filename(db, "main");
+    if (!file || !*file || !in_wal_mode(db)) return;
+    path_ = file;
+    thread_ = std::thread([this] { run(); });
+    sqlite3_wal_hook(db_, &BackgroundCheckpoint::on_commit, this);
+}
+
+BackgroundCheckpoint::~BackgroundCheckpoint() {
+    if (!thread_.joinable()) return;
+    sqlite3_wal_autocheckpoint(db_, kCheckpointPages);
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        stopping_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+int BackgroundCheckpoint::on_commit(void* self, sqlite3*, const char*, int wal_pages) {
+    auto* checkpoint = static_cast<BackgroundCheckpoint*>(self);
+    if (wal_pages >= kCheckpointPages) {
+        {
+            std::lock_guard<std::mutex> lock(checkpoint->mutex_);
+            checkpoint->wanted_ = true;
+        }
+        checkpoint->wake_.notify_one();
+    }
+    return SQLITE_OK;
+}
+
+void BackgroundCheckpoint::run() {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(path_.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+        // Without a connection of its own the WAL just grows until the
+        // writer's last commit checkpoints it at close.
+        sqlite3_close(db);
+        return;
+    }
+    sqlite3_exec(db, "PRAGMA synchronous = NORMAL", nullptr, nullptr, nullptr);
+    std::unique_lock<std::mutex> lock(mutex_);
+    for (;;) {
+        wake_.wait(lock, [&] { return wanted_ || stopping_; });
+        if (stopping_) break;
+        wanted_ = false;
+        lock.unlock();
+        // Busy (another checkpoint running) or not: the next commit asks again.
+        sqlite3_wal_checkpoint_v2(db, "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+        lock.lock();
+    }
+    lock.unlock();
+    sqlite3_close(db);
+}
+
+}  // namespace posesketch
