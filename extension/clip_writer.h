@@ -1,7 +1,7 @@
 // Writes one clip's rows as its events stream in: the skeleton (shared by
 // every clip of the same rig, up axis and role overrides), its joints and
 // roles, each frame's channels, vectors and keys, the segments, and last the
-// clips row. Statements are prepared once and reused for every frame; the
+// clips row. Statements are prepared once and reused for every clip; the
 // caller owns the transaction.
 #pragma once
 

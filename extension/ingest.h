@@ -1,6 +1,7 @@
 // Ingesting one BVH file: the one path behind both SQL's bvh_import() and
-// posesketch-load. Each clip is written inside its own SAVEPOINT, rolled back
-// on any error so that nothing of a bad file remains. A file whose content
+// posesketch-load. Each clip is written in a transaction of its own (a
+// SAVEPOINT when the caller has one open), rolled back on any error so that
+// nothing of a bad file remains. A file whose content
 // (sha256) is already imported is skipped, or with replace re-imported in
 // place of the old clip. The file is hashed ahead of parsing only when a
 // clip of the same byte size exists; otherwise the digest comes out of the
