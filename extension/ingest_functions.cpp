@@ -26,6 +26,19 @@ std::string text_argument(sqlite3_value* value) {
                 : std::string();
 }
 
+// SQLite opens no transaction or savepoint while a statement that writes is
+// running, so a clip cannot be written from inside INSERT ... SELECT
+// bvh_import(...). Said plainly instead of SQLite's "statements in progress".
+bool inside_a_writing_statement(sqlite3* db) {
+    for (sqlite3_stmt* stmt = sqlite3_next_stmt(db, nullptr); stmt; stmt = sqlite3_next_stmt(db, stmt))
+        if (sqlite3_stmt_busy(stmt) && !sqlite3_stmt_readonly(stmt)) return true;
+    return false;
+}
+
+const char* const kCallFromSelect =
+    ": cannot run inside a statement that writes (INSERT ... SELECT, UPDATE, ...); call it from a SELECT "
+    "and store its result with a statement of its own";
+
 // {"up": "z", "replace": true, "roles": {...}, "name": "..."}
 IngestOptions parse_import_options(const std::string& text) {
     IngestOptions options;
@@ -80,6 +93,10 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
     (void)options;
     result_error(ctx, "bvh_import: this build of posesketch has no file access");
 #else
+    if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
+        result_error(ctx, std::string("bvh_import") + kCallFromSelect);
+        return;
+    }
     try {
         Ingester ingester(sqlite3_context_db_handle(ctx));
         const IngestResult result = ingester.ingest_file(path, options);
@@ -96,6 +113,10 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
 // posesketch_reindex(json): the number of frames re-indexed.
 void reindex_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
     const std::string changes = sqlite3_value_type(argv[0]) == SQLITE_NULL ? "{}" : text_argument(argv[0]);
+    if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
+        result_error(ctx, std::string("posesketch_reindex") + kCallFromSelect);
+        return;
+    }
     try {
         sqlite3_result_int64(ctx, reindex(sqlite3_context_db_handle(ctx), changes));
     } catch (const std::exception& e) {

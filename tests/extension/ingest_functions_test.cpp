@@ -115,6 +115,19 @@ TEST_F(IngestFunctionsTest, ScriptWithABadFileImportsTheOthers) {
     EXPECT_EQ(query(db_, "SELECT group_concat(name, ',') FROM clips"), "one,three");
 }
 
+TEST_F(IngestFunctionsTest, ManyFilesFromOneSelectAndNoneFromAWritingStatement) {
+    const fs::path a = clip("a.bvh", {}), b = clip("b.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 2});
+    EXPECT_EQ(query(db_, "SELECT group_concat(id, ',') FROM (SELECT bvh_import(column1) AS id FROM (VALUES (" +
+                             sql_text(a.string()) + "), (" + sql_text(b.string()) + ")))"),
+              "1,2");
+    const Shell shell = sqlite(db_, {"CREATE TABLE imported(id)",
+                                     "INSERT INTO imported SELECT bvh_import(" + sql_text(clip("c.bvh", ClipSpec{14, 1.0 / 30, 6, 1.0, 3}).string()) + ")"});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find("bvh_import: cannot run inside a statement that writes"), std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "2");
+}
+
 TEST_F(IngestFunctionsTest, SchemaOfAnotherVersionIsRefusedClearly) {
     EXPECT_EQ(query(db_, import_sql(clip("a.bvh", {}))), "1");
     query(db_, "UPDATE posesketch_meta SET value = 2 WHERE key = 'schema_version'");
