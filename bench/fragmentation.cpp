@@ -6,11 +6,16 @@
 //
 // Each clip is parsed and solved once; every cap keys the same angles.
 //
-//   posesketch-bench-fragmentation [--caps 0,10,15,20] [--config JSON] [--clip NAME]... CORPUS_DIR
+//   posesketch-bench-fragmentation [--caps 0,10,15,20] [--part-caps JSON]... [--config JSON]
+//                                  [--clip NAME]... CORPUS_DIR
 //
 // --config is applied onto the default index settings before each cap (e.g.
-// '{"torso": {"vertical_deg": 30}}'); --clip names takes (file name without
-// .bvh, e.g. 02_01) whose torso segments are also reported clip by clip.
+// '{"torso": {"vertical_deg": 30}}'); --caps gives one cap shared by every
+// part per row, and each --part-caps one more row of caps set part by part
+// (e.g. '{"torso": {"polar_cap_deg": 15}}', the other parts uncapped; by
+// default the rows of bench/fragmentation.sh, and --part-caps '' gives
+// none); --clip names takes (file name without .bvh, e.g. 02_01) whose torso
+// segments are also reported clip by clip.
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -39,6 +44,14 @@ namespace {
 
 struct Options {
     std::vector<double> caps{0, 10, 15, 20};
+    // JSON changes, each applied after a cap of 0; the same rows as bench/fragmentation.sh.
+    std::vector<std::string> part_caps{
+        R"({"torso": {"polar_cap_deg": 10}})",
+        R"({"torso": {"polar_cap_deg": 15}})",
+        R"({"torso": {"polar_cap_deg": 20}})",
+        R"({"torso": {"polar_cap_deg": 15}, "right_leg": {"polar_cap_deg": 10}, "left_leg": {"polar_cap_deg": 10}})",
+        R"({"torso": {"polar_cap_deg": 15}, "right_leg": {"polar_cap_deg": 20}, "left_leg": {"polar_cap_deg": 20}})",
+    };
     std::string config_json = "{}";
     std::set<std::string> clips_to_report{"02_01"};
     std::filesystem::path corpus;
@@ -46,15 +59,15 @@ struct Options {
 
 [[noreturn]] void usage(const char* why) {
     std::fprintf(stderr,
-                 "error: %s\nusage: posesketch-bench-fragmentation [--caps 0,10,15,20] [--config JSON] "
-                 "[--clip NAME]... CORPUS_DIR\n",
+                 "error: %s\nusage: posesketch-bench-fragmentation [--caps 0,10,15,20] [--part-caps JSON]... "
+                 "[--config JSON] [--clip NAME]... CORPUS_DIR\n",
                  why);
     std::exit(2);
 }
 
 Options parse_options(int argc, char** argv) {
     Options o;
-    bool clips_given = false;
+    bool clips_given = false, part_caps_given = false;
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         auto value = [&]() -> std::string {
@@ -72,6 +85,11 @@ Options parse_options(int argc, char** argv) {
                 o.caps.push_back(cap);
             }
             if (o.caps.empty()) usage("--caps is empty");
+        } else if (arg == "--part-caps") {
+            if (!part_caps_given) o.part_caps.clear();
+            part_caps_given = true;
+            std::string change = value();
+            if (!change.empty()) o.part_caps.push_back(change);
         } else if (arg == "--config") {
             o.config_json = value();
         } else if (arg == "--clip") {
@@ -88,6 +106,41 @@ Options parse_options(int argc, char** argv) {
     }
     if (o.corpus.empty()) usage("no corpus directory");
     return o;
+}
+
+// "15°" when every part has the same cap, else "torso 15°, others 0°": the
+// parts whose cap is not the one most parts use, then that one.
+std::string caps_label(const ps::IndexConfig& config) {
+    std::array<double, ps::kPartCount> caps{};
+    for (int p = 0; p < ps::kPartCount; ++p) caps[p] = config.polar_cap_for(static_cast<ps::Part>(p));
+    double shared = caps[0];
+    long shared_uses = 0;
+    for (double cap : caps) {
+        long uses = std::count(caps.begin(), caps.end(), cap);
+        if (uses > shared_uses || (uses == shared_uses && cap < shared)) {
+            shared = cap;
+            shared_uses = uses;
+        }
+    }
+    auto degrees = [](double x) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g°", x);
+        return std::string(text);
+    };
+    std::string label;
+    for (int p = 0; p < ps::kPartCount; ++p) {
+        if (caps[p] == shared) continue;
+        label += std::string(ps::part_name(static_cast<ps::Part>(p))) + " " + degrees(caps[p]) + ", ";
+    }
+    return label.empty() ? degrees(shared) : label + "others " + degrees(shared);
+}
+
+// Which part each bone belongs to, for its cap.
+std::array<ps::Part, ps::kBoneCount> bone_parts() {
+    std::array<ps::Part, ps::kBoneCount> parts{};
+    for (int p = 0; p < ps::kPartCount; ++p)
+        for (ps::Bone b : ps::part_bones(static_cast<ps::Part>(p))) parts[static_cast<int>(b)] = static_cast<ps::Part>(p);
+    return parts;
 }
 
 struct PartCounts {
@@ -113,10 +166,13 @@ int main(int argc, char** argv) {
         for (double cap : options.caps) {
             configs.push_back(ps::apply_index_config_json(base, "{\"polar_cap_deg\": " + std::to_string(cap) + "}"));
         }
+        const ps::IndexConfig uncapped = ps::apply_index_config_json(base, R"({"polar_cap_deg": 0})");
+        for (const auto& change : options.part_caps) configs.push_back(ps::apply_index_config_json(uncapped, change));
     } catch (const std::exception& e) {
         usage(e.what());
     }
     const std::size_t n = configs.size();
+    const auto part_of_bone = bone_parts();
 
     std::vector<std::filesystem::path> files;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(options.corpus))
@@ -173,8 +229,8 @@ int main(int argc, char** argv) {
                 ps::BoneAngles angles = ps::compute_angles(features, ps::UpAxis::y);
                 for (std::size_t c = 0; c < n; ++c) {
                     builders[c]->add_frame(ps::frame_keys(angles, configs[c]));
-                    double cap = configs[c].polar_cap_deg;
                     for (int b = 0; b < ps::kBoneCount; ++b) {
+                        double cap = configs[c].polar_cap_for(part_of_bone[b]);
                         double phi = angles.vertical_deg[b];
                         if (cap > 0 && (phi < cap || phi > 180 - cap)) ++inside_cap[c][b];
                     }
@@ -199,7 +255,7 @@ int main(int argc, char** argv) {
     std::printf("|---|---|---|---|---|---|---|\n");
     for (std::size_t c = 0; c < n; ++c) {
         long all = 0;
-        std::printf("| %g° |", configs[c].polar_cap_deg);
+        std::printf("| %s |", caps_label(configs[c]).c_str());
         for (int p = 0; p < ps::kPartCount; ++p) {
             all += counts[c].segments[p];
             std::printf(" %.1f |", 1000.0 * counts[c].segments[p] / total_frames);
@@ -207,14 +263,16 @@ int main(int argc, char** argv) {
         std::printf(" %.1f |\n", 1000.0 * all / total_frames);
     }
 
-    std::printf("\nShare of bone-frames inside the cap (percent):\n\n| polar cap |");
+    std::printf("\nShare of bone-frames inside their part's cap (percent):\n\n| polar cap |");
     for (int b = 0; b < ps::kBoneCount; ++b) std::printf(" %s |", ps::bone_name(static_cast<ps::Bone>(b)));
     std::printf("\n|---|");
     for (int b = 0; b < ps::kBoneCount; ++b) std::printf("---|");
     std::printf("\n");
     for (std::size_t c = 0; c < n; ++c) {
-        if (configs[c].polar_cap_deg <= 0) continue;
-        std::printf("| %g° |", configs[c].polar_cap_deg);
+        bool any_cap = false;
+        for (int p = 0; p < ps::kPartCount; ++p) any_cap = any_cap || configs[c].polar_cap_for(static_cast<ps::Part>(p)) > 0;
+        if (!any_cap) continue;
+        std::printf("| %s |", caps_label(configs[c]).c_str());
         for (int b = 0; b < ps::kBoneCount; ++b) std::printf(" %.1f |", 100.0 * inside_cap[c][b] / total_frames);
         std::printf("\n");
     }
@@ -222,7 +280,7 @@ int main(int argc, char** argv) {
     if (!reports.empty()) {
         std::printf("\nTorso segments of single takes (segments / distinct keys / mean length in s):\n\n");
         std::printf("| clip | frames |");
-        for (std::size_t c = 0; c < n; ++c) std::printf(" cap %g° |", configs[c].polar_cap_deg);
+        for (std::size_t c = 0; c < n; ++c) std::printf(" cap %s |", caps_label(configs[c]).c_str());
         std::printf("\n|---|---|");
         for (std::size_t c = 0; c < n; ++c) std::printf("---|");
         std::printf("\n");
