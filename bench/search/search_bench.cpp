@@ -1,4 +1,4 @@
-// posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT]
+// posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT] [--dump-sketches FILE]
 //
 // Times sketch_search on one database over the fixed set of drawings
 // (bench_sketches.h), through SQL as a user calls it, and in the same run the
@@ -43,6 +43,8 @@ struct Args {
     int repeat = 5;
     int brute_every = 1;
     std::string label;
+    std::string dump_sketches;  // write the drawings here, one JSON object a line, and stop
+    bool per_sketch = false;    // also one row per drawing
 };
 
 Args parse_args(int argc, char** argv) {
@@ -56,6 +58,8 @@ Args parse_args(int argc, char** argv) {
         if (s == "--repeat") a.repeat = std::stoi(value());
         else if (s == "--brute-every") a.brute_every = std::stoi(value());
         else if (s == "--label") a.label = value();
+        else if (s == "--dump-sketches") a.dump_sketches = value();
+        else if (s == "--per-sketch") a.per_sketch = true;
         else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
         else throw std::invalid_argument("unknown argument " + s);
     }
@@ -114,6 +118,14 @@ int run(const Args& args) {
     const long clips = long(single_int(db, "SELECT count(*) FROM clips"));
     const IndexConfig config = read_index_config(db);
     const auto sketches = make_bench_sketches(db, 40, 8, 375, 20260101u);
+    if (!args.dump_sketches.empty()) {
+        std::FILE* out = std::fopen(args.dump_sketches.c_str(), "w");
+        if (!out) throw std::runtime_error("cannot write " + args.dump_sketches);
+        for (const auto& s : sketches) std::fprintf(out, "%s\n", s.joints_json.c_str());
+        std::fclose(out);
+        sqlite3_close_v2(db);
+        return 0;
+    }
 
     // Answer sizes and the core's own view, from an index of the bench's own.
     auto t = Clock::now();
@@ -121,12 +133,16 @@ int run(const Args& args) {
     const double load_ms = ms_since(t);
     std::vector<SearchCounts> counts(sketches.size());
     std::vector<double> core_ms;
+    std::vector<std::vector<double>> core_by_sketch(sketches.size());
     for (int r = 0; r < 2; ++r)
         for (std::size_t i = 0; i < sketches.size(); ++i) {
             const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
             t = Clock::now();
             search(sketch, SearchOptions{}, config, *index, nullptr, &counts[i]);
-            if (r == 1) core_ms.push_back(ms_since(t));  // the first round builds the combination indexes
+            if (r == 1) {  // the first round builds the combination indexes
+                core_ms.push_back(ms_since(t));
+                core_by_sketch[i].push_back(core_ms.back());
+            }
         }
 
     Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
@@ -145,7 +161,8 @@ int run(const Args& args) {
     }
 
     std::vector<double> plain_ms, all_ms, shape_ms;
-    std::vector<std::vector<double>> plain_by_sketch(sketches.size());
+    std::vector<std::vector<double>> plain_by_sketch(sketches.size()), all_by_sketch(sketches.size()),
+        shape_by_sketch(sketches.size());
     for (int r = 0; r < args.repeat; ++r)
         for (std::size_t i = 0; i < sketches.size(); ++i) {
             const auto& s = sketches[i];
@@ -158,14 +175,17 @@ int run(const Args& args) {
             t = Clock::now();
             run_to_end(all);
             all_ms.push_back(ms_since(t));
+            all_by_sketch[i].push_back(all_ms.back());
             shape.bind_text(1, s.joints_json);
             t = Clock::now();
             run_to_end(shape);
             shape_ms.push_back(ms_since(t));
+            shape_by_sketch[i].push_back(shape_ms.back());
         }
 
     // The scan, once per drawing (every K-th one on large databases).
     std::vector<double> brute_ms, ratio;
+    std::vector<double> brute_by_sketch(sketches.size(), -1.0);
     long checked = 0, mismatched = 0;
     const bool comparable = config.min_segment_seconds == 0.0;
     for (std::size_t i = 0; i < sketches.size(); i += args.brute_every) {
@@ -174,6 +194,7 @@ int run(const Args& args) {
         t = Clock::now();
         const long rows = run_to_end(scan);
         brute_ms.push_back(ms_since(t));
+        brute_by_sketch[i] = brute_ms.back();
         ratio.push_back(brute_ms.back() / percentile(plain_by_sketch[i], 0.5));
         if (comparable) {
             ++checked;
@@ -224,6 +245,16 @@ int run(const Args& args) {
                     fmt(percentile(plain_med, 0.5), 3).c_str(), fmt(percentile(plain_med, 1.0), 3).c_str(),
                     grouped(long(percentile(partial, 0.5))).c_str());
     }
+    if (args.per_sketch)
+        for (std::size_t i = 0; i < sketches.size(); ++i)
+            std::printf("SKETCH| %s | %s | %s | %s | %d | %s | %s | %s | %s | %s |\n", label.c_str(),
+                        sketches[i].name.c_str(), grouped(counts[i].full_matches).c_str(),
+                        grouped(counts[i].partial_matches).c_str(), counts[i].lowest_level,
+                        fmt(percentile(core_by_sketch[i], 0.5), 3).c_str(),
+                        fmt(percentile(plain_by_sketch[i], 0.5), 3).c_str(),
+                        fmt(percentile(all_by_sketch[i], 0.5), 2).c_str(),
+                        fmt(percentile(shape_by_sketch[i], 0.5), 1).c_str(),
+                        brute_by_sketch[i] < 0 ? "" : fmt(brute_by_sketch[i], 0).c_str());
     sqlite3_close_v2(db);  // the statements above finalize after this
     return mismatched ? 2 : 0;
 }

@@ -354,6 +354,68 @@ TEST(Search, MatchesABruteForceScanOfPerFrameKeys) {
     EXPECT_GT(truncated, 100);
 }
 
+// Every segment of the clips, candidate or not, as the SQL glue holds them.
+void index_every_segment(const std::vector<Clip>& clips, long min_frames, SegmentIndex& index) {
+    for (const Clip& clip : clips) {
+        SegmentBuilder builder(min_frames, [&](const Segment& s) {
+            index.add(s.part, s.key, clip.id, s.start_frame, s.end_frame);
+        });
+        for (const auto& k : clip.keys) builder.add_frame(k);
+        builder.finish();
+    }
+    index.finish();
+}
+
+long brute_full_count(const std::vector<Expected>& every_result, const Sketch& sketch) {
+    unsigned drawn = 0;
+    for (int p = 0; p < kPartCount; ++p)
+        if (sketch.constrained(Part(p))) drawn |= 1u << p;
+    long n = 0;
+    for (const auto& r : every_result) n += r.parts == drawn;
+    return n;
+}
+
+// One index of the whole database serves many different drawings, each one
+// matching the brute force, with the counts it reports.
+TEST(Search, IndexOfEverySegmentMatchesABruteForceForManySketches) {
+    std::mt19937 rng(31337);
+    long partial_levels = 0, limited = 0;
+    for (int database = 0; database < 40; ++database) {
+        const IndexConfig config = random_config(rng);
+        const double tolerance = (rng() % 2) ? 10.0 : 0.0;
+        const long index_min = (rng() % 3 == 0) ? 1 + rng() % 3 : 1;
+        // The clips lean toward the first sketch's candidates; the others match less.
+        const Sketch first = random_sketch(rng);
+        const auto clips = random_clips(rng, first, config, tolerance);
+        SegmentIndex index;
+        index_every_segment(clips, index_min, index);
+        SyntheticFrames frames(clips);
+        for (int s = 0; s < 12; ++s) {
+            const Sketch sketch = s == 0 ? first : random_sketch(rng);
+            SearchOptions options;
+            options.tolerance_deg = tolerance;
+            options.min_frames = (rng() % 3 == 0) ? 1 + rng() % 4 : 1;
+            options.limit = (rng() % 2) ? 100000 : 1 + rng() % 15;
+            options.rank = (rng() % 3 == 0) ? RankMode::shape : RankMode::paper;
+            const bool scored = rng() % 2 || options.rank == RankMode::shape;
+            const std::string context = "database " + std::to_string(database) + " sketch " + std::to_string(s);
+            SearchCounts counts;
+            const auto got = search(sketch, options, config, index, scored ? &frames : nullptr, &counts);
+            expect_same(got, brute_force(sketch, options, config, clips, index_min, scored ? &frames : nullptr), sketch,
+                        scored, context);
+            SearchOptions everything = options;
+            everything.limit = 100000;
+            everything.rank = RankMode::paper;
+            const auto all = brute_force(sketch, everything, config, clips, index_min, nullptr);
+            EXPECT_EQ(counts.full_matches, brute_full_count(all, sketch)) << context;
+            partial_levels += counts.partial_matches > 0;
+            limited += static_cast<long>(got.size()) == options.limit;
+        }
+    }
+    EXPECT_GT(partial_levels, 100);
+    EXPECT_GT(limited, 50);
+}
+
 TEST(Search, ShapeRankingAndBestFrameMatchABruteForce) {
     std::mt19937 rng(77);
     for (int trial = 0; trial < 150; ++trial) {
