@@ -61,8 +61,8 @@ std::array<double, kBoneCount> bone_boundary_distances_deg(const Sketch& sketch,
         const auto bones = part_bones(static_cast<Part>(p));
         for (int i = 0; i < 2; ++i) {
             if (const auto drawn = sketch.bone(bones[i]))
-                out[static_cast<int>(bones[i])] =
-                    boundary_distance_deg(*drawn, config.cells[p][i], config.polar_cap_deg, limit_deg);
+                out[static_cast<int>(bones[i])] = boundary_distance_deg(
+                    *drawn, config.cells[p][i], config.polar_cap_for(static_cast<Part>(p)), limit_deg);
         }
     }
     return out;
@@ -70,19 +70,8 @@ std::array<double, kBoneCount> bone_boundary_distances_deg(const Sketch& sketch,
 
 double sketch_boundary_distance_deg(const Sketch& sketch, const IndexConfig& config,
                                     double limit_deg) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int p = 0; p < kPartCount; ++p) {
-        const auto part = static_cast<Part>(p);
-        const auto bones = part_bones(part);
-        for (int i = 0; i < 2; ++i) {
-            const auto drawn = sketch.bone(bones[i]);
-            if (!drawn) continue;
-            nearest = std::min(nearest, boundary_distance_deg(*drawn, config.cells[p][i],
-                                                              config.polar_cap_deg,
-                                                              std::min(limit_deg, nearest)));
-        }
-    }
-    return nearest;
+    const auto distances = bone_boundary_distances_deg(sketch, config, limit_deg);
+    return *std::min_element(distances.begin(), distances.end());
 }
 
 const char* boundary_bin_name(BoundaryBin bin) {

@@ -1,5 +1,7 @@
 #include "deterministic_random.h"
 
+#include <cmath>
+
 namespace posesketch::quality {
 
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
@@ -11,6 +13,13 @@ std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
 
 double DeterministicRandom::unit() {
     return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
+
+double DeterministicRandom::normal() {
+    constexpr double kTwoPi = 6.28318530717958647692;
+    const double u1 = 1.0 - unit();  // (0, 1]: log stays finite
+    const double u2 = unit();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
 }
 
 std::uint64_t DeterministicRandom::below(std::uint64_t n) {

@@ -21,6 +21,9 @@ public:
     // Uniform in [0, 1), from the top 53 bits of one engine output.
     double unit();
     double uniform(double lo, double hi) { return lo + (hi - lo) * unit(); }
+    // Standard normal, by the Box–Muller transform of two unit() draws (one
+    // value per call; the second of the pair is not kept).
+    double normal();
     // Uniform in [0, n), n > 0, without modulo bias.
     std::uint64_t below(std::uint64_t n);
 

@@ -162,7 +162,8 @@ unsigned missed_bones(const Query& q, const Corpus& corpus, const IndexConfig& c
         for (int i = 0; i < 2; ++i) {
             const auto drawn = q.drawn.sketch.bone(bones[i]);
             if (!drawn) continue;
-            const auto candidates = candidate_cells(*drawn, config.cells[p][i], config.polar_cap_deg, tolerance_deg);
+            const auto candidates = candidate_cells(*drawn, config.cells[p][i],
+                                                    config.polar_cap_for(static_cast<Part>(p)), tolerance_deg);
             const std::array<int, 2> truth{cells[2 * i], cells[2 * i + 1]};
             if (std::find(candidates.begin(), candidates.end(), truth) == candidates.end())
                 mask |= 1u << static_cast<int>(bones[i]);
@@ -360,7 +361,7 @@ struct LevelTally {
     std::array<GroupTally, kNearGroupCount> by_near_bones;
     struct Sweep {
         long queries = 0, recall = 0, no_full = 0;
-        RankTally paper, shape;
+        RankTally paper, shape, scan;
     };
     std::vector<Sweep> sweep;
 
@@ -396,6 +397,7 @@ struct LevelTally {
             w.no_full += o.sweep[i].no_full ? 1 : 0;
             w.paper.add(o.sweep[i].paper_first);
             w.shape.add(o.sweep[i].shape_first);
+            w.scan.add(o.pose_first[kScan]);
         }
     }
 };
@@ -419,7 +421,9 @@ std::string config_summary(const IndexConfig& config) {
     return "`" + config.to_json() + "`";
 }
 
-bool is_reference_level(const QueryLevel& l) { return l.jitter_deg == 10.0 && l.turn_deg == 0.0; }
+bool is_reference_level(const QueryLevel& l) {
+    return l.jitter_deg == 10.0 && !l.normal_jitter && l.turn_deg == 0.0;
+}
 
 void group_table(std::ostringstream& o, const char* heading, const std::vector<QueryLevel>& levels,
                  const std::vector<LevelTally>& tally, bool by_boundary) {
@@ -518,9 +522,10 @@ std::string render(const Args& args, const Corpus& corpus, const IndexConfig& co
     if (!args.tolerances.empty()) {
         o << "\n### tolerance_deg\n\nThe first " << std::min<long>(args.sweep_queries, static_cast<long>(sampled.sources.size()))
           << " queries of each level with jitter or turn, searched again with other tolerances (no full match: "
-             "queries whose best result matches only some parts, or none).\n\n"
+             "queries whose best result matches only some parts, or none; NN scan: the same queries, for "
+             "reference).\n\n"
           << "| level | tolerance_deg | key recall | no full match | paper hit@1 | paper hit@10 | paper MRR | shape hit@1 | "
-             "shape hit@10 | shape MRR |\n|---|---|---|---|---|---|---|---|---|---|\n";
+             "shape hit@10 | shape MRR | NN scan hit@10 |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (std::size_t l = 0; l < levels.size(); ++l) {
             const auto& t = tally[l];
             for (std::size_t i = 0; i < t.sweep.size(); ++i) {
@@ -529,7 +534,7 @@ std::string render(const Args& args, const Corpus& corpus, const IndexConfig& co
                   << ratio(w.recall, w.queries) << " | " << w.no_full << " | " << pct(w.paper.hit_at(1)) << " | "
                   << pct(w.paper.hit_at(10)) << " | " << num(w.paper.mean_reciprocal_rank()) << " | "
                   << pct(w.shape.hit_at(1)) << " | " << pct(w.shape.hit_at(10)) << " | "
-                  << num(w.shape.mean_reciprocal_rank()) << " |\n";
+                  << num(w.shape.mean_reciprocal_rank()) << " | " << pct(w.scan.hit_at(10)) << " |\n";
             }
         }
     }
@@ -602,8 +607,9 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 int run(const Args& args) {
     const auto started = Clock::now();
-    const IndexConfig config =
-        args.db.empty() ? apply_index_config_json(IndexConfig{}, args.index_json) : read_index_config(args.db);
+    const IndexConfig config = !args.db.empty()           ? read_index_config(args.db)
+                               : args.index_json.empty() ? IndexConfig{}
+                                                         : apply_index_config_json(IndexConfig{}, args.index_json);
     const Corpus corpus = load_corpus(args.corpus, config);
     std::cerr << "corpus: " << corpus.clips.size() << " clips, " << corpus.frame_count << " frames, "
               << num(seconds_since(started), "%.1f") << " s\n";

@@ -21,7 +21,8 @@ glm::dvec2 rotate(const glm::dvec2& v, double deg) {
 glm::dvec2 draw_line(const glm::dvec2& projected, const DrawingStyle& style,
                      DeterministicRandom& random) {
     const double factor = random.uniform(style.length_min, style.length_max);
-    const double jitter = random.uniform(-style.jitter_deg, style.jitter_deg);
+    const double jitter = style.normal_jitter ? style.jitter_deg * random.normal()
+                                              : random.uniform(-style.jitter_deg, style.jitter_deg);
     return rotate(projected * factor, jitter);
 }
 

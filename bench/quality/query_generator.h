@@ -53,8 +53,10 @@ struct DrawingStyle {
     double length_min = 0.6;
     double length_max = 1.4;
     // Each drawn bone is rotated by an angle drawn uniformly from
-    // [-jitter_deg, jitter_deg].
+    // [-jitter_deg, jitter_deg], or, with normal_jitter, from a normal
+    // distribution of mean 0 and standard deviation jitter_deg.
     double jitter_deg = 0.0;
+    bool normal_jitter = false;
     // The body is turned by this angle about the up axis before it is
     // projected on the (unturned) frontal plane: a drawing seen from the side.
     double turn_deg = 0.0;
@@ -81,8 +83,8 @@ struct DrawnQuery {
 
 // Draws the pose. The figure is scaled so that the performer's 3D torso would
 // be 100 units long and the pelvis sits at (0, 0). Random numbers are taken
-// from random in a fixed order (per bone: length factor, then jitter), so one
-// seed gives one drawing. Returns nullopt when the pose is not drawable.
+// from random in a fixed order (per line, pelvis outward: length factor, then
+// jitter), so one seed gives one drawing. Returns nullopt when the pose is not drawable.
 std::optional<DrawnQuery> draw_query(const DrawablePose& pose, UpAxis up, const DrawingStyle& style,
                                      DeterministicRandom& random);
 

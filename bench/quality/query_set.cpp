@@ -14,11 +14,12 @@ constexpr long kMaxTriesPerSource = 10000;
 
 std::vector<QueryLevel> standard_levels() {
     return {
-        {"jitter 0°", 0.0, 0.0},
-        {"jitter 10°", 10.0, 0.0},
-        {"jitter 20°", 20.0, 0.0},
-        {"turn 15°, jitter 10°", 10.0, 15.0},
-        {"turn 30°, jitter 10°", 10.0, 30.0},
+        {"jitter 0°", 0.0, false, 0.0},
+        {"jitter 10°", 10.0, false, 0.0},
+        {"jitter 20°", 20.0, false, 0.0},
+        {"jitter σ 10°", 10.0, true, 0.0},
+        {"turn 15°, jitter 10°", 10.0, false, 15.0},
+        {"turn 30°, jitter 10°", 10.0, false, 30.0},
     };
 }
 
@@ -69,6 +70,7 @@ Query make_query(const Corpus& corpus, const QuerySource& source, int index, con
     const auto& clip = corpus.clips.at(source.clip);
     DrawingStyle style;
     style.jitter_deg = level.jitter_deg;
+    style.normal_jitter = level.normal_jitter;
     style.turn_deg = source.turn_sign * level.turn_deg;
     DeterministicRandom random(
         mix_seed(seed, (static_cast<std::uint64_t>(level_index + 1) << 32) + static_cast<std::uint64_t>(index)));

@@ -19,11 +19,13 @@ namespace posesketch::quality {
 struct QueryLevel {
     std::string name;  // "jitter 10°", "turn 15°, jitter 10°"
     double jitter_deg = 0.0;
+    bool normal_jitter = false;  // jitter_deg is then the standard deviation
     double turn_deg = 0.0;  // magnitude; each query has its own sign
 };
 
-// jitter 0, 10, 20 (facing the viewer), then turns of 15 and 30 degrees at
-// jitter 10 (a realistic drawing, so that the turn's cost reads against the
+// Uniform jitter of at most 0, 10, 20 degrees and normal jitter of standard
+// deviation 10 (facing the viewer), then turns of 15 and 30 degrees with
+// uniform jitter up to 10 (so that the turn's cost reads against the
 // jitter-10 row).
 std::vector<QueryLevel> standard_levels();
 

@@ -8,7 +8,7 @@
 #
 # Settings (environment): BUILD_DIR (build), QUALITY_DB
 # (/tmp/posesketch-quality/corpus.db; delete it to rebuild), QUERIES (400 per
-# level), SEED (20240601), TOLERANCES (5,10,15,20,30: tolerance_deg values also
+# level), SEED (20240601), TOLERANCES (10,15,20,30: tolerance_deg values also
 # tried; empty for none), SWEEP_QUERIES (200: queries per level they are tried
 # on), VERIFY_RECALL (10: queries per level whose key recall is checked against
 # an unlimited search), JOBS (2: query threads), POSESKETCH_SHARED_DIR (../shared).
@@ -19,7 +19,7 @@ BUILD_DIR=${BUILD_DIR:-build}
 DB=${QUALITY_DB:-/tmp/posesketch-quality/corpus.db}
 QUERIES=${QUERIES:-400}
 SEED=${SEED:-20240601}
-TOLERANCES=${TOLERANCES-5,10,15,20,30}
+TOLERANCES=${TOLERANCES-10,15,20,30}
 SWEEP_QUERIES=${SWEEP_QUERIES:-200}
 VERIFY_RECALL=${VERIFY_RECALL:-10}
 JOBS=${JOBS:-2}

@@ -167,6 +167,37 @@ TEST(QueryGenerator, JitterAndLengthsStayInTheirRangesAndUseThem) {
     EXPECT_NEAR(counter_clockwise, 1000, 120);
 }
 
+TEST(QueryGenerator, NormalJitterHasTheStandardDeviationAsked) {
+    const DrawablePose p = odd_pose();
+    DrawingStyle style;
+    style.jitter_deg = 10.0;
+    style.normal_jitter = true;
+    style.length_min = style.length_max = 1.0;
+    const double scale = 100.0 / glm::length(glm::dvec3(p.frame.bones[static_cast<int>(Bone::torso)]));
+    double sum = 0.0, sum_sq = 0.0;
+    int n = 0, beyond = 0;
+    for (int seed = 0; seed < 400; ++seed) {
+        DeterministicRandom random(static_cast<std::uint64_t>(seed));
+        const auto q = draw_query(p, UpAxis::y, style, random);
+        ASSERT_TRUE(q);
+        for (int b = 0; b < kBoneCount; ++b) {
+            const glm::dvec2 exact = expected_projection(p.frame, b) * scale;
+            const glm::dvec2 drawn = *q->sketch.bone(static_cast<Bone>(b));
+            const double cross = exact.x * drawn.y - exact.y * drawn.x;
+            const double signed_deg = (cross < 0 ? -1.0 : 1.0) * degrees_between(exact, drawn);
+            sum += signed_deg;
+            sum_sq += signed_deg * signed_deg;
+            beyond += std::abs(signed_deg) > 10.0 ? 1 : 0;
+            ++n;
+        }
+    }
+    const double mean = sum / n, sd = std::sqrt(sum_sq / n - mean * mean);
+    EXPECT_NEAR(mean, 0.0, 0.5);  // standard error 10/sqrt(4000) = 0.16
+    EXPECT_NEAR(sd, 10.0, 0.5);
+    // About 31.7% of a normal lies beyond one standard deviation.
+    EXPECT_NEAR(static_cast<double>(beyond) / n, 0.317, 0.03);
+}
+
 TEST(QueryGenerator, OneSeedGivesOneDrawing) {
     DrawingStyle style;
     style.jitter_deg = 20.0;
