@@ -13,10 +13,10 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     while (rows.step()) {
         const std::int64_t part = rows.column_int64(0);
         if (part < 0 || part >= kPartCount) {
+            const std::int64_t clip = rows.column_int64(2);
             rows.reset();
-            throw std::runtime_error("index is inconsistent: a segment of clip " +
-                                     std::to_string(rows.column_int64(2)) + " has part " + std::to_string(part) +
-                                     "; rebuild the index");
+            throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) +
+                                     " has part " + std::to_string(part) + "; rebuild the index");
         }
         index->add(static_cast<Part>(part), rows.column_int64(1), rows.column_int64(2),
                    static_cast<long>(rows.column_int64(3)), static_cast<long>(rows.column_int64(4)));

@@ -490,6 +490,53 @@ TEST_F(SketchSearchSql, ErrorsNameTheProblem) {
               std::string::npos);
 }
 
+// The segments are held in memory per connection: a search after any change
+// to them (another connection's commit, this connection's open transaction,
+// its rollback) returns what the core search over the changed clips returns.
+TEST_F(SketchSearchSql, SeesEveryChangeToTheSegments) {
+    Db db(path_), other(path_);
+    const auto drawn = sketches(8, 11);
+    const std::string columns = std::string("SELECT ") + kAllColumns + " FROM sketch_search(?, '{\"limit\": 1000}')";
+    auto expect_clips = [&](const std::vector<std::int64_t>& gone, const std::string& context) {
+        std::vector<SyntheticClip> kept;
+        for (const auto& c : clips_)
+            if (std::find(gone.begin(), gone.end(), c.id) == gone.end()) kept.push_back(c);
+        MemoryIndex index(kept, config_);
+        for (const auto& joints : drawn)
+            ASSERT_EQ(query(db.db, columns, {joints}), expected_rows(joints, "{\"limit\": 1000}", config_, index))
+                << context << " " << joints;
+    };
+    expect_clips({}, "at first");
+    const std::int64_t a = clips_[1].id, b = clips_[4].id;
+    query(other.db, "DELETE FROM segments WHERE clip_id = " + std::to_string(a));
+    expect_clips({a}, "after another connection's delete");
+    query(db.db, "BEGIN");
+    query(db.db, "DELETE FROM segments WHERE clip_id = " + std::to_string(b));
+    expect_clips({a, b}, "inside this connection's transaction");
+    query(db.db, "ROLLBACK");
+    expect_clips({a}, "after the rollback");
+}
+
+// Score and best_frame of paper-ranked rows are computed when read, alone or
+// in any order, and are the core search's.
+TEST_F(SketchSearchSql, ScoresReadOnDemandAreTheCoreSearchs) {
+    Db db(path_);
+    for (const std::string& joints : sketches(12, 21)) {
+        const Rows want = expected_rows(joints, "", config_, *index_);
+        const Rows got = query(db.db, "SELECT best_frame, score, rank FROM sketch_search(?)", {joints});
+        ASSERT_EQ(got.size(), want.size());
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            EXPECT_EQ(got[i][0], want[i][11]) << joints << " row " << i;
+            EXPECT_EQ(got[i][1], want[i][10]) << joints << " row " << i;
+            EXPECT_EQ(got[i][2], want[i][0]);
+        }
+        const Rows plain = query(db.db, "SELECT rank, clip_id, start_frame, end_frame FROM sketch_search(?)", {joints});
+        ASSERT_EQ(plain.size(), want.size());
+        for (std::size_t i = 0; i < plain.size(); ++i)
+            EXPECT_EQ(plain[i], (std::vector<Value>{want[i][0], want[i][1], want[i][2], want[i][3]}));
+    }
+}
+
 TEST_F(SketchSearchSql, MissingTableIsAnErrorUntilItIsBack) {
     Db db(path_);
     const std::string joints = sketches(1, 7)[0];
