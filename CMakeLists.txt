@@ -92,6 +92,10 @@ if(POSESKETCH_TESTS)
       POSESKETCH_BUILD_DIR="${CMAKE_BINARY_DIR}"
       POSESKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   file(GLOB POSESKETCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*/*_test.cpp)
+  if(NOT POSESKETCH_BENCH)
+    # tests/bench tests the benchmarks' own code, which is built only with them.
+    list(FILTER POSESKETCH_TEST_SOURCES EXCLUDE REGEX "/tests/bench/")
+  endif()
   file(GLOB POSESKETCH_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/support/*.cpp)
   add_library(posesketch_test_support STATIC ${POSESKETCH_TEST_SUPPORT} ${CMAKE_SOURCE_DIR}/tests/support/test_data.h)
   set_target_properties(posesketch_test_support PROPERTIES LINKER_LANGUAGE CXX)
