@@ -1,5 +1,4 @@
-// The whole shared corpus through posesketch-load (with parser threads), once
-// for the suite: every clip imported with its announced frame count, every rig
+// The whole shared corpus through posesketch-load (with parser threads), once: every clip imported with its announced frame count, every rig
 // mapped, rigid bones of constant length, segments tiling every clip per part,
 // raw values stored exactly, and a database smaller than the BVH text.
 #include <sqlite3.h>
@@ -86,6 +85,13 @@ protected:
         ASSERT_NE(db_, nullptr);
     }
 
+    static void EveryClipHasTheFrameCountItsHeaderAnnounces();
+    static void EveryRigIsMapped();
+    static void RigidBonesKeepTheirLength();
+    static void SegmentsTileEveryClipPerPart();
+    static void StoredValuesAreTheFilesValues();
+    static void DatabaseIsSmallerThanTheText();
+
     static long long number(const std::string& sql) {
         Statement query(db_, sql.c_str());
         return query.step() ? query.column_int64(0) : -1;
@@ -104,7 +110,7 @@ std::string* CorpusImport::load_output_ = nullptr;
 int CorpusImport::load_status_ = -1;
 sqlite3* CorpusImport::db_ = nullptr;
 
-TEST_F(CorpusImport, EveryClipHasTheFrameCountItsHeaderAnnounces) {
+void CorpusImport::EveryClipHasTheFrameCountItsHeaderAnnounces() {
     EXPECT_EQ(number("SELECT count(*) FROM clips"), static_cast<long long>(files_->size()));
     Statement clip(db_, "SELECT frame_count, (SELECT count(*) FROM frames f WHERE f.clip_id = c.clip_id), "
                         "(SELECT count(*) FROM frame_vectors v WHERE v.clip_id = c.clip_id) "
@@ -122,7 +128,7 @@ TEST_F(CorpusImport, EveryClipHasTheFrameCountItsHeaderAnnounces) {
     EXPECT_EQ(number("SELECT count(*) FROM frames"), total);
 }
 
-TEST_F(CorpusImport, EveryRigIsMapped) {
+void CorpusImport::EveryRigIsMapped() {
     EXPECT_GE(number("SELECT count(*) FROM skeletons"), 7);
     EXPECT_EQ(number("SELECT count(*) FROM skeletons WHERE NOT indexed"), 0);
     // Fifteen roles in every skeleton.
@@ -133,7 +139,7 @@ TEST_F(CorpusImport, EveryRigIsMapped) {
 
 // A bone from a joint to its child is rigid: its length never changes. (The
 // torso and head may span several joints, whose rotations bend them.)
-TEST_F(CorpusImport, RigidBonesKeepTheirLength) {
+void CorpusImport::RigidBonesKeepTheirLength() {
     // Per skeleton, which bones join a joint to its own child.
     std::map<std::int64_t, std::array<bool, kBoneCount>> direct;
     Statement joints(db_, "SELECT skeleton_id, joint_index, parent_index, role FROM joints WHERE role IS NOT NULL");
@@ -189,7 +195,7 @@ TEST_F(CorpusImport, RigidBonesKeepTheirLength) {
 
 // With no minimum duration, each part's segments cover every frame of the
 // clip exactly once, in runs that each keep the frame keys' value.
-TEST_F(CorpusImport, SegmentsTileEveryClipPerPart) {
+void CorpusImport::SegmentsTileEveryClipPerPart() {
     EXPECT_EQ(number("SELECT instr(value, '\"min_segment_seconds\":0,') > 0 FROM posesketch_meta "
                      "WHERE key = 'index_config'"),
               1);
@@ -233,7 +239,7 @@ TEST_F(CorpusImport, SegmentsTileEveryClipPerPart) {
 }
 
 // The first, middle and last rows of every file read back exactly.
-TEST_F(CorpusImport, StoredValuesAreTheFilesValues) {
+void CorpusImport::StoredValuesAreTheFilesValues() {
     Statement row(db_, "SELECT channels FROM frames WHERE clip_id = (SELECT clip_id FROM clips WHERE source_path = ?) "
                        "AND frame = ?");
     for (const auto& file : *files_) {
@@ -261,7 +267,7 @@ TEST_F(CorpusImport, StoredValuesAreTheFilesValues) {
     }
 }
 
-TEST_F(CorpusImport, DatabaseIsSmallerThanTheText) {
+void CorpusImport::DatabaseIsSmallerThanTheText() {
     double text_bytes = 0;
     for (const auto& file : *files_) text_bytes += static_cast<double>(file.text.size());
     const double frames = static_cast<double>(number("SELECT count(*) FROM frames"));
@@ -270,6 +276,35 @@ TEST_F(CorpusImport, DatabaseIsSmallerThanTheText) {
     RecordProperty("bvh_text_bytes_per_frame", std::to_string(text_bytes / frames));
     std::printf("database %.0f bytes/frame, BVH text %.0f bytes/frame\n", db_bytes / frames, text_bytes / frames);
     EXPECT_LT(db_bytes, text_bytes);
+}
+
+// One test, so that the corpus is imported once however the tests are run
+// (ctest starts every test in a process of its own).
+TEST_F(CorpusImport, WholeCorpus) {
+    {
+        SCOPED_TRACE("EveryClipHasTheFrameCountItsHeaderAnnounces");
+        EveryClipHasTheFrameCountItsHeaderAnnounces();
+    }
+    {
+        SCOPED_TRACE("EveryRigIsMapped");
+        EveryRigIsMapped();
+    }
+    {
+        SCOPED_TRACE("RigidBonesKeepTheirLength");
+        RigidBonesKeepTheirLength();
+    }
+    {
+        SCOPED_TRACE("SegmentsTileEveryClipPerPart");
+        SegmentsTileEveryClipPerPart();
+    }
+    {
+        SCOPED_TRACE("StoredValuesAreTheFilesValues");
+        StoredValuesAreTheFilesValues();
+    }
+    {
+        SCOPED_TRACE("DatabaseIsSmallerThanTheText");
+        DatabaseIsSmallerThanTheText();
+    }
 }
 
 }  // namespace
