@@ -1,6 +1,7 @@
 #include "combination_index.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -85,12 +86,26 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
     combinations_.resize(keys_of.size());
     for (std::uint32_t i = 0; i < order.size(); ++i)
-        combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i]};
+        combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i], 0};
     runs_.resize(runs.size());
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
     for (std::size_t r = 0; r < runs.size(); ++r) runs_[fill[position[run_combination[r]]]++] = runs[r];
-    for (const Combination& c : combinations_)
+    for (Combination& c : combinations_) {
         std::sort(runs_.begin() + c.first_run, runs_.begin() + c.first_run + c.run_count, longer_then_earlier);
+        c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());
+    }
+    for (Part part : members) {
+        const int p = static_cast<int>(part);
+        auto& keys = part_keys_[p];
+        for (const Combination& c : combinations_) keys.push_back(c.keys[p]);
+        std::sort(keys.begin(), keys.end());
+        keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+        auto& numbers_of = key_numbers_[p];
+        numbers_of.reserve(combinations_.size());
+        for (const Combination& c : combinations_)
+            numbers_of.push_back(
+                static_cast<std::uint32_t>(std::lower_bound(keys.begin(), keys.end(), c.keys[p]) - keys.begin()));
+    }
 }
 
 void CombinationIndex::matching(const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
@@ -98,7 +113,50 @@ void CombinationIndex::matching(const std::array<const std::vector<PartKey>*, kP
     for (int p = 0; p < kPartCount; ++p)
         if ((parts_ & (1u << p)) && !candidates[p])
             throw std::invalid_argument("CombinationIndex::matching: no candidates for a part of the set");
-    match_from(0, 0, combinations_.size(), candidates, out);
+    // Narrowing by each candidate key costs up to (product of the candidate
+    // counts) binary searches; one pass over every combination costs their
+    // number. Broad drawings (a bone on a cell edge doubles its candidates)
+    // are cheaper the second way.
+    double narrowing = std::log2(double(combinations_.size()) + 2.0);
+    for (int p = 0; p < kPartCount; ++p)
+        if (parts_ & (1u << p)) narrowing *= double(candidates[p]->size());
+    if (narrowing > double(combinations_.size())) match_every(candidates, out);
+    else match_from(0, 0, combinations_.size(), candidates, out);
+}
+
+void CombinationIndex::match_every(const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                                   std::vector<const Combination*>& out) const {
+    // Per part, which of its key numbers are candidates.
+    std::array<std::vector<bool>, kPartCount> allowed;
+    std::array<std::size_t, kPartCount> allowed_count{};
+    int members[kPartCount];
+    int n = 0;
+    for (int p = 0; p < kPartCount; ++p) {
+        if (!(parts_ & (1u << p))) continue;
+        members[n++] = p;
+        const auto& keys = part_keys_[p];
+        allowed[p].assign(keys.size(), false);
+        for (PartKey k : *candidates[p]) {
+            const auto it = std::lower_bound(keys.begin(), keys.end(), k);
+            if (it != keys.end() && *it == k && !allowed[p][it - keys.begin()]) {
+                allowed[p][it - keys.begin()] = true;
+                ++allowed_count[p];
+            }
+        }
+        if (allowed_count[p] == 0) return;  // no existing combination can match
+    }
+    // The part that turns most combinations away first.
+    std::sort(members, members + n, [&](int a, int b) {
+        return allowed_count[a] * part_keys_[b].size() < allowed_count[b] * part_keys_[a].size();
+    });
+    const std::uint32_t* first_numbers = key_numbers_[members[0]].data();
+    const std::vector<bool>& first_allowed = allowed[members[0]];
+    for (std::size_t i = 0; i < combinations_.size(); ++i) {
+        if (!first_allowed[first_numbers[i]]) continue;
+        bool all = true;
+        for (int m = 1; m < n && all; ++m) all = allowed[members[m]][key_numbers_[members[m]][i]];
+        if (all) out.push_back(&combinations_[i]);
+    }
 }
 
 // Combinations [lo, hi) agree on every part before `part`; narrow by its candidates.
@@ -127,13 +185,19 @@ void CombinationIndex::match_from(int part, std::size_t lo, std::size_t hi,
 }
 
 std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frames) const {
+    // The usual case, every run, without touching the runs: in a large index
+    // each look at them is a cache miss.
+    if (c.shortest_run >= min_frames) return c.run_count;
     const auto first = runs_begin(c), last = runs_end(c);
     return std::partition_point(first, last, [&](const CombinationRun& r) { return r.frame_count() >= min_frames; }) -
            first;
 }
 
 std::size_t CombinationIndex::memory_bytes() const {
-    return combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
+    std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
+    for (int p = 0; p < kPartCount; ++p)
+        bytes += part_keys_[p].capacity() * sizeof(PartKey) + key_numbers_[p].capacity() * sizeof(std::uint32_t);
+    return bytes;
 }
 
 }  // namespace posesketch

@@ -31,6 +31,7 @@ struct Combination {
     std::array<PartKey, kPartCount> keys;  // 0 for parts outside the set
     std::uint32_t first_run;
     std::uint32_t run_count;
+    std::int32_t shortest_run;  // frames; kept here so that counting needs no look at the runs
 };
 
 class CombinationIndex {
@@ -56,6 +57,8 @@ public:
     std::size_t memory_bytes() const;
 
 private:
+    void match_every(const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
+                     std::vector<const Combination*>& out) const;
     void match_from(int part, std::size_t lo, std::size_t hi,
                     const std::array<const std::vector<PartKey>*, kPartCount>& candidates,
                     std::vector<const Combination*>& out) const;
@@ -63,6 +66,11 @@ private:
     PartMask parts_;
     std::vector<Combination> combinations_;  // sorted by keys, in Part order
     std::vector<CombinationRun> runs_;
+    // Per part of the set: its distinct keys (sorted), and each combination's
+    // key as a number into them, one array per part so that a scan over the
+    // combinations reads 4 bytes of each.
+    std::array<std::vector<PartKey>, kPartCount> part_keys_;
+    std::array<std::vector<std::uint32_t>, kPartCount> key_numbers_;
 };
 
 }  // namespace posesketch

@@ -204,29 +204,43 @@ private:
         // Paper ranking: frequency first, so whole combinations of higher
         // frequency come before any of lower; only the tier where `limit` is
         // reached needs its runs compared, and then only each combination's
-        // longest ones (its runs are kept longest first).
-        std::stable_sort(groups.begin(), groups.end(),
-                         [](const Group& a, const Group& b) { return a.frequency > b.frequency; });
-        for (std::size_t i = 0; i < groups.size() && room() > 0;) {
-            std::size_t j = i;
-            while (j < groups.size() && groups[j].frequency == groups[i].frequency) ++j;
-            const std::size_t per_group = std::min<std::size_t>(room(), groups[i].frequency);
+        // longest ones (its runs are kept longest first). A heap hands out
+        // the tiers from the top without sorting the rest.
+        const auto lower = [](const Group& a, const Group& b) { return a.frequency < b.frequency; };
+        std::make_heap(groups.begin(), groups.end(), lower);
+        auto heap_end = groups.end();
+        while (heap_end != groups.begin() && room() > 0) {
+            const long frequency = groups.front().frequency;
+            const std::size_t per_group = std::min<std::size_t>(room(), static_cast<std::size_t>(frequency));
             level.clear();
-            for (std::size_t g = i; g < j; ++g)
-                for (auto r = combos.runs_begin(*groups[g].combination), e = r + per_group; r != e; ++r)
-                    level.push_back(make(drawn, *r, groups[g].frequency));
+            while (heap_end != groups.begin() && groups.front().frequency == frequency) {
+                const Combination& c = *groups.front().combination;
+                for (auto r = combos.runs_begin(c), e = r + per_group; r != e; ++r)
+                    level.push_back(make(drawn, *r, frequency));
+                std::pop_heap(groups.begin(), heap_end, lower);
+                --heap_end;
+            }
             masks.assign(level.size(), drawn);
             take(level, masks);
-            i = j;
         }
         return total;
     }
 
+    // A result of a partial level before it is known to be kept.
+    struct Piece {
+        std::uint32_t clip;
+        std::int32_t start_frame, end_frame;
+        std::uint32_t combination;  // into the level's frequencies and masks
+        double score;               // shape ranking only
+        long best_frame;
+    };
+
     // Enumerates every result with exactly `level` matched parts; returns how many.
     long partial_level(int level) {
         const PartMask drawn = candidates_.drawn;
-        std::vector<SearchResult> results;
-        std::vector<PartMask> masks;
+        std::vector<Piece> pieces;
+        std::vector<long> frequency;
+        std::vector<PartMask> mask_of;
         for (PartMask subset = drawn; subset; subset = (subset - 1) & drawn) {
             if (part_count(subset) != level) continue;
             const CombinationIndex& combos = index_.combinations(subset);
@@ -234,26 +248,59 @@ private:
             combos.matching(candidates_.pointers(), found_);
             const PartMask others = drawn & ~subset;
             for (const Combination* c : found_) {
-                const std::size_t first = results.size();
+                const std::size_t first = pieces.size();
+                const auto number = static_cast<std::uint32_t>(frequency.size());
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
                 for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r)
-                    pieces_outside(*r, others, subset, results);
-                const long frequency = static_cast<long>(results.size() - first);
-                for (std::size_t i = first; i < results.size(); ++i) results[i].frequency = frequency;
+                    pieces_outside(*r, others, number, pieces);
+                if (pieces.size() == first) continue;
+                frequency.push_back(static_cast<long>(pieces.size() - first));
+                mask_of.push_back(subset);
             }
-            masks.resize(results.size(), subset);
         }
-        const long n = static_cast<long>(results.size());
+        const long n = static_cast<long>(pieces.size());
         if (options_.rank == RankMode::shape)
-            for (auto& r : results) scorer_->score(r);
-        take(results, masks);
+            for (auto& piece : pieces) {
+                SearchResult r = make(mask_of[piece.combination],
+                                      CombinationRun{piece.clip, piece.start_frame, piece.end_frame}, 0);
+                scorer_->score(r);
+                piece.score = r.score;
+                piece.best_frame = r.best_frame;
+            }
+        // ranks_before's order, on the pieces' own fields (dense clip numbers
+        // keep the clip_id order).
+        const bool paper = options_.rank == RankMode::paper;
+        const auto before = [&](const Piece& a, const Piece& b) {
+            if (paper) {
+                const long fa = frequency[a.combination], fb = frequency[b.combination];
+                if (fa != fb) return fa > fb;
+                const long da = long(a.end_frame) - a.start_frame, db = long(b.end_frame) - b.start_frame;
+                if (da != db) return da > db;
+            } else if (a.score != b.score) {
+                return a.score < b.score;
+            }
+            if (a.clip != b.clip) return a.clip < b.clip;
+            return a.start_frame < b.start_frame;
+        };
+        const std::size_t keep = std::min(room(), pieces.size());
+        std::partial_sort(pieces.begin(), pieces.begin() + keep, pieces.end(), before);
+        for (std::size_t i = 0; i < keep; ++i) {
+            const Piece& piece = pieces[i];
+            SearchResult r = make(mask_of[piece.combination], CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                                  frequency[piece.combination]);
+            if (!paper) {
+                r.score = piece.score;
+                r.best_frame = piece.best_frame;
+            }
+            out_.push_back(std::move(r));
+            out_masks_.push_back(mask_of[piece.combination]);
+        }
         return n;
     }
 
-    // The frames of a run where no part of `others` has a candidate key, as
-    // results of `subset` (frequency filled in by the caller).
-    void pieces_outside(const CombinationRun& run, PartMask others, PartMask subset,
-                        std::vector<SearchResult>& out) {
+    // The frames of a run where no part of `others` has a candidate key.
+    void pieces_outside(const CombinationRun& run, PartMask others, std::uint32_t combination,
+                        std::vector<Piece>& out) {
         covered_.clear();
         for (int q = 0; q < kPartCount; ++q) {
             if (!(others & (1u << q))) continue;
@@ -267,11 +314,11 @@ private:
                     covered_.push_back({std::max(first->start_frame, run.start_frame),
                                         std::min(first->end_frame, run.end_frame)});
         }
-        std::sort(covered_.begin(), covered_.end());
+        if (covered_.size() > 1) std::sort(covered_.begin(), covered_.end());
         std::int32_t from = run.start_frame;
         const auto emit = [&](std::int32_t lo, std::int32_t hi) {
             if (long(hi) - lo + 1 < options_.min_frames) return;
-            out.push_back(make(subset, CombinationRun{run.clip, lo, hi}, 0));
+            out.push_back({run.clip, lo, hi, combination, 0.0, 0});
         };
         for (const auto& [lo, hi] : covered_) {
             if (lo > from) emit(from, lo - 1);

@@ -99,10 +99,10 @@ const char* const kSideKick =
     R"({"pelvis": [0, 0], "neck": [-0.8, 4.8], "head": [-1.1, 6.2], "right_shoulder": [-1.7, 4.7], "right_elbow": [-2.4, 3], "right_wrist": [-2, 1.5], "left_shoulder": [0.1, 4.9], "left_elbow": [1.2, 3.6], "left_wrist": [1.6, 2.2], "right_hip": [-0.6, 0], "right_knee": [-0.8, -2.5], "right_ankle": [-0.9, -5], "left_hip": [0.6, 0], "left_knee": [3, 0.3], "left_ankle": [5.4, 0.6]})";
 const char* const kBow =
     R"({"pelvis": [0, 0], "neck": [0.3, 3.2], "head": [0.4, 2.2], "right_shoulder": [-0.7, 3.2], "right_elbow": [-0.8, 1.2], "right_wrist": [-0.8, -0.8], "left_shoulder": [1.3, 3.2], "left_elbow": [1.4, 1.2], "left_wrist": [1.4, -0.8], "right_hip": [-0.6, 0], "right_knee": [-0.7, -2.5], "right_ankle": [-0.7, -5], "left_hip": [0.6, 0], "left_knee": [0.7, -2.5], "left_ankle": [0.7, -5]})";
-// Nobody in the corpus does this (legs split sideways in the air, arms up):
-// no full match, so the search falls back to its partial levels.
-const char* const kSplitJump =
-    R"({"pelvis": [0, 0], "neck": [0, 5], "head": [0, 6.5], "right_shoulder": [-1, 5], "right_elbow": [-1.4, 7], "right_wrist": [-1.6, 9], "left_shoulder": [1, 5], "left_elbow": [1.4, 7], "left_wrist": [1.6, 9], "right_hip": [-0.6, 0], "right_knee": [-3, 0.2], "right_ankle": [-5.5, 0.4], "left_hip": [0.6, 0], "left_knee": [3, 0.2], "left_ankle": [5.5, 0.4]})";
+// Nobody in the corpus does this (both knees raised high to the sides, arms
+// up): no full match, so the search falls back to its partial levels.
+const char* const kKneesUp =
+    R"({"pelvis": [0, 0], "neck": [0, 5], "head": [0, 6.5], "right_shoulder": [-1, 5], "right_elbow": [-1.4, 7], "right_wrist": [-1.6, 9], "left_shoulder": [1, 5], "left_elbow": [1.4, 7], "left_wrist": [1.6, 9], "right_hip": [-0.6, 0], "right_knee": [-2.4, 1.8], "right_ankle": [-2.6, -0.6], "left_hip": [0.6, 0], "left_knee": [2.4, 1.8], "left_ankle": [2.6, -0.6]})";
 const char* const kArmsRaisedArms =
     R"({"right_shoulder": [-1, 5], "right_elbow": [-1.4, 7], "right_wrist": [-1.6, 9], "left_shoulder": [1, 5], "left_elbow": [1.4, 7], "left_wrist": [1.6, 9]})";
 const char* const kTPoseArms =
@@ -150,7 +150,7 @@ std::vector<BenchSketch> make_bench_sketches(sqlite3* db, int whole_figures, int
     out.push_back({"T-pose", kTPose, false});
     out.push_back({"side kick", kSideKick, false});
     out.push_back({"bow", kBow, false});
-    out.push_back({"split jump", kSplitJump, false});
+    out.push_back({"knees up", kKneesUp, false});
     out.push_back({"arms raised, arms", kArmsRaisedArms, true});
     out.push_back({"T-pose, arms", kTPoseArms, true});
     return out;

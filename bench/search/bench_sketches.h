@@ -1,8 +1,8 @@
 // The fixed set of drawings the search benchmark times: frames of the
 // database's first clips projected on the body's frontal plane (METHOD §4:
 // x along left = up × r, y along up), whole figures and arms only, plus five
-// drawn by hand (arms raised, T-pose, side kick, bow, a split jump nobody in
-// the corpus does) and two of their arms.
+// drawn by hand (arms raised, T-pose, side kick, bow, both knees raised high,
+// which nobody in the corpus does) and two of their arms.
 #pragma once
 
 #include <cstdint>

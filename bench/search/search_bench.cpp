@@ -1,4 +1,5 @@
-// posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT] [--dump-sketches FILE]
+// posesketch-bench-search DB [--repeat N] [--brute-every K] [--shape-every K]
+//                         [--label TEXT] [--per-sketch] [--dump-sketches FILE] [--profile NAME]
 //
 // Times sketch_search on one database over the fixed set of drawings
 // (bench_sketches.h), through SQL as a user calls it, and in the same run the
@@ -20,6 +21,7 @@
 
 #include "bench_sketches.h"
 #include "brute_force_query.h"
+#include "combination_index.h"
 #include "database.h"
 #include "latency_stats.h"
 #include "search.h"
@@ -42,9 +44,11 @@ struct Args {
     std::string db;
     int repeat = 5;
     int brute_every = 1;
+    int shape_every = 1;
     std::string label;
     std::string dump_sketches;  // write the drawings here, one JSON object a line, and stop
     bool per_sketch = false;    // also one row per drawing
+    std::string profile;        // run the core search of this drawing many times, for a profiler, and stop
 };
 
 Args parse_args(int argc, char** argv) {
@@ -57,14 +61,18 @@ Args parse_args(int argc, char** argv) {
         };
         if (s == "--repeat") a.repeat = std::stoi(value());
         else if (s == "--brute-every") a.brute_every = std::stoi(value());
+        else if (s == "--shape-every") a.shape_every = std::stoi(value());
         else if (s == "--label") a.label = value();
         else if (s == "--dump-sketches") a.dump_sketches = value();
         else if (s == "--per-sketch") a.per_sketch = true;
+        else if (s == "--profile") a.profile = value();
         else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
         else throw std::invalid_argument("unknown argument " + s);
     }
-    if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
-        throw std::invalid_argument("usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT]");
+    if (a.db.empty() || a.repeat < 1 || a.brute_every < 1 || a.shape_every < 1)
+        throw std::invalid_argument(
+            "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--shape-every K] [--label TEXT] "
+            "[--per-sketch] [--dump-sketches FILE]");
     return a;
 }
 
@@ -131,6 +139,21 @@ int run(const Args& args) {
     auto t = Clock::now();
     const auto index = load_segment_index(db);
     const double load_ms = ms_since(t);
+    if (!args.profile.empty()) {
+        for (const auto& s : sketches) {
+            if (s.name != args.profile) continue;
+            const Sketch sketch = parse_sketch_json(s.joints_json);
+            t = Clock::now();
+            for (int i = 0; i < 20000; ++i) search(sketch, SearchOptions{}, config, *index, nullptr);
+            std::printf("%s: %.3f ms a search; %zu combinations of the drawn parts\n", s.name.c_str(),
+                        ms_since(t) / 20000, index->combinations(0b11111).combination_count());
+            for (int p = 0; p < kPartCount; ++p)
+                std::printf("  %s: %zu candidate keys\n", part_name(Part(p)),
+                            candidate_keys(sketch, Part(p), config, 10.0).size());
+        }
+        sqlite3_close_v2(db);
+        return 0;
+    }
     std::vector<SearchCounts> counts(sketches.size());
     std::vector<double> core_ms;
     std::vector<std::vector<double>> core_by_sketch(sketches.size());
@@ -176,12 +199,15 @@ int run(const Args& args) {
             run_to_end(all);
             all_ms.push_back(ms_since(t));
             all_by_sketch[i].push_back(all_ms.back());
-            shape.bind_text(1, s.joints_json);
-            t = Clock::now();
-            run_to_end(shape);
-            shape_ms.push_back(ms_since(t));
-            shape_by_sketch[i].push_back(shape_ms.back());
         }
+    // The shape ranking scores every full match: once per drawing (every K-th).
+    for (std::size_t i = 0; i < sketches.size(); i += args.shape_every) {
+        shape.bind_text(1, sketches[i].joints_json);
+        t = Clock::now();
+        run_to_end(shape);
+        shape_ms.push_back(ms_since(t));
+        shape_by_sketch[i].push_back(shape_ms.back());
+    }
 
     // The scan, once per drawing (every K-th one on large databases).
     std::vector<double> brute_ms, ratio;
@@ -253,7 +279,7 @@ int run(const Args& args) {
                         fmt(percentile(core_by_sketch[i], 0.5), 3).c_str(),
                         fmt(percentile(plain_by_sketch[i], 0.5), 3).c_str(),
                         fmt(percentile(all_by_sketch[i], 0.5), 2).c_str(),
-                        fmt(percentile(shape_by_sketch[i], 0.5), 1).c_str(),
+                        shape_by_sketch[i].empty() ? "" : fmt(percentile(shape_by_sketch[i], 0.5), 1).c_str(),
                         brute_by_sketch[i] < 0 ? "" : fmt(brute_by_sketch[i], 0).c_str());
     sqlite3_close_v2(db);  // the statements above finalize after this
     return mismatched ? 2 : 0;
