@@ -97,6 +97,10 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
         const BackgroundCheckpoint checkpoint(db);
         totals = import_files(ingester, db, list.files, ingest, options.jobs, callbacks);
     }
+    // The last commits' pages still sit in the WAL; copying them belongs to
+    // the time the import took. Passive: a reader in another process is not
+    // waited for (closing the connection tries again).
+    sqlite3_wal_checkpoint_v2(db, "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     totals.failed += static_cast<long>(list.errors.size());
