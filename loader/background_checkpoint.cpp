@@ -6,8 +6,13 @@ namespace posesketch {
 
 namespace {
 
-// SQLite's own automatic checkpoint size.
+// SQLite's own automatic checkpoint size: new WAL pages since the last request.
 constexpr int kCheckpointPages = 1000;
+// The WAL starts over only once a checkpoint has caught up with it before a
+// transaction begins, which a background checkpoint never does while the
+// writer commits every few milliseconds; past this size the writer catches
+// it up itself, so that the WAL stays bounded (32 MiB at 8 KiB pages).
+constexpr int kCatchUpPages = 4096;
 
 bool in_wal_mode(sqlite3* db) {
     sqlite3_stmt* stmt = nullptr;
@@ -42,9 +47,14 @@ BackgroundCheckpoint::~BackgroundCheckpoint() {
     thread_.join();
 }
 
-int BackgroundCheckpoint::on_commit(void* self, sqlite3*, const char*, int wal_pages) {
+int BackgroundCheckpoint::on_commit(void* self, sqlite3* db, const char* schema, int wal_pages) {
     auto* checkpoint = static_cast<BackgroundCheckpoint*>(self);
-    if (wal_pages >= kCheckpointPages) {
+    if (wal_pages < checkpoint->requested_at_) checkpoint->requested_at_ = 0;  // the WAL started over
+    if (wal_pages >= kCatchUpPages) {
+        // Busy while the background one runs; the next commit tries again.
+        sqlite3_wal_checkpoint_v2(db, schema, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+    } else if (wal_pages - checkpoint->requested_at_ >= kCheckpointPages) {
+        checkpoint->requested_at_ = wal_pages;
         {
             std::lock_guard<std::mutex> lock(checkpoint->mutex_);
             checkpoint->wanted_ = true;
