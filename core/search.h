@@ -53,9 +53,19 @@ struct SearchOptions {
     bool canvas_coordinates = false;
 };
 
+// SearchOptions{} holds the paper's settings (rank paper, tolerance 10°).
+// What a user gets without options is the product's default, chosen on the
+// retrieval-quality benchmark (bench/quality): rank "shape", whose hit@10 at
+// 10° of drawing jitter is several times the paper ranking's, with a 20°
+// tolerance, which keeps drawings with more jitter from losing their key
+// (the paper ranking only gets worse with a wider tolerance, so it keeps 10°).
+double default_tolerance_deg(RankMode rank);
+SearchOptions default_search_options();
+
 // Parses {"limit": 20, "min_frames": 3, "tolerance_deg": 5, "rank": "paper",
-// "y_down": true}. Throws std::invalid_argument on unknown options or values
-// of the wrong type or range.
+// "y_down": true} onto default_search_options(); without tolerance_deg the
+// tolerance is the rank's default. Throws std::invalid_argument on unknown
+// options or values of the wrong type or range.
 SearchOptions parse_search_options(const std::string& json_text);
 
 struct SearchResult {

@@ -54,8 +54,19 @@ const char* rank_mode_name(RankMode m) {
     return "unknown";
 }
 
-SearchOptions parse_search_options(const std::string& json_text) {
+double default_tolerance_deg(RankMode rank) {
+    return rank == RankMode::shape ? 20.0 : 10.0;
+}
+
+SearchOptions default_search_options() {
     SearchOptions options;
+    options.rank = RankMode::shape;
+    options.tolerance_deg = default_tolerance_deg(options.rank);
+    return options;
+}
+
+SearchOptions parse_search_options(const std::string& json_text) {
+    SearchOptions options = default_search_options();
     if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return options;
 
     nlohmann::json doc;
@@ -78,6 +89,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
 
     const nlohmann::json* y_down = nullptr;
     const nlohmann::json* canvas = nullptr;
+    bool tolerance_given = false;
     for (const auto& [name, value] : doc.items()) {
         if (name == "limit") {
             options.limit = read_whole_number(value, "limit", 1, kMaxLimit);
@@ -90,6 +102,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
                     "search option 'tolerance_deg' must be a number of degrees in [0, 45], got " +
                     describe(value));
             options.tolerance_deg = t;
+            tolerance_given = true;
         } else if (name == "rank") {
             const std::string mode = value.is_string() ? value.get<std::string>() : "";
             if (mode == "paper") options.rank = RankMode::paper;
@@ -110,6 +123,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
                 "'; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
         }
     }
+    if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);
     if (y_down && canvas && y_down->get<bool>() != canvas->get<bool>())
         throw std::invalid_argument(
             "search options 'y_down' and 'canvas' mean the same and must not disagree");

@@ -6,8 +6,8 @@
 //   SELECT s.rank, c.name FROM sketch_search(?, '{"limit": 10}') AS s JOIN clips AS c USING (clip_id);
 //   SELECT q.id, s.* FROM sketches AS q, sketch_search(q.joints) AS s;
 //
-// A NULL sketch gives no rows (as json_each(NULL) does); a bad one is an SQL
-// error naming the problem. Each call runs the whole search in xFilter and
+// A NULL or bad sketch is an SQL error naming the problem, never an empty
+// answer that would read as "no match". Each call runs the whole search in xFilter and
 // the cursor walks the ranked results. The segments are read into memory on
 // the first search of a connection and again only after the database changed
 // (segment_index_cache.h); the statements are prepared once per connection
@@ -300,7 +300,12 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     int next = 0;
     if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
     if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
-    if (!state.joints) return SQLITE_OK;  // NULL sketch: no rows
+    // A NULL sketch is an error, not "no rows": an empty answer would read as
+    // "nothing matches" (a lateral join over a table with a missing drawing).
+    if (!state.joints) {
+        set_error(base->pVtab, "the sketch is NULL; pass a JSON object of joints");
+        return SQLITE_ERROR;
+    }
 
     auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
     try {

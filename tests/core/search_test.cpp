@@ -581,10 +581,16 @@ TEST(SearchOptionsParse, DefaultsAndEveryOption) {
         const SearchOptions d = parse_search_options(empty);
         EXPECT_EQ(d.limit, 100) << empty;
         EXPECT_EQ(d.min_frames, 1);
-        EXPECT_DOUBLE_EQ(d.tolerance_deg, 10.0);
-        EXPECT_EQ(d.rank, RankMode::paper);
+        // The product's default: the shape ranking with its 20° tolerance.
+        EXPECT_DOUBLE_EQ(d.tolerance_deg, 20.0);
+        EXPECT_EQ(d.rank, RankMode::shape);
         EXPECT_FALSE(d.canvas_coordinates);
     }
+    // Without tolerance_deg the tolerance follows the rank; a given one is kept.
+    EXPECT_DOUBLE_EQ(parse_search_options(R"({"rank": "paper"})").tolerance_deg, 10.0);
+    EXPECT_DOUBLE_EQ(parse_search_options(R"({"rank": "shape"})").tolerance_deg, 20.0);
+    EXPECT_DOUBLE_EQ(parse_search_options(R"({"rank": "paper", "tolerance_deg": 15})").tolerance_deg, 15.0);
+    EXPECT_DOUBLE_EQ(parse_search_options(R"({"tolerance_deg": 15, "rank": "paper"})").tolerance_deg, 15.0);
     const SearchOptions o = parse_search_options(
         R"({"limit": 20, "min_frames": 3, "tolerance_deg": 5.5, "rank": "shape", "y_down": true})");
     EXPECT_EQ(o.limit, 20);

@@ -358,8 +358,10 @@ TEST_F(SketchSearchSql, CanvasCoordinatesAndHiddenColumns) {
     // The same through WHERE on the hidden columns.
     EXPECT_EQ(query(db.db, "SELECT rank FROM sketch_search WHERE joints_json = ?", {up}),
               query(db.db, "SELECT rank FROM sketch_search(?)", {up}));
-    // NULL sketch: no rows; NULL options: the defaults.
-    EXPECT_TRUE(query(db.db, "SELECT * FROM sketch_search(NULL)").empty());
+    // NULL sketch: an error naming it, never an empty answer; NULL options: the defaults.
+    std::string null_error;
+    EXPECT_TRUE(query(db.db, "SELECT * FROM sketch_search(NULL)", {}, &null_error).empty());
+    EXPECT_NE(null_error.find("sketch_search: the sketch is NULL"), std::string::npos) << null_error;
     EXPECT_EQ(query(db.db, "SELECT rank, clip_id FROM sketch_search(?, NULL)", {up}),
               query(db.db, "SELECT rank, clip_id FROM sketch_search(?)", {up}));
 }
