@@ -25,17 +25,21 @@ void SegmentIndex::add(Part part, PartKey key, std::int64_t clip_id, long start_
 
 void SegmentIndex::finish() {
     if (finished_) return;
-    for (const auto& list : pending_)
-        for (const auto& s : list) clip_ids_.push_back(s.clip_id);
+    // Each part's list in time order; its clips then come in runs, so the
+    // clip numbering needs only the first of each run, not every segment.
+    for (auto& list : pending_) {
+        std::sort(list.begin(), list.end(), [](const Pending& a, const Pending& b) {
+            return a.clip_id != b.clip_id ? a.clip_id < b.clip_id : a.start_frame < b.start_frame;
+        });
+        for (std::size_t i = 0; i < list.size(); ++i)
+            if (i == 0 || list[i].clip_id != list[i - 1].clip_id) clip_ids_.push_back(list[i].clip_id);
+    }
     std::sort(clip_ids_.begin(), clip_ids_.end());
     clip_ids_.erase(std::unique(clip_ids_.begin(), clip_ids_.end()), clip_ids_.end());
     clip_ids_.shrink_to_fit();
 
     for (int p = 0; p < kPartCount; ++p) {
         auto& list = pending_[p];
-        std::sort(list.begin(), list.end(), [](const Pending& a, const Pending& b) {
-            return a.clip_id != b.clip_id ? a.clip_id < b.clip_id : a.start_frame < b.start_frame;
-        });
         const char* name = part_name(static_cast<Part>(p));
         auto& out = segments_[p];
         auto& starts = clip_starts_[p];

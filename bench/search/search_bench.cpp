@@ -150,6 +150,22 @@ int run(const Args& args) {
             for (int p = 0; p < kPartCount; ++p)
                 std::printf("  %s: %zu candidate keys\n", part_name(Part(p)),
                             candidate_keys(sketch, Part(p), config, 10.0).size());
+            Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
+            plain.bind_text(1, s.joints_json);
+            run_to_end(plain);
+            t = Clock::now();
+            for (int i = 0; i < 20000; ++i) {
+                plain.bind_text(1, s.joints_json);
+                run_to_end(plain);
+            }
+            std::printf("  through SQL: %.3f ms a search\n", ms_since(t) / 20000);
+            Statement all(db, "SELECT * FROM sketch_search(?1)");
+            t = Clock::now();
+            for (int i = 0; i < 200; ++i) {
+                all.bind_text(1, s.joints_json);
+                run_to_end(all);
+            }
+            std::printf("  SELECT *: %.3f ms a search\n", ms_since(t) / 200);
         }
         sqlite3_close_v2(db);
         return 0;
