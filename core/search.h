@@ -53,12 +53,14 @@ struct SearchOptions {
     bool canvas_coordinates = false;
 };
 
-// SearchOptions{} holds the paper's settings (rank paper, tolerance 10°).
-// What a user gets without options is the product's default, chosen on the
-// retrieval-quality benchmark (bench/quality): rank "shape", whose hit@10 at
-// 10° of drawing jitter is several times the paper ranking's, with a 20°
-// tolerance, which keeps drawings with more jitter from losing their key
-// (the paper ranking only gets worse with a wider tolerance, so it keeps 10°).
+// The default ranking is the paper's. The shape ranking finds drawn frames
+// several times as often (bench/quality: hit@10 66.5% against 11.8% at 10° of
+// drawing jitter) but scores every full match from its frame vectors, which
+// costs milliseconds to seconds on large databases (bench/search), so it is
+// asked for with {"rank": "shape"} until it meets the latency goal. Without
+// tolerance_deg the tolerance follows the rank: 10° for the paper's (it only
+// gets worse wider), 20° for the shape ranking (drawings with more jitter keep
+// their key, at 1.7 points of hit@10 on the least jittered ones).
 double default_tolerance_deg(RankMode rank);
 SearchOptions default_search_options();
 

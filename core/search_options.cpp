@@ -60,7 +60,7 @@ double default_tolerance_deg(RankMode rank) {
 
 SearchOptions default_search_options() {
     SearchOptions options;
-    options.rank = RankMode::shape;
+    options.rank = RankMode::paper;
     options.tolerance_deg = default_tolerance_deg(options.rank);
     return options;
 }
