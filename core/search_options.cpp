@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_message.h"
 #include "search.h"
 
 namespace posesketch {
@@ -73,15 +74,9 @@ SearchOptions parse_search_options(const std::string& json_text) {
     try {
         doc = nlohmann::json::parse(json_text);
     } catch (const nlohmann::json::parse_error& e) {
-        std::string detail = e.what();
-        const auto tag_end = detail.find("] ");
-        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
-        throw std::invalid_argument("search options are not valid JSON: " + detail);
+        throw std::invalid_argument("search options are not valid JSON: " + json_error_reason(e));
     } catch (const nlohmann::json::exception& e) {
-        std::string detail = e.what();
-        const auto tag_end = detail.find("] ");
-        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
-        throw std::invalid_argument("search options hold a number out of range: " + detail);
+        throw std::invalid_argument("search options hold a number out of range: " + json_error_reason(e));
     }
     if (doc.is_null()) return options;
     if (!doc.is_object())

@@ -22,6 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_message.h"
+
 namespace posesketch {
 namespace {
 
@@ -189,19 +191,11 @@ Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions&
     try {
         doc = nlohmann::json::parse(json_text);
     } catch (const nlohmann::json::parse_error& e) {
-        std::string detail = e.what();
-        // Drop the library's "[json.exception.parse_error.101] " tag; keep
-        // the position and the reason.
-        const auto tag_end = detail.find("] ");
-        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
-        throw std::invalid_argument("sketch is not valid JSON: " + detail);
+        throw std::invalid_argument("sketch is not valid JSON: " + json_error_reason(e));
     } catch (const nlohmann::json::exception& e) {
         // The parser reports 1e999 and the like as out of range, not as a parse error.
-        std::string detail = e.what();
-        const auto tag_end = detail.find("] ");
-        if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
         throw std::invalid_argument("sketch has a coordinate that is not a finite number: " +
-                                    detail);
+                                    json_error_reason(e));
     }
     if (!doc.is_object())
         throw std::invalid_argument(
