@@ -144,6 +144,10 @@ int run(const Args& args) {
             if (s.name != args.profile) continue;
             const Sketch sketch = parse_sketch_json(s.joints_json);
             t = Clock::now();
+            search(sketch, SearchOptions{}, config, *index, nullptr);
+            std::printf("%s: first search %.1f ms (builds the combination indexes it needs)\n", s.name.c_str(),
+                        ms_since(t));
+            t = Clock::now();
             for (int i = 0; i < 20000; ++i) search(sketch, SearchOptions{}, config, *index, nullptr);
             std::printf("%s: %.3f ms a search; %zu combinations of the drawn parts\n", s.name.c_str(),
                         ms_since(t) / 20000, index->combinations(0b11111).combination_count());
