@@ -1,4 +1,7 @@
 // Time intersections of per-part segment lists (METHOD §5), clip by clip.
+// These are the operations METHOD §5 names, on whole lists; the search itself
+// reaches the same results through combination indexes (combination_index.h)
+// without building the per-part lists, and uses only part_count from here.
 //
 // A MatchInterval is a run of frames of one clip together with the key each
 // matched part has there. Every list handled here is sorted by (clip, start)
