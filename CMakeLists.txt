@@ -111,4 +111,13 @@ if(POSESKETCH_TESTS)
     gtest_discover_tests(${test_name} TEST_PREFIX "${test_group}." DISCOVERY_TIMEOUT 60
                          PROPERTIES ENVIRONMENT "POSESKETCH_EXTENSION=$<TARGET_FILE:posesketch>")
   endforeach()
+  # Tests that run a built program build it with them (every test already
+  # builds posesketch.so, named in its ENVIRONMENT above).
+  if(TARGET posesketch-demo-clips)
+    add_dependencies(demo_clips_test posesketch-demo-clips)
+  endif()
+  if(TARGET posesketch-load)
+    add_dependencies(posesketch_load_test posesketch-load)
+    add_dependencies(corpus_import_test posesketch-load)
+  endif()
 endif()
