@@ -1,5 +1,6 @@
 #include "clip_pipeline.h"
 
+#include <utility>
 #include <vector>
 
 #include "kinematics.h"
@@ -49,6 +50,11 @@ KinematicChain needed_joints(const Skeleton& full, const RigMapping& mapping) {
 
 }  // namespace
 
+ClipIndexer::ClipIndexer(const IndexConfig& config, UpAxis up, double frame_time, SegmentBuilder::Sink segment_sink)
+    : config_(config),
+      up_(up),
+      segments_(min_segment_frames(config.min_segment_seconds, frame_time), std::move(segment_sink)) {}
+
 ClipSummary process_clip(ByteSource& source, const std::string& display_path,
                          const ClipOptions& options, ClipSink& sink) {
     HashingSource hashing(source);
@@ -66,20 +72,19 @@ ClipSummary process_clip(ByteSource& source, const std::string& display_path,
         const KinematicChain chain = needed_joints(skeleton, mapping);
         ForwardKinematics kinematics(chain.skeleton);
         std::vector<glm::dvec3> world;
-        SegmentBuilder segments(min_segment_frames(options.index.min_segment_seconds, motion.frame_time),
-                                [&sink](const Segment& s) { sink.segment(s); });
+        ClipIndexer index(options.index, options.up, motion.frame_time, [&sink](const Segment& s) { sink.segment(s); });
         BoneFrame features;
         while (reader.next_frame(values.data())) {
             kinematics.solve(values.data(), world);
             // The front of frame n-1 stands in when frame n's hips give none.
             features = extract_bone_frame(chain.mapping, world, options.up,
                                           frame > 0 ? &features.root_vector : nullptr);
-            const auto keys = frame_keys(compute_angles(features, options.up), options.index);
-            sink.frame(frame, values.data(), &features, &keys);
-            segments.add_frame(keys);
+            index.add_frame(features, [&](const std::array<PartKey, kPartCount>& keys) {
+                sink.frame(frame, values.data(), &features, &keys);
+            });
             ++frame;
         }
-        segments.finish();
+        index.finish();
     } else {
         while (reader.next_frame(values.data())) {
             sink.frame(frame, values.data(), nullptr, nullptr);

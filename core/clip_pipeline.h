@@ -46,6 +46,30 @@ public:
     virtual void end_clip(const ClipSummary& summary) = 0;
 };
 
+// A clip's index as its frames' bone vectors arrive in order: each frame's
+// part keys, and the segments they make. An import and a re-index both key
+// frames through it, so that re-indexing gives what importing afresh would.
+class ClipIndexer {
+public:
+    ClipIndexer(const IndexConfig& config, UpAxis up, double frame_time, SegmentBuilder::Sink segment_sink);
+
+    // Hands the frame's keys to on_keys before they extend the segments, so
+    // that a frame reaches its sink before the segment its keys close.
+    template <typename OnKeys>
+    void add_frame(const BoneFrame& features, OnKeys&& on_keys) {
+        const std::array<PartKey, kPartCount> keys = frame_keys(compute_angles(features, up_), config_);
+        on_keys(keys);
+        segments_.add_frame(keys);
+    }
+    // Emits the open runs. Call once after the last frame.
+    void finish() { segments_.finish(); }
+
+private:
+    IndexConfig config_;
+    UpAxis up_;
+    SegmentBuilder segments_;
+};
+
 // Throws BvhError (bad input) or std::invalid_argument (bad role override).
 ClipSummary process_clip(ByteSource& source, const std::string& display_path,
                          const ClipOptions& options, ClipSink& sink);

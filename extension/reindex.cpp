@@ -2,11 +2,9 @@
 
 #include <stdexcept>
 
-#include "body_frame.h"
+#include "clip_pipeline.h"
 #include "database.h"
 #include "frame_encoding.h"
-#include "part_keys.h"
-#include "segments.h"
 #include "statement.h"
 #include "transaction.h"
 
@@ -46,15 +44,14 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
 
     long total = 0;
     for (const IndexedClip& clip : indexed_clips(db)) {
-        SegmentBuilder segments(min_segment_frames(config.min_segment_seconds, clip.frame_time),
-                                [&](const Segment& s) {
-                                    insert_segment.bind(1, static_cast<std::int64_t>(s.part))
-                                        .bind(2, static_cast<std::int64_t>(s.key))
-                                        .bind(3, clip.clip_id)
-                                        .bind(4, static_cast<std::int64_t>(s.start_frame))
-                                        .bind(5, static_cast<std::int64_t>(s.end_frame));
-                                    insert_segment.run();
-                                });
+        ClipIndexer index(config, clip.up, clip.frame_time, [&](const Segment& s) {
+            insert_segment.bind(1, static_cast<std::int64_t>(s.part))
+                .bind(2, static_cast<std::int64_t>(s.key))
+                .bind(3, clip.clip_id)
+                .bind(4, static_cast<std::int64_t>(s.start_frame))
+                .bind(5, static_cast<std::int64_t>(s.end_frame));
+            insert_segment.run();
+        });
         vectors.bind(1, clip.clip_id);
         long expected = 0;
         while (vectors.step()) {
@@ -66,18 +63,19 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
                 throw SchemaError("frame_vectors of clip " + std::to_string(clip.clip_id) + " lack frame " +
                                   std::to_string(expected));
             }
-            const BoneFrame features = decode_vectors(vectors.column_blob(1), vectors.column_bytes(1));
-            const auto keys = frame_keys(compute_angles(features, clip.up), config);
-            insert_keys.bind(1, clip.clip_id).bind(2, frame);
-            for (int p = 0; p < kPartCount; ++p) insert_keys.bind(3 + p, static_cast<std::int64_t>(keys[p]));
-            insert_keys.run();
-            segments.add_frame(keys);
+            index.add_frame(decode_vectors(vectors.column_blob(1), vectors.column_bytes(1)),
+                            [&](const std::array<PartKey, kPartCount>& keys) {
+                                insert_keys.bind(1, clip.clip_id).bind(2, frame);
+                                for (int p = 0; p < kPartCount; ++p)
+                                    insert_keys.bind(3 + p, static_cast<std::int64_t>(keys[p]));
+                                insert_keys.run();
+                            });
             ++expected;
         }
         if (expected != clip.frame_count)
             throw SchemaError("clip " + std::to_string(clip.clip_id) + " has " + std::to_string(clip.frame_count) +
                               " frames but " + std::to_string(expected) + " frame_vectors");
-        segments.finish();
+        index.finish();
         total += expected;
     }
     write_index_config(db, config);
