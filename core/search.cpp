@@ -22,7 +22,6 @@
 #include <utility>
 
 #include "combination_index.h"
-#include "interval_join.h"
 #include "ranking.h"
 
 namespace posesketch {

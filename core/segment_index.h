@@ -25,6 +25,12 @@ namespace posesketch {
 
 class CombinationIndex;
 using PartMask = unsigned;  // bit p set = Part p
+constexpr PartMask part_bit(Part p) { return 1u << static_cast<int>(p); }
+constexpr int part_count(PartMask mask) {
+    int n = 0;
+    for (; mask; mask &= mask - 1) ++n;
+    return n;
+}
 
 struct IndexedSegment {
     std::int32_t start_frame;
