@@ -174,7 +174,7 @@ private:
         for (int i = 0; i < 2; ++i) {
             const BoneCells& size = config_.cells[static_cast<int>(part)][i];
             const ReferenceBone& a = ref.bones[static_cast<int>(bones[i])];
-            double cap = config_.polar_cap_deg;
+            double cap = config_.polar_cap_for(part);
             bool polar = cap > 0 && (a.phi < cap || a.phi > 180 - cap);
             int want_h = polar ? reference_count(size.horizontal_deg, 360)
                                : reference_cell(a.theta, size.horizontal_deg, 360);
@@ -253,6 +253,15 @@ TEST(PartKeysOnCorpus, NonDividingCellsPerBoneWithAPolarCap) {
     check_corpus(apply_index_config_json(
         IndexConfig{},
         R"({"all": {"horizontal_deg": [70, 45], "vertical_deg": [45, 70]}, "torso": {"vertical_deg": 20}, "polar_cap_deg": 15})"));
+}
+
+TEST(PartKeysOnCorpus, PartsWithCapsOfTheirOwn) {
+    POSESKETCH_REQUIRE_CORPUS();
+    // Each part's cap, not the shared one, decides its polar cells: the
+    // reference takes the same per-part cap, so a key cut with the wrong cap
+    // disagrees with it on the many near-vertical torsos and legs.
+    check_corpus(apply_index_config_json(
+        IndexConfig{}, R"({"polar_cap_deg": 15, "torso": {"polar_cap_deg": 5}, "right_leg": {"polar_cap_deg": 25}})"));
 }
 
 }  // namespace
