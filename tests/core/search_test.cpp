@@ -238,8 +238,9 @@ IndexConfig random_config(std::mt19937& rng) {
             for (auto& part : c.cells) part = {BoneCells{60.0, 45.0}, BoneCells{60.0, 45.0}};
             break;
         case 2:
+            // The torso's own cap: the other parts keep none.
             c.cells[int(Part::torso)] = {BoneCells{90.0, 30.0}, BoneCells{90.0, 30.0}};
-            c.polar_cap_deg = 15.0;
+            c.part_polar_cap_deg[int(Part::torso)] = 15.0;
             break;
         default:
             for (auto& part : c.cells) part = {BoneCells{120.0, 60.0}, BoneCells{45.0, 90.0}};
@@ -253,7 +254,7 @@ PartKey random_key(std::mt19937& rng, const IndexConfig& config, Part p) {
     KeyCells cells{};
     const auto& pc = config.cells[int(p)];
     for (int b = 0; b < 2; ++b) {
-        const int h = horizontal_cell_count(pc[b].horizontal_deg) + (config.polar_cap_deg > 0 ? 1 : 0);
+        const int h = horizontal_cell_count(pc[b].horizontal_deg) + (config.polar_cap_for(p) > 0 ? 1 : 0);
         cells[2 * b] = rng() % h;
         cells[2 * b + 1] = rng() % vertical_cell_count(pc[b].vertical_deg);
     }
