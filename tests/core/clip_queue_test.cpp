@@ -128,13 +128,10 @@ TEST(ClipQueue, ParserErrorArrivesAfterTheEventsBeforeIt) {
     EXPECT_EQ(sink.log.find("\nframe 250 "), std::string::npos);
 }
 
-TEST(ClipQueue, CancellingFreesABlockedParser) {
-    ClipSpec spec;
-    spec.frames = 3000;
-    const std::string text = make_clip(spec).text;
-    ClipQueue queue(16 * 1024);
-    std::atomic<bool> cancelled{false};
-    std::thread parser([&] {
+// A parser thread on a clip far larger than queue, which sets cancelled when
+// the queue gives it ClipQueueCancelled.
+std::thread start_cancellable_parser(ClipQueue& queue, const std::string& text, std::atomic<bool>& cancelled) {
+    return std::thread([&queue, &text, &cancelled] {
         try {
             MemorySource source(text);
             process_clip(source, "clip.bvh", {}, queue.sink());
@@ -142,25 +139,29 @@ TEST(ClipQueue, CancellingFreesABlockedParser) {
             cancelled = true;
         }
     });
+}
+
+std::string clip_of_3000_frames() {
+    ClipSpec spec;
+    spec.frames = 3000;
+    return make_clip(spec).text;
+}
+
+TEST(ClipQueue, CancellingFreesABlockedParser) {
+    const std::string text = clip_of_3000_frames();
+    ClipQueue queue(16 * 1024);
+    std::atomic<bool> cancelled{false};
+    std::thread parser = start_cancellable_parser(queue, text, cancelled);
     queue.cancel();
     parser.join();
     EXPECT_TRUE(cancelled);
 }
 
 TEST(ClipQueue, WriterThrowingCancelsTheParser) {
-    ClipSpec spec;
-    spec.frames = 3000;
-    const std::string text = make_clip(spec).text;
+    const std::string text = clip_of_3000_frames();
     ClipQueue queue(16 * 1024);
     std::atomic<bool> cancelled{false};
-    std::thread parser([&] {
-        try {
-            MemorySource source(text);
-            process_clip(source, "clip.bvh", {}, queue.sink());
-        } catch (const ClipQueueCancelled&) {
-            cancelled = true;
-        }
-    });
+    std::thread parser = start_cancellable_parser(queue, text, cancelled);
     struct Failing final : EncodedClipSink {
         void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&) override {}
         void frame(long, const double*, const BoneFrame*, const std::array<PartKey, kPartCount>*) override {}
