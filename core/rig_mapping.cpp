@@ -97,13 +97,14 @@ Side word_side(const std::string& w) {
 bool is_end_site(const Joint& j) { return j.end_site || j.name.empty(); }
 
 // METHOD §1: hands and feet, not the digits or end joints hanging off them.
+bool names_digit_or_end(const std::string& lname) {
+    return contains_any(lname, {"finger", "thumb", "index", "middle", "ring", "pinky", "toe", "end"});
+}
 bool names_wrist(const std::string& lname) {
-    return contains_any(lname, {"hand", "wrist"}) &&
-           !contains_any(lname, {"finger", "thumb", "index", "middle", "ring", "pinky", "toe", "end"});
+    return contains_any(lname, {"hand", "wrist"}) && !names_digit_or_end(lname);
 }
 bool names_ankle(const std::string& lname) {
-    return contains_any(lname, {"foot", "ankle"}) &&
-           !contains_any(lname, {"toe", "finger", "thumb", "index", "middle", "ring", "pinky", "end"});
+    return contains_any(lname, {"foot", "ankle"}) && !names_digit_or_end(lname);
 }
 
 int depth_of(const Skeleton& s, int j) {
