@@ -534,41 +534,26 @@ struct BvhReader::Impl {
     // Reads the number at p (not at a space). On success p is after it; on
     // failure [token, p) is the whole offending token. A token cut by the
     // buffer's end is completed by a refill first, so a number is never split
-    // and a bad token is only judged once it is seen whole.
+    // and a bad token is only judged once it is seen whole, by the same
+    // grammar as every other number of the file.
     NumberStatus read_value(char*& p, double& value, long at, const char*& token) {
         const char* fast = p;
         if (fast_decimal(fast, end, value)) {
             p = const_cast<char*>(fast);
             return NumberStatus::ok;
         }
+        char* token_end = p;
         for (;;) {
-            const char* first = p;
-            const char* digits = p;
-            if (*p == '+') digits = first = p + 1;
-            else if (*p == '-') digits = p + 1;
-            NumberStatus status = NumberStatus::not_a_number;
-            const char* stop = p;
-            if (is_digit(*digits) || *digits == '.') {
-                auto r = std::from_chars(first, static_cast<const char*>(end), value);
-                stop = r.ptr;
-                if (r.ec == std::errc()) status = NumberStatus::ok;
-                else if (r.ec == std::errc::result_out_of_range) status = NumberStatus::out_of_range;
-            }
-            if (status == NumberStatus::ok && stop < end && is_space(*stop)) {
-                p = const_cast<char*>(stop);
-                return status;
-            }
-            const char* token_end = p;
             while (!is_space(*token_end)) ++token_end;
-            if (token_end == end && !eof) {
-                p = refill(p, at);
-                continue;
-            }
-            token = p;
-            p = const_cast<char*>(token_end);
-            if (status == NumberStatus::ok && stop == token_end) return status;
-            return status == NumberStatus::out_of_range ? status : NumberStatus::not_a_number;
+            if (token_end != end || eof) break;
+            const std::size_t scanned = std::size_t(token_end - p);
+            p = refill(p, at);
+            token_end = p + scanned;
         }
+        token = p;
+        const NumberStatus status = parse_number(std::string_view(p, std::size_t(token_end - p)), value);
+        p = token_end;
+        return status;
     }
 
     // Past blanks to the next value of the same row (true), or past the row's
