@@ -39,16 +39,6 @@ int Skeleton::find(std::string_view name) const {
     return -1;
 }
 
-int Skeleton::depth(int joint) const {
-    int d = 0;
-    // Bounded by the joint count so that a malformed (cyclic) parent array
-    // built by hand cannot loop forever.
-    for (int j = joints.at(joint).parent; j >= 0 && d <= static_cast<int>(joints.size());
-         j = joints.at(j).parent)
-        ++d;
-    return d;
-}
-
 std::string Skeleton::channel_list(int joint) const {
     std::string out;
     for (Channel c : joints.at(joint).channels) {

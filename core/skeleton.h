@@ -35,8 +35,6 @@ struct Skeleton {
 
     // Index of the joint with this exact name, or -1. End Sites are never found.
     int find(std::string_view name) const;
-    // Number of ancestors: 0 for the root.
-    int depth(int joint) const;
     // Space-separated channel names of one joint, as a CHANNELS line lists them.
     std::string channel_list(int joint) const;
     // A stable digest of names, parents, offsets and channels, used to share one

@@ -35,7 +35,7 @@ TEST(Channel, NamesAxesAndKinds) {
     EXPECT_FALSE(is_rotation(Channel::Zposition));
 }
 
-TEST(Skeleton, FindDepthAndChannelList) {
+TEST(Skeleton, FindAndChannelList) {
     Skeleton s = read_skeleton(kRig);
     ASSERT_EQ(s.joints.size(), 5u);
     EXPECT_EQ(s.find("Hips"), 0);
@@ -43,9 +43,6 @@ TEST(Skeleton, FindDepthAndChannelList) {
     EXPECT_EQ(s.find("Leg"), 4);
     EXPECT_EQ(s.find("head"), -1);
     EXPECT_EQ(s.find(""), -1);  // End Sites are never found
-    EXPECT_EQ(s.depth(0), 0);
-    EXPECT_EQ(s.depth(3), 3);
-    EXPECT_EQ(s.depth(4), 1);
     EXPECT_EQ(s.channel_list(0), "Xposition Yposition Zposition Zrotation Xrotation Yrotation");
     EXPECT_EQ(s.channel_list(1), "Zrotation Yrotation Xrotation");
     EXPECT_EQ(s.channel_list(2), "");
