@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "bvh_reader.h"
@@ -72,46 +74,33 @@ void expect_same_clip(const Clip& a, const Clip& b) {
     EXPECT_EQ(a.skeleton.signature(), b.skeleton.signature());
 }
 
+Joint joint(std::string name, int parent, glm::dvec3 offset, std::vector<Channel> channels, int first_channel) {
+    Joint j;
+    j.name = std::move(name);
+    j.parent = parent;
+    j.offset = offset;
+    j.channels = std::move(channels);
+    j.first_channel = first_channel;
+    return j;
+}
+
+Joint end_site(int parent, glm::dvec3 offset, int first_channel) {
+    Joint j = joint("", parent, offset, {}, first_channel);
+    j.end_site = true;
+    return j;
+}
+
 Skeleton arm_skeleton() {
     Skeleton s;
-    Joint root;
-    root.name = "mixamorig:Hips";
-    root.offset = {0, 90.25, -1e-7};
-    root.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                     Channel::Zrotation, Channel::Xrotation, Channel::Yrotation};
-    s.joints.push_back(root);
-    Joint arm;
-    arm.name = "Left Arm";
-    arm.parent = 0;
-    arm.offset = {12.5, 0, 0};
-    arm.channels = {Channel::Yrotation, Channel::Xrotation};
-    arm.first_channel = 6;
-    s.joints.push_back(arm);
-    Joint hand_end;
-    hand_end.end_site = true;
-    hand_end.parent = 1;
-    hand_end.offset = {0.1, 0.2, 0.3};
-    hand_end.first_channel = 8;
-    s.joints.push_back(hand_end);
-    Joint fixed;
-    fixed.name = "Fixed";
-    fixed.parent = 0;
-    fixed.offset = {0, -3, 0};
-    fixed.first_channel = 8;
-    s.joints.push_back(fixed);
-    Joint leg;
-    leg.name = "Leg";
-    leg.parent = 3;
-    leg.offset = {0, -40, 0};
-    leg.channels = {Channel::Zrotation};
-    leg.first_channel = 8;
-    s.joints.push_back(leg);
-    Joint foot_end;
-    foot_end.end_site = true;
-    foot_end.parent = 4;
-    foot_end.offset = {0, -40, 5};
-    foot_end.first_channel = 9;
-    s.joints.push_back(foot_end);
+    s.joints = {joint("mixamorig:Hips", -1, {0, 90.25, -1e-7},
+                      {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                       Channel::Xrotation, Channel::Yrotation},
+                      0),
+                joint("Left Arm", 0, {12.5, 0, 0}, {Channel::Yrotation, Channel::Xrotation}, 6),
+                end_site(1, {0.1, 0.2, 0.3}, 8),
+                joint("Fixed", 0, {0, -3, 0}, {}, 8),
+                joint("Leg", 3, {0, -40, 0}, {Channel::Zrotation}, 8),
+                end_site(4, {0, -40, 5}, 9)};
     s.channel_count = 9;
     return s;
 }
@@ -134,17 +123,11 @@ TEST(FormatNumber, RefusesNonFinite) {
 
 TEST(BvhWriter, WritesTheExpectedText) {
     Skeleton s;
-    Joint root;
-    root.name = "Hips";
-    root.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
-                     Channel::Yrotation, Channel::Xrotation};
-    s.joints.push_back(root);
-    Joint end;
-    end.end_site = true;
-    end.parent = 0;
-    end.offset = {0, 2.5, 0};
-    end.first_channel = 6;
-    s.joints.push_back(end);
+    s.joints = {joint("Hips", -1, glm::dvec3(0.0),
+                      {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation,
+                       Channel::Yrotation, Channel::Xrotation},
+                      0),
+                end_site(0, {0, 2.5, 0}, 6)};
     s.channel_count = 6;
     std::ostringstream out;
     write_bvh_header(out, s, 1, 0.008333);
@@ -198,15 +181,11 @@ TEST(BvhWriter, RoundTripIsBitExact) {
 TEST(BvhWriter, WideRowsAreWrittenWhole) {
     // 600 channels is longer than the writer's row buffer.
     Skeleton s;
-    for (int j = 0; j < 100; ++j) {
-        Joint joint;
-        joint.name = "J" + std::to_string(j);
-        joint.parent = j - 1;
-        joint.first_channel = 6 * j;
-        joint.channels = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                          Channel::Xrotation, Channel::Yrotation, Channel::Zrotation};
-        s.joints.push_back(joint);
-    }
+    for (int j = 0; j < 100; ++j)
+        s.joints.push_back(joint("J" + std::to_string(j), j - 1, glm::dvec3(0.0),
+                                 {Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Xrotation,
+                                  Channel::Yrotation, Channel::Zrotation},
+                                 6 * j));
     s.channel_count = 600;
     Clip clip{s, {2, 0.5}, {}};
     for (int i = 0; i < 1200; ++i) clip.values.push_back(-1.2345678901234567e-100 * (i + 1));
