@@ -12,6 +12,8 @@
 
 #include <sys/resource.h>
 
+#include "trickle_source.h"
+
 namespace posesketch {
 namespace {
 
@@ -257,18 +259,6 @@ TEST(BvhReader, ByteOrderMarkAndFramesWithoutSpace) {
     EXPECT_EQ(parse(text).frames.size(), 2u);
 }
 
-// Hands out a few bytes a call, so that every token and line crosses a
-// buffer refill somewhere.
-class TrickleSource final : public ByteSource {
-public:
-    TrickleSource(std::string_view data, std::size_t step) : data_(data), step_(step) {}
-    std::size_t read(char* buf, std::size_t n) override { return data_.read(buf, std::min(n, step_)); }
-
-private:
-    MemorySource data_;
-    std::size_t step_;
-};
-
 std::string many_rows_clip(int rows) {
     std::string text = small_clip("Frames: " + std::to_string(rows) + "\n", "");
     for (int r = 0; r < rows; ++r) {
@@ -287,7 +277,7 @@ TEST(BvhReader, ShortReadsGiveTheSameResult) {
     Parsed whole = parse(text);
     ASSERT_EQ(whole.frames.size(), 4000u);
     for (std::size_t step : {1u, 3u, 7u, 4096u}) {
-        TrickleSource source(text, step);
+        testing::TrickleSource source(text, step);
         BvhReader reader(source, "clip.bvh");
         const Skeleton& skeleton = reader.read_header();
         EXPECT_EQ(skeleton.signature(), whole.skeleton.signature());

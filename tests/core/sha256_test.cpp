@@ -8,6 +8,7 @@
 #include <string>
 
 #include "test_data.h"
+#include "trickle_source.h"
 
 namespace posesketch {
 namespace {
@@ -82,22 +83,11 @@ TEST(Sha256, RawDigestMatchesHex) {
     EXPECT_EQ(raw[31], 0xad);
 }
 
-// Hands out at most `step` bytes a call, to exercise short reads.
-class TrickleSource final : public ByteSource {
-public:
-    TrickleSource(std::string_view data, std::size_t step) : data_(data), step_(step) {}
-    std::size_t read(char* buf, std::size_t n) override { return data_.read(buf, std::min(n, step_)); }
-
-private:
-    MemorySource data_;
-    std::size_t step_;
-};
-
 TEST(HashingSource, MatchesHashingTheSameBytesDirectly) {
     std::string data;
     for (int i = 0; i < 100000; ++i) data += char('a' + (i * 7919) % 26);
     for (std::size_t step : {1u, 63u, 64u, 1000u, 1u << 20}) {
-        TrickleSource inner(data, step);
+        testing::TrickleSource inner(data, step);
         HashingSource hashing(inner);
         std::string copied;
         char buf[4096];
