@@ -7,7 +7,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <sys/resource.h>
@@ -72,6 +74,15 @@ std::string small_clip(const std::string& frames_line, const std::string& rows) 
 }
 
 const char* const kRow = "1 2 3 4 5 6 7 8 9\n";
+
+// kSmallHierarchy with the first `from` replaced by `to`. A `from` that is not
+// there is a mistake in the test, so it throws rather than test the original.
+std::string small_hierarchy_with(std::string_view from, std::string_view to) {
+    std::string text = kSmallHierarchy;
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) throw std::logic_error("not in kSmallHierarchy: " + std::string(from));
+    return text.replace(at, from.size(), to);
+}
 
 TEST(BvhReader, ReadsSmallClip) {
     Parsed p = parse(small_clip("Frames: 2\n", "1 2 3 4 5 6 7 8 9\n-1 -2 -3 -4 -5 -6 -7 -8 -9.5\n"));
@@ -457,8 +468,7 @@ class NotANumber : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(NotANumber, InOffset) {
     std::string token = GetParam();
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("OFFSET 0 5.5 0"), 14, "OFFSET 0 " + token + " 0");
+    std::string text = small_hierarchy_with("OFFSET 0 5.5 0", "OFFSET 0 " + token + " 0");
     EXPECT_EQ(error_of(text + "Frames: 0\nFrame Time: 1\n"),
               "bad.bvh:8: expected a number in OFFSET, found '" + token + "'");
 }
@@ -477,8 +487,7 @@ TEST_P(NotANumber, InFrameRow) {
 
 TEST_P(NotANumber, InChannelsCount) {
     std::string token = GetParam();
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("CHANNELS 3"), 10, "CHANNELS " + token);
+    std::string text = small_hierarchy_with("CHANNELS 3", "CHANNELS " + token);
     EXPECT_EQ(error_of(text + "Frames: 0\nFrame Time: 1\n"),
               "bad.bvh:9: expected a channel count (a whole number 0 to 6) after CHANNELS, found '" + token + "'");
 }
@@ -496,110 +505,89 @@ INSTANTIATE_TEST_SUITE_P(BvhReaderErrors, NotANumber,
 TEST(BvhReaderErrors, NumberOutOfRange) {
     EXPECT_EQ(error_of(small_clip("Frames: 1\n", "1 2 3 4 1e400 6 7 8 9\n")),
               "bad.bvh:19: number out of range in frame row: '1e400'");
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("OFFSET 0 5.5 0"), 14, "OFFSET 0 -1e999 0");
+    std::string text = small_hierarchy_with("OFFSET 0 5.5 0", "OFFSET 0 -1e999 0");
     EXPECT_EQ(error_of(text + "Frames: 0\nFrame Time: 1\n"), "bad.bvh:8: number out of range in OFFSET: '-1e999'");
 }
 
 TEST(BvhReaderErrors, OffsetWithTooFewNumbers) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("OFFSET 0 5.5 0"), 14, "OFFSET 0 5.5");
-    EXPECT_EQ(error_of(text), "bad.bvh:8: OFFSET needs 3 numbers on its line, found 2");
+    EXPECT_EQ(error_of(small_hierarchy_with("OFFSET 0 5.5 0", "OFFSET 0 5.5")),
+              "bad.bvh:8: OFFSET needs 3 numbers on its line, found 2");
 }
 
 TEST(BvhReaderErrors, DuplicateJointNames) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("JOINT Spine"), 11, "JOINT Hips");
-    EXPECT_EQ(error_of(text), "bad.bvh:6: duplicate joint name 'Hips' (first defined at line 2)");
+    EXPECT_EQ(error_of(small_hierarchy_with("JOINT Spine", "JOINT Hips")),
+              "bad.bvh:6: duplicate joint name 'Hips' (first defined at line 2)");
 }
 
 TEST(BvhReaderErrors, UnknownChannelName) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("Xrotation Yrotation\n\t\tEnd"), 9, "Wrotation");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: unknown channel 'Wrotation', expected Xposition, Yposition, Zposition, "
+    EXPECT_EQ(error_of(small_hierarchy_with("Xrotation Yrotation\n\t\tEnd", "Wrotation Yrotation\n\t\tEnd")),
+              "bad.bvh:9: unknown channel 'Wrotation', expected Xposition, Yposition, Zposition, "
                               "Xrotation, Yrotation or Zrotation");
 }
 
 TEST(BvhReaderErrors, ChannelCountOutOfRange) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("CHANNELS 3"), 10, "CHANNELS 7");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: CHANNELS count must be 0 to 6, found 7");
-    text = kSmallHierarchy;
-    text.replace(text.find("CHANNELS 3"), 10, "CHANNELS -1");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: CHANNELS count must be 0 to 6, found -1");
+    EXPECT_EQ(error_of(small_hierarchy_with("CHANNELS 3", "CHANNELS 7")),
+              "bad.bvh:9: CHANNELS count must be 0 to 6, found 7");
+    EXPECT_EQ(error_of(small_hierarchy_with("CHANNELS 3", "CHANNELS -1")),
+              "bad.bvh:9: CHANNELS count must be 0 to 6, found -1");
 }
 
 TEST(BvhReaderErrors, ChannelCountDisagreesWithNames) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("CHANNELS 3"), 10, "CHANNELS 2");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: CHANNELS 2 lists 3 channel names");
-    text = kSmallHierarchy;
-    text.replace(text.find("CHANNELS 3"), 10, "CHANNELS 4");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: CHANNELS 4 lists 3 channel names");
+    EXPECT_EQ(error_of(small_hierarchy_with("CHANNELS 3", "CHANNELS 2")),
+              "bad.bvh:9: CHANNELS 2 lists 3 channel names");
+    EXPECT_EQ(error_of(small_hierarchy_with("CHANNELS 3", "CHANNELS 4")),
+              "bad.bvh:9: CHANNELS 4 lists 3 channel names");
 }
 
 TEST(BvhReaderErrors, SameChannelTwice) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("Zrotation Xrotation Yrotation\n\t\tEnd"), 29, "Zrotation Xrotation Zrotation");
-    EXPECT_EQ(error_of(text), "bad.bvh:9: channel Zrotation listed twice in joint 'Spine'");
+    EXPECT_EQ(error_of(small_hierarchy_with("Zrotation Xrotation Yrotation\n\t\tEnd",
+                                            "Zrotation Xrotation Zrotation\n\t\tEnd")),
+              "bad.bvh:9: channel Zrotation listed twice in joint 'Spine'");
 }
 
 TEST(BvhReaderErrors, SecondRoot) {
-    std::string text = kSmallHierarchy;
-    text.insert(text.find("MOTION"), "ROOT Other\n{\n\tOFFSET 0 0 0\n}\n");
-    EXPECT_EQ(error_of(text), "bad.bvh:16: a second ROOT: only one skeleton per file is supported");
+    EXPECT_EQ(error_of(small_hierarchy_with("MOTION", "ROOT Other\n{\n\tOFFSET 0 0 0\n}\nMOTION")),
+              "bad.bvh:16: a second ROOT: only one skeleton per file is supported");
 }
 
 TEST(BvhReaderErrors, RootInsideAJoint) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("JOINT Spine"), 11, "ROOT Spine");
-    EXPECT_EQ(error_of(text), "bad.bvh:6: ROOT inside joint 'Hips': only one ROOT per file is supported");
+    EXPECT_EQ(error_of(small_hierarchy_with("JOINT Spine", "ROOT Spine")),
+              "bad.bvh:6: ROOT inside joint 'Hips': only one ROOT per file is supported");
 }
 
 TEST(BvhReaderErrors, JointWithoutAName) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("JOINT Spine"), 11, "JOINT  ");
-    EXPECT_EQ(error_of(text), "bad.bvh:6: JOINT without a name");
-    text = kSmallHierarchy;
-    text.replace(text.find("ROOT Hips\n{"), 11, "ROOT {");
-    EXPECT_EQ(error_of(text), "bad.bvh:2: ROOT without a name");
+    EXPECT_EQ(error_of(small_hierarchy_with("JOINT Spine", "JOINT  ")), "bad.bvh:6: JOINT without a name");
+    EXPECT_EQ(error_of(small_hierarchy_with("ROOT Hips\n{", "ROOT {")), "bad.bvh:2: ROOT without a name");
 }
 
 TEST(BvhReaderErrors, MissingOpeningBrace) {
-    std::string text = kSmallHierarchy;
-    text.erase(text.find("\t{\n\t\tOFFSET 0 5.5"), 3);
-    EXPECT_EQ(error_of(text), "bad.bvh:7: expected '{' after joint 'Spine', found 'OFFSET'");
+    EXPECT_EQ(error_of(small_hierarchy_with("\t{\n\t\tOFFSET 0 5.5", "\t\tOFFSET 0 5.5")),
+              "bad.bvh:7: expected '{' after joint 'Spine', found 'OFFSET'");
 }
 
 TEST(BvhReaderErrors, MissingClosingBrace) {
-    std::string text = kSmallHierarchy;
-    text.erase(text.find("}\nMOTION"), 2);
-    EXPECT_EQ(error_of(text), "bad.bvh:15: expected '}' to close joint 'Hips' before MOTION");
+    EXPECT_EQ(error_of(small_hierarchy_with("}\nMOTION", "MOTION")),
+              "bad.bvh:15: expected '}' to close joint 'Hips' before MOTION");
 }
 
 TEST(BvhReaderErrors, ExtraClosingBrace) {
-    std::string text = kSmallHierarchy;
-    text.insert(text.find("MOTION"), "}\n");
-    EXPECT_EQ(error_of(text), "bad.bvh:16: unbalanced '}': the ROOT joint is already closed");
+    EXPECT_EQ(error_of(small_hierarchy_with("MOTION", "}\nMOTION")),
+              "bad.bvh:16: unbalanced '}': the ROOT joint is already closed");
 }
 
 TEST(BvhReaderErrors, JointWithoutOffset) {
-    std::string text = kSmallHierarchy;
-    text.erase(text.find("\t\tOFFSET 0 5.5 0\n"), 17);
-    EXPECT_EQ(error_of(text), "bad.bvh:9: joint 'Spine' needs an OFFSET before its first child");
+    EXPECT_EQ(error_of(small_hierarchy_with("\t\tOFFSET 0 5.5 0\n", "")),
+              "bad.bvh:9: joint 'Spine' needs an OFFSET before its first child");
 }
 
 TEST(BvhReaderErrors, UnknownKeywordInAJoint) {
-    std::string text = kSmallHierarchy;
-    text.replace(text.find("\t\tOFFSET 0 5.5 0"), 16, "\t\tOFSET 0 5.5 0");
-    EXPECT_EQ(error_of(text),
+    EXPECT_EQ(error_of(small_hierarchy_with("\t\tOFFSET 0 5.5 0", "\t\tOFSET 0 5.5 0")),
               "bad.bvh:8: expected OFFSET, CHANNELS, JOINT, End Site or '}' in joint 'Spine', found 'OFSET'");
 }
 
 TEST(BvhReaderErrors, ChannelsInAnEndSite) {
-    std::string text = kSmallHierarchy;
-    text.insert(text.find("\t\t\tOFFSET 0 3 0"), "\t\t\tCHANNELS 1 Xrotation\n");
-    EXPECT_EQ(error_of(text), "bad.bvh:12: an End Site cannot have CHANNELS");
+    EXPECT_EQ(error_of(small_hierarchy_with("\t\t\tOFFSET 0 3 0", "\t\t\tCHANNELS 1 Xrotation\n\t\t\tOFFSET 0 3 0")),
+              "bad.bvh:12: an End Site cannot have CHANNELS");
 }
 
 TEST(BvhReaderErrors, ChannelsButNoChannelsAndFrames) {
