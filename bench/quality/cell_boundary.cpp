@@ -5,16 +5,12 @@
 #include <cmath>
 #include <vector>
 
+#include "plane_rotation.h"
+
 namespace posesketch::quality {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kBisections = 20;
-
-glm::dvec2 rotate(const glm::dvec2& v, double deg) {
-    const double c = std::cos(deg * kPi / 180.0), s = std::sin(deg * kPi / 180.0);
-    return {c * v.x - s * v.y, s * v.x + c * v.y};
-}
 
 // The first angle in direction `sign` at which the cells differ from `base`.
 double first_change(glm::dvec2 drawn, const BoneCells& cells, double cap,

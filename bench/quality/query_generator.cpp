@@ -5,16 +5,12 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "plane_rotation.h"
+
 namespace posesketch::quality {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDrawnTorsoLength = 100.0;
-
-glm::dvec2 rotate(const glm::dvec2& v, double deg) {
-    const double c = std::cos(deg * kPi / 180.0), s = std::sin(deg * kPi / 180.0);
-    return {c * v.x - s * v.y, s * v.x + c * v.y};
-}
 
 // Length factor and jitter of one drawn line, in the fixed order the seed
 // promises.
