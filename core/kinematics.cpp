@@ -243,17 +243,4 @@ void ForwardKinematics::solve(const double* values, std::vector<glm::dvec3>& wor
     }
 }
 
-glm::dmat3 channel_rotation(const Joint& joint, const double* values) {
-    glm::dmat3 m(1.0);
-    for (std::size_t k = 0; k < joint.channels.size(); ++k) {
-        if (!is_rotation(joint.channels[k])) continue;
-        const double angle = values[joint.first_channel + static_cast<int>(k)];
-        if (angle == 0.0) continue;
-        double s, c;
-        sincos_degrees(angle, s, c);
-        rotate_columns(m, channel_axis(joint.channels[k]), s, c);
-    }
-    return m;
-}
-
 }  // namespace posesketch

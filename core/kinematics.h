@@ -59,14 +59,11 @@ private:
     std::vector<glm::dmat3> rotations_;
 };
 
-// Rotation matrix of one joint's rotation channels, in listed order. values is
-// a whole frame row: the joint's values are read from joint.first_channel on.
-glm::dmat3 channel_rotation(const Joint& joint, const double* values);
-
 // sin and cos of an angle in degrees, within about 2 ulp. The reduction is
 // done in degrees, so multiples of 90 give exact 0 and ±1 (and 0 gives exactly
 // 0 and 1, so an unanimated channel rotates nothing). About three times as
-// fast as std::sin + std::cos of the converted angle.
+// fast as std::sin + std::cos of the converted angle. solve() takes its
+// angles' sines and cosines the same way, in one batch per frame.
 void sincos_degrees(double degrees, double& sine, double& cosine);
 
 }  // namespace posesketch

@@ -306,23 +306,6 @@ TEST(ForwardKinematics, RejectsMalformedSkeletons) {
     }
 }
 
-TEST(ChannelRotation, MatchesTheReferenceAndIgnoresPositions) {
-    const Skeleton s = mixed_skeleton();
-    std::vector<double> values(s.channel_count);
-    for (int i = 0; i < s.channel_count; ++i) values[i] = 17.0 * i - 55.0;
-    for (std::size_t j = 0; j < s.joints.size(); ++j) {
-        const Joint& joint = s.joints[j];
-        Mat4 r = identity4();
-        for (std::size_t k = 0; k < joint.channels.size(); ++k)
-            if (is_rotation(joint.channels[k]))
-                r = mul(r, axis_rotation(channel_axis(joint.channels[k]),
-                                         values[joint.first_channel + k]));
-        const glm::dmat3 m = channel_rotation(joint, values.data());
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) EXPECT_NEAR(m[b][a], r[a][b], 1e-14) << j;
-    }
-}
-
 TEST(SinCosDegrees, MatchesTheLibraryEverywhere) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> small(-720.0, 720.0);
