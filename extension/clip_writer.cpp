@@ -40,16 +40,40 @@ std::string join_roles(const std::vector<Role>& roles) {
 
 }  // namespace
 
+Statement prepare_frame_keys_insert(sqlite3* db) {
+    return Statement(db, insert_sql(kInsertKeys, 2 + kPartCount, 1).c_str(), true);
+}
+
+void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t frame,
+                       const std::array<PartKey, kPartCount>& keys) {
+    insert.bind(1, clip_id).bind(2, frame);
+    for (int part = 0; part < kPartCount; ++part) insert.bind(3 + part, static_cast<std::int64_t>(keys[part]));
+    insert.run();
+}
+
+Statement prepare_segment_insert(sqlite3* db) {
+    return Statement(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
+                     true);
+}
+
+void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment) {
+    insert.bind(1, static_cast<std::int64_t>(segment.part))
+        .bind(2, static_cast<std::int64_t>(segment.key))
+        .bind(3, clip_id)
+        .bind(4, static_cast<std::int64_t>(segment.start_frame))
+        .bind(5, static_cast<std::int64_t>(segment.end_frame));
+    insert.run();
+}
+
 ClipWriter::ClipWriter(sqlite3* db)
     : db_(db),
       insert_frame_(db, insert_sql(kInsertFrame, 3, 1).c_str(), true),
       insert_vectors_(db, insert_sql(kInsertVectors, 3, 1).c_str(), true),
-      insert_keys_(db, insert_sql(kInsertKeys, 2 + kPartCount, 1).c_str(), true),
+      insert_keys_(prepare_frame_keys_insert(db)),
       insert_frames_batch_(db, insert_sql(kInsertFrame, 3, kRowsPerInsert).c_str(), true),
       insert_vectors_batch_(db, insert_sql(kInsertVectors, 3, kRowsPerInsert).c_str(), true),
       insert_keys_batch_(db, insert_sql(kInsertKeys, 2 + kPartCount, kRowsPerInsert).c_str(), true),
-      insert_segment_(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
-                      true) {}
+      insert_segment_(prepare_segment_insert(db)) {}
 
 void ClipWriter::start(const ClipIdentity& identity) {
     identity_ = identity;
@@ -196,22 +220,13 @@ void ClipWriter::write_pending_one_by_one() {
         if (!p.indexed) continue;
         insert_vectors_.bind(1, clip).bind(2, p.frame).bind_static_blob(3, p.vectors, kVectorBlobSize);
         insert_vectors_.run();
-        insert_keys_.bind(1, clip).bind(2, p.frame);
-        for (int part = 0; part < kPartCount; ++part) insert_keys_.bind(3 + part, static_cast<std::int64_t>(p.keys[part]));
-        insert_keys_.run();
+        insert_frame_keys(insert_keys_, clip, p.frame, p.keys);
     }
     pending_.clear();
     pending_bytes_.clear();
 }
 
-void ClipWriter::segment(const Segment& segment) {
-    insert_segment_.bind(1, static_cast<std::int64_t>(segment.part))
-        .bind(2, static_cast<std::int64_t>(segment.key))
-        .bind(3, identity_.clip_id)
-        .bind(4, static_cast<std::int64_t>(segment.start_frame))
-        .bind(5, static_cast<std::int64_t>(segment.end_frame));
-    insert_segment_.run();
-}
+void ClipWriter::segment(const Segment& segment) { insert_segment(insert_segment_, identity_.clip_id, segment); }
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();

@@ -5,6 +5,7 @@
 // caller owns the transaction.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -16,6 +17,14 @@
 #include "statement.h"
 
 namespace posesketch {
+
+// The single-row INSERTs of a frame's keys and of a segment, which re-indexing
+// writes as well: prepared once, then run per row.
+Statement prepare_frame_keys_insert(sqlite3* db);
+void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t frame,
+                       const std::array<PartKey, kPartCount>& keys);
+Statement prepare_segment_insert(sqlite3* db);
+void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment);
 
 // What the clips row says beyond the parse's summary.
 struct ClipIdentity {
@@ -42,9 +51,6 @@ public:
                        const std::array<PartKey, kPartCount>* keys) override;
     void segment(const Segment& segment) override;
     void end_clip(const ClipSummary& summary) override;
-
-    std::int64_t skeleton_id() const { return skeleton_id_; }
-    long frames_written() const { return frames_written_; }
 
     // Removes every row of a clip, and its skeleton when no other clip (nor
     // the one being written) uses it.

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "clip_pipeline.h"
+#include "clip_writer.h"
 #include "database.h"
 #include "frame_encoding.h"
 #include "statement.h"
@@ -35,23 +36,13 @@ std::vector<IndexedClip> indexed_clips(sqlite3* db) {
 long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
     exec_sql(db, "DELETE FROM frame_keys; DELETE FROM segments;");
     Statement vectors(db, "SELECT frame, vectors FROM frame_vectors WHERE clip_id = ? ORDER BY frame", true);
-    Statement insert_keys(db,
-                          "INSERT OR FAIL INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) "
-                          "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                          true);
-    Statement insert_segment(
-        db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)", true);
+    Statement insert_keys = prepare_frame_keys_insert(db);
+    Statement insert_segments = prepare_segment_insert(db);
 
     long total = 0;
     for (const IndexedClip& clip : indexed_clips(db)) {
-        ClipIndexer index(config, clip.up, clip.frame_time, [&](const Segment& s) {
-            insert_segment.bind(1, static_cast<std::int64_t>(s.part))
-                .bind(2, static_cast<std::int64_t>(s.key))
-                .bind(3, clip.clip_id)
-                .bind(4, static_cast<std::int64_t>(s.start_frame))
-                .bind(5, static_cast<std::int64_t>(s.end_frame));
-            insert_segment.run();
-        });
+        ClipIndexer index(config, clip.up, clip.frame_time,
+                          [&](const Segment& s) { insert_segment(insert_segments, clip.clip_id, s); });
         vectors.bind(1, clip.clip_id);
         long expected = 0;
         while (vectors.step()) {
@@ -65,10 +56,7 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
             }
             index.add_frame(decode_vectors(vectors.column_blob(1), vectors.column_bytes(1)),
                             [&](const std::array<PartKey, kPartCount>& keys) {
-                                insert_keys.bind(1, clip.clip_id).bind(2, frame);
-                                for (int p = 0; p < kPartCount; ++p)
-                                    insert_keys.bind(3 + p, static_cast<std::int64_t>(keys[p]));
-                                insert_keys.run();
+                                insert_frame_keys(insert_keys, clip.clip_id, frame, keys);
                             });
             ++expected;
         }
