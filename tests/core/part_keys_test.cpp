@@ -44,15 +44,30 @@ TEST(CellCounts, AreTheCeilingOfTheCircleOverTheCellSize) {
     EXPECT_EQ(vertical_cell_count(180.0 / 7.0), 7);
 }
 
+// One horizontal_cell call and the cell it must give.
+struct HorizontalCase {
+    double theta_deg, phi_deg, cell_deg, polar_cap_deg;
+    int cell;
+};
+
+void expect_horizontal_cells(const std::vector<HorizontalCase>& cases) {
+    for (const auto& c : cases)
+        EXPECT_EQ(horizontal_cell(c.theta_deg, c.phi_deg, c.cell_deg, c.polar_cap_deg), c.cell)
+            << "theta " << c.theta_deg << ", phi " << c.phi_deg << ", cells of " << c.cell_deg << ", cap "
+            << c.polar_cap_deg;
+}
+
 TEST(HorizontalCell, NinetyDegreeCellsAreFrontLeftBackLeftBackRightFrontRight) {
-    EXPECT_EQ(horizontal_cell(0.0, 90.0, 90, 0), 0);
-    EXPECT_EQ(horizontal_cell(45.0, 90.0, 90, 0), 0);
-    EXPECT_EQ(horizontal_cell(89.999, 90.0, 90, 0), 0);
-    EXPECT_EQ(horizontal_cell(90.0, 90.0, 90, 0), 1);  // a boundary belongs to the cell above it
-    EXPECT_EQ(horizontal_cell(135.0, 90.0, 90, 0), 1);
-    EXPECT_EQ(horizontal_cell(225.0, 90.0, 90, 0), 2);
-    EXPECT_EQ(horizontal_cell(270.0, 90.0, 90, 0), 3);
-    EXPECT_EQ(horizontal_cell(359.999, 90.0, 90, 0), 3);
+    expect_horizontal_cells({
+        {0.0, 90.0, 90, 0, 0},
+        {45.0, 90.0, 90, 0, 0},
+        {89.999, 90.0, 90, 0, 0},
+        {90.0, 90.0, 90, 0, 1},  // a boundary belongs to the cell above it
+        {135.0, 90.0, 90, 0, 1},
+        {225.0, 90.0, 90, 0, 2},
+        {270.0, 90.0, 90, 0, 3},
+        {359.999, 90.0, 90, 0, 3},
+    });
 }
 
 TEST(HorizontalCell, FloatingEdges) {
@@ -71,60 +86,61 @@ TEST(HorizontalCell, FloatingEdges) {
 }
 
 TEST(HorizontalCell, OtherSizes) {
-    EXPECT_EQ(horizontal_cell(29.9, 90, 30, 0), 0);
-    EXPECT_EQ(horizontal_cell(30.0, 90, 30, 0), 1);
-    EXPECT_EQ(horizontal_cell(315.0, 90, 30, 0), 10);
-    EXPECT_EQ(horizontal_cell(359.0, 90, 30, 0), 11);
-    EXPECT_EQ(horizontal_cell(44.9, 90, 45, 0), 0);
-    EXPECT_EQ(horizontal_cell(272.86, 90, 45, 0), 6);
-    EXPECT_EQ(horizontal_cell(359.0, 90, 45, 0), 7);
-    EXPECT_EQ(horizontal_cell(119.0, 90, 60, 0), 1);
-    EXPECT_EQ(horizontal_cell(300.0, 90, 60, 0), 5);
-    // 70°: cells [0,70) ... [280,350), and the narrow last one [350,360).
-    EXPECT_EQ(horizontal_cell(69.9, 90, 70, 0), 0);
-    EXPECT_EQ(horizontal_cell(280.0, 90, 70, 0), 4);
-    EXPECT_EQ(horizontal_cell(349.9, 90, 70, 0), 4);
-    EXPECT_EQ(horizontal_cell(350.0, 90, 70, 0), 5);
-    EXPECT_EQ(horizontal_cell(359.9, 90, 70, 0), 5);
-    // One cell for the whole circle.
-    EXPECT_EQ(horizontal_cell(359.9, 90, 360, 0), 0);
+    expect_horizontal_cells({
+        {29.9, 90, 30, 0, 0},
+        {30.0, 90, 30, 0, 1},
+        {315.0, 90, 30, 0, 10},
+        {359.0, 90, 30, 0, 11},
+        {44.9, 90, 45, 0, 0},
+        {272.86, 90, 45, 0, 6},
+        {359.0, 90, 45, 0, 7},
+        {119.0, 90, 60, 0, 1},
+        {300.0, 90, 60, 0, 5},
+        // 70°: cells [0,70) ... [280,350), and the narrow last one [350,360).
+        {69.9, 90, 70, 0, 0},
+        {280.0, 90, 70, 0, 4},
+        {349.9, 90, 70, 0, 4},
+        {350.0, 90, 70, 0, 5},
+        {359.9, 90, 70, 0, 5},
+        // One cell for the whole circle.
+        {359.9, 90, 360, 0, 0},
+    });
 }
 
 TEST(VerticalCell, UpDownAndTheLastCellHoldsStraightDown) {
-    EXPECT_EQ(vertical_cell(0.0, 90), 0);
-    EXPECT_EQ(vertical_cell(89.999, 90), 0);
-    EXPECT_EQ(vertical_cell(90.0, 90), 1);
-    EXPECT_EQ(vertical_cell(180.0, 90), 1);
-    EXPECT_EQ(vertical_cell(180.0, 60), 2);
-    EXPECT_EQ(vertical_cell(119.99, 60), 1);
-    EXPECT_EQ(vertical_cell(120.0, 60), 2);
-    EXPECT_EQ(vertical_cell(180.0, 45), 3);
-    EXPECT_EQ(vertical_cell(92.86, 30), 3);
-    EXPECT_EQ(vertical_cell(180.0, 30), 5);
-    // 70°: [0,70), [70,140), [140,180].
-    EXPECT_EQ(vertical_cell(139.9, 70), 1);
-    EXPECT_EQ(vertical_cell(140.0, 70), 2);
-    EXPECT_EQ(vertical_cell(180.0, 70), 2);
-    EXPECT_EQ(vertical_cell(180.0, 180), 0);
+    struct Case {
+        double phi_deg, cell_deg;
+        int cell;
+    };
+    const Case cases[] = {
+        {0.0, 90, 0},    {89.999, 90, 0}, {90.0, 90, 1},  {180.0, 90, 1}, {180.0, 60, 2},
+        {119.99, 60, 1}, {120.0, 60, 2},  {180.0, 45, 3}, {92.86, 30, 3}, {180.0, 30, 5},
+        // 70°: [0,70), [70,140), [140,180].
+        {139.9, 70, 1},  {140.0, 70, 2},  {180.0, 70, 2}, {180.0, 180, 0},
+    };
+    for (const auto& c : cases)
+        EXPECT_EQ(vertical_cell(c.phi_deg, c.cell_deg), c.cell) << "phi " << c.phi_deg << ", cells of " << c.cell_deg;
 }
 
 TEST(PolarCap, NearVerticalBonesGetTheExtraHorizontalCell) {
-    // Off (0): the pole is split by θ like anything else.
-    EXPECT_EQ(horizontal_cell(200.0, 0.0, 90, 0), 2);
-    EXPECT_EQ(horizontal_cell(200.0, 180.0, 90, 0), 2);
-    // On: within the cap of either pole, θ is ignored and the cell is the count.
-    EXPECT_EQ(horizontal_cell(200.0, 9.99, 90, 10), 4);
-    EXPECT_EQ(horizontal_cell(10.0, 9.99, 90, 10), 4);
-    EXPECT_EQ(horizontal_cell(200.0, 170.01, 90, 10), 4);
-    EXPECT_EQ(horizontal_cell(200.0, 180.0, 90, 10), 4);
-    EXPECT_EQ(horizontal_cell(200.0, 0.0, 70, 10), 6);
-    EXPECT_EQ(horizontal_cell(200.0, 0.0, 30, 10), 12);
-    // The cap's edge itself is outside it.
-    EXPECT_EQ(horizontal_cell(200.0, 10.0, 90, 10), 2);
-    EXPECT_EQ(horizontal_cell(200.0, 170.0, 90, 10), 2);
-    EXPECT_EQ(horizontal_cell(200.0, 90.0, 90, 10), 2);
-    // The polar cell fits the 9 bits even at 1° cells.
-    EXPECT_EQ(horizontal_cell(200.0, 1.0, 1, 10), 360);
+    expect_horizontal_cells({
+        // Off (0): the pole is split by θ like anything else.
+        {200.0, 0.0, 90, 0, 2},
+        {200.0, 180.0, 90, 0, 2},
+        // On: within the cap of either pole, θ is ignored and the cell is the count.
+        {200.0, 9.99, 90, 10, 4},
+        {10.0, 9.99, 90, 10, 4},
+        {200.0, 170.01, 90, 10, 4},
+        {200.0, 180.0, 90, 10, 4},
+        {200.0, 0.0, 70, 10, 6},
+        {200.0, 0.0, 30, 10, 12},
+        // The cap's edge itself is outside it.
+        {200.0, 10.0, 90, 10, 2},
+        {200.0, 170.0, 90, 10, 2},
+        {200.0, 90.0, 90, 10, 2},
+        // The polar cell fits the 9 bits even at 1° cells.
+        {200.0, 1.0, 1, 10, 360},
+    });
 }
 
 // ---- packing ----------------------------------------------------------------
@@ -337,6 +353,11 @@ std::array<KeyCells, kPartCount> cells_of(const std::array<PartKey, kPartCount>&
     return cells;
 }
 
+// The cells of every part of a pose seen from one facing.
+std::array<KeyCells, kPartCount> pose_cells(const Pose& pose, const Facing& facing, const IndexConfig& config) {
+    return cells_of(frame_keys(compute_angles(bone_frame(pose, facing), facing.up), config));
+}
+
 std::string text_of(const KeyCells& c) {
     return std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) + "," + std::to_string(c[3]);
 }
@@ -352,8 +373,7 @@ TEST(HandBuiltPoses, KeysAreTheHandWorkedCellsAndDoNotChangeWhenThePerformerTurn
     IndexConfig config;
     for (const auto& facing : all_facings()) {
         for (const auto& pose : all_poses()) {
-            BoneFrame frame = bone_frame(pose.pose, facing);
-            auto keys = cells_of(frame_keys(compute_angles(frame, facing.up), config));
+            auto keys = pose_cells(pose.pose, facing, config);
             for (int p = 0; p < kPartCount; ++p)
                 EXPECT_EQ(text_of(keys[p]), text_of(pose.keys[p]))
                     << pose.name << ", " << facing.name << ", part " << part_name(static_cast<Part>(p));
@@ -402,7 +422,7 @@ TEST(HandBuiltPoses, KeysFromJointPositionsAndTheHipLineAgree) {
 TEST(HandBuiltPoses, FinerCellsTellApartWhatNinetyDegreeCellsDoNot) {
     IndexConfig fine = apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 45, "vertical_deg": 30}})");
     for (const auto& facing : all_facings()) {
-        auto keys = [&](const Pose& p) { return cells_of(frame_keys(compute_angles(bone_frame(p, facing), facing.up), fine)); };
+        auto keys = [&](const Pose& p) { return pose_cells(p, facing, fine); };
         // Standing and sitting right legs share a key at 90°; at 30° vertical
         // cells the sitting thigh (φ ≈ 92.9) is cell 3 and the standing one
         // (φ ≈ 176) cell 5. Horizontal at 45°: θ ≈ 354.3 is cell 7, the
@@ -425,7 +445,7 @@ TEST(HandBuiltPoses, FinerCellsTellApartWhatNinetyDegreeCellsDoNot) {
 TEST(HandBuiltPoses, SeventyDegreeCellsLeaveANarrowLastCell) {
     IndexConfig seventy = apply_index_config_json(IndexConfig{}, R"({"all": {"horizontal_deg": 70, "vertical_deg": 70}})");
     for (const auto& facing : all_facings()) {
-        auto keys = cells_of(frame_keys(compute_angles(bone_frame(arms_forward(), facing), facing.up), seventy));
+        auto keys = pose_cells(arms_forward(), facing, seventy);
         // Right upper arm {1, -0.05, -0.05}: θ ≈ 357.1 falls in the narrow
         // [350, 360) cell 5; φ ≈ 92.9 -> 1. Forearm {1, 0.05, 0.05}: θ ≈ 2.9 -> 0,
         // φ ≈ 87.1 -> 1.
@@ -440,9 +460,7 @@ TEST(HandBuiltPoses, PolarCapMergesNearVerticalBonesWhateverTheirSmallLean) {
     IndexConfig capped = apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10})");
     IndexConfig narrow_cap = apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 3})");
     for (const auto& facing : all_facings()) {
-        auto keys = [&](const Pose& p, const IndexConfig& c) {
-            return cells_of(frame_keys(compute_angles(bone_frame(p, facing), facing.up), c));
-        };
+        auto keys = [&](const Pose& p, const IndexConfig& c) { return pose_cells(p, facing, c); };
         // Arms up, φ ≈ 6.4: inside a 10° cap -> polar cell 4; outside a 3° one.
         EXPECT_EQ(text_of(keys(arms_up(), capped)[0]), "4,0,4,0") << facing.name;
         EXPECT_EQ(text_of(keys(arms_up(), narrow_cap)[0]), "3,0,3,0") << facing.name;
@@ -465,9 +483,7 @@ TEST(HandBuiltPoses, APartsOwnCapPutsOnlyThatPartsNearVerticalBonesInThePolarCel
         apply_index_config_json(IndexConfig{}, R"({"polar_cap_deg": 10, "torso": {"polar_cap_deg": 3}})");
     IndexConfig right_leg_only = apply_index_config_json(IndexConfig{}, R"({"right_leg": {"polar_cap_deg": 10}})");
     for (const auto& facing : all_facings()) {
-        auto keys = [&](const Pose& p, const IndexConfig& c) {
-            return cells_of(frame_keys(compute_angles(bone_frame(p, facing), facing.up), c));
-        };
+        auto keys = [&](const Pose& p, const IndexConfig& c) { return pose_cells(p, facing, c); };
         // Standing, torso cap only: torso φ ≈ 2.9 and head φ ≈ 5.7 are polar;
         // the legs (φ ≈ 176-177) keep their θ cells, as without any cap.
         auto stand = keys(standing(), torso_only);
