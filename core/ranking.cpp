@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -81,6 +82,19 @@ ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& fram
         if (s < best.score) best = {first_frame + static_cast<long>(i), s};
     }
     return best;
+}
+
+ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t clip_id,
+                        long start_frame, long end_frame, std::vector<BoneFrame>& buffer) {
+    buffer.clear();
+    frames.frames(clip_id, start_frame, end_frame, buffer);
+    const auto expected = static_cast<std::size_t>(end_frame - start_frame + 1);
+    if (buffer.size() != expected)
+        throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " frames " +
+                                 std::to_string(start_frame) + ".." + std::to_string(end_frame) +
+                                 " are missing (got " + std::to_string(buffer.size()) + " of " +
+                                 std::to_string(expected) + "); rebuild the index");
+    return best_shape_fit(sketch, buffer, start_frame, frames.up_axis(clip_id));
 }
 
 }  // namespace posesketch

@@ -1,5 +1,5 @@
 // Ordering search results (METHOD §5), and the shape distance between a drawing
-// and a frame. Pure functions: the search gathers what they need.
+// and a frame. Pure functions, but for the one that reads a run's frames.
 //
 // RankMode::paper, the paper's ranking: more matched parts first (full matches
 // before partial ones); within the same number of parts, frequency descending
@@ -8,6 +8,7 @@
 // (closest to the drawing first). Both break ties by (clip_id, start_frame).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "body_frame.h"
@@ -38,5 +39,12 @@ struct ShapeFit {
 // frames must not be empty.
 ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& frames,
                         long first_frame, UpAxis up);
+
+// The same over frames [start_frame, end_frame] of a clip, read through a
+// FrameSource into `buffer` (reused between calls). Throws std::runtime_error
+// naming the clip and frames when the source does not return all of them
+// (the index is inconsistent).
+ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t clip_id,
+                        long start_frame, long end_frame, std::vector<BoneFrame>& buffer);
 
 }  // namespace posesketch

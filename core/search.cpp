@@ -18,7 +18,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <utility>
 
 #include "combination_index.h"
@@ -76,41 +75,21 @@ Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, double
     return c;
 }
 
-// Fetches and scores the frames of a run against the drawing.
+// Scores results against the drawing from their frames.
 class ShapeScorer {
 public:
     ShapeScorer(const Sketch& sketch, FrameSource& frames) : sketch_(sketch), frames_(frames) {}
 
-    ShapeFit fit(std::int64_t clip_id, long start_frame, long end_frame) {
-        buffer_.clear();
-        frames_.frames(clip_id, start_frame, end_frame, buffer_);
-        const auto expected = static_cast<std::size_t>(end_frame - start_frame + 1);
-        if (buffer_.size() != expected)
-            throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) +
-                                     " frames " + std::to_string(start_frame) + ".." +
-                                     std::to_string(end_frame) + " are missing (got " +
-                                     std::to_string(buffer_.size()) + " of " +
-                                     std::to_string(expected) + "); rebuild the index");
-        return best_shape_fit(sketch_, buffer_, start_frame, up_axis(clip_id));
-    }
-
     void score(SearchResult& r) {
-        const ShapeFit f = fit(r.clip_id, r.start_frame, r.end_frame);
+        const ShapeFit f = best_shape_fit(sketch_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
         r.score = f.score;
         r.best_frame = f.best_frame;
     }
 
 private:
-    UpAxis up_axis(std::int64_t clip_id) {
-        auto it = up_axes_.find(clip_id);
-        if (it == up_axes_.end()) it = up_axes_.emplace(clip_id, frames_.up_axis(clip_id)).first;
-        return it->second;
-    }
-
     const Sketch& sketch_;
     FrameSource& frames_;
     std::vector<BoneFrame> buffer_;
-    std::unordered_map<std::int64_t, UpAxis> up_axes_;
 };
 
 class IndexSearch {

@@ -38,6 +38,7 @@ public:
     // Bone vectors and root vector of frames [start, end] of a clip, in order.
     virtual void frames(std::int64_t clip_id, long start_frame, long end_frame,
                         std::vector<BoneFrame>& out) = 0;
+    // Both asked once per result or scored run: keep them cheap (cache per clip).
     virtual double frame_time(std::int64_t clip_id) = 0;
     virtual UpAxis up_axis(std::int64_t clip_id) = 0;
 };

@@ -279,12 +279,7 @@ void score_row(SearchTableState& table, const Sketch& sketch, ResultRow& row) {
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
     std::vector<BoneFrame> buffer;
-    frames.frames(r.clip_id, r.start_frame, r.end_frame, buffer);
-    if (buffer.size() != static_cast<std::size_t>(r.end_frame - r.start_frame + 1))
-        throw std::runtime_error("frame vectors of clip " + std::to_string(r.clip_id) + " frames " +
-                                 std::to_string(r.start_frame) + ".." + std::to_string(r.end_frame) +
-                                 " are missing; rebuild the index");
-    const ShapeFit fit = best_shape_fit(sketch, buffer, r.start_frame, frames.up_axis(r.clip_id));
+    const ShapeFit fit = best_shape_fit(sketch, frames, r.clip_id, r.start_frame, r.end_frame, buffer);
     r.score = fit.score;
     r.best_frame = fit.best_frame;
     row.scored = true;

@@ -1,8 +1,10 @@
 #include "ranking.h"
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -123,6 +125,39 @@ TEST(BestShapeFit, ClosestFrameEarliestOnTies) {
     EXPECT_EQ(fit.best_frame, 12);
     EXPECT_NEAR(fit.score, 0.0, 1e-12);
     EXPECT_THROW(best_shape_fit(s, {}, 0, UpAxis::y), std::invalid_argument);
+}
+
+// Clip 4 holds frames 20.. of `stored`, Z up; asked for more, it returns what it has.
+class StoredFrames : public FrameSource {
+public:
+    explicit StoredFrames(std::vector<BoneFrame> stored) : stored_(std::move(stored)) {}
+    void frames(std::int64_t clip_id, long start, long end, std::vector<BoneFrame>& out) override {
+        EXPECT_EQ(clip_id, 4);
+        for (long f = start; f <= end && f - 20 < long(stored_.size()); ++f) out.push_back(stored_.at(f - 20));
+    }
+    double frame_time(std::int64_t) override { return 0.1; }
+    UpAxis up_axis(std::int64_t) override { return UpAxis::z; }
+
+private:
+    std::vector<BoneFrame> stored_;
+};
+
+TEST(BestShapeFit, ReadsTheRunThroughAFrameSource) {
+    const Sketch s = right_arm_sketch();
+    // Z up, facing -Y: the drawn direction is -X (ShapeDistance.ZUp).
+    StoredFrames source({frame_with({0, 0, 1}, {0, -1, 0}), frame_with({-1, 0, -1}, {0, -1, 0}),
+                         frame_with({-1, 0, 0}, {0, -1, 0})});
+    std::vector<BoneFrame> buffer = {frame_with({1, 0, 0})};  // left over from an earlier run
+    const ShapeFit fit = best_shape_fit(s, source, 4, 20, 21, buffer);
+    EXPECT_EQ(fit.best_frame, 21);
+    EXPECT_NEAR(fit.score, 45.0, 1e-6);
+    EXPECT_EQ(buffer.size(), 2u);
+    try {
+        best_shape_fit(s, source, 4, 21, 23, buffer);
+        ADD_FAILURE() << "no error for a missing frame";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "frame vectors of clip 4 frames 21..23 are missing (got 2 of 3); rebuild the index");
+    }
 }
 
 }  // namespace
