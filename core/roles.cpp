@@ -65,17 +65,21 @@ bool valid_part(Part p) {
     return i >= 0 && i < kPartCount;
 }
 
+// The enum value whose name is name, by its place in the names table.
+template <typename Enum, std::size_t N>
+std::optional<Enum> named(const std::array<const char*, N>& names, std::string_view name) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (name == names[i]) return static_cast<Enum>(i);
+    return std::nullopt;
+}
+
 }  // namespace
 
 const char* role_name(Role r) {
     return valid_role(r) ? kRoleNames[static_cast<int>(r)] : "unknown role";
 }
 
-std::optional<Role> role_from_name(std::string_view name) {
-    for (int i = 0; i < kRoleCount; ++i)
-        if (name == kRoleNames[i]) return static_cast<Role>(i);
-    return std::nullopt;
-}
+std::optional<Role> role_from_name(std::string_view name) { return named<Role>(kRoleNames, name); }
 
 const char* bone_name(Bone b) {
     return valid_bone(b) ? kBoneNames[static_cast<int>(b)] : "unknown bone";
@@ -90,11 +94,7 @@ const char* part_name(Part p) {
     return valid_part(p) ? kPartNames[static_cast<int>(p)] : "unknown part";
 }
 
-std::optional<Part> part_from_name(std::string_view name) {
-    for (int i = 0; i < kPartCount; ++i)
-        if (name == kPartNames[i]) return static_cast<Part>(i);
-    return std::nullopt;
-}
+std::optional<Part> part_from_name(std::string_view name) { return named<Part>(kPartNames, name); }
 
 std::array<Bone, 2> part_bones(Part p) {
     return valid_part(p) ? kPartBones[static_cast<int>(p)]
