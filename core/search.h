@@ -1,7 +1,9 @@
-// The search of METHOD §5, free of any storage: candidate keys are looked up
-// through a SegmentSource, intersected in time clip by clip (arms, legs, limbs,
-// full body), and ranked. The SQLite glue supplies a SegmentSource over the
-// segments table; tests supply one over keys they computed themselves.
+// The search of METHOD §5, free of any storage: the drawing's candidate keys
+// are matched against the runs over which sets of parts keep their keys
+// (combination_index.h), and the results ranked. The SQLite glue holds every
+// segment of a database in a SegmentIndex (segment_index.h) and searches it;
+// the form over a SegmentSource indexes only the candidate segments, for one
+// search.
 #pragma once
 
 #include <array>
