@@ -1,6 +1,5 @@
 #include "bench_sketches.h"
 
-#include <cmath>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -9,6 +8,7 @@
 
 #include "body_frame.h"
 #include "frame_encoding.h"
+#include "query_generator.h"
 #include "roles.h"
 #include "statement.h"
 
@@ -35,20 +35,14 @@ std::string joints_json(const std::vector<std::pair<Role, Point>>& joints) {
     return out.str();
 }
 
-// The frame's bones in the drawing plane, or false when one cannot be drawn.
+// The frame's bones in the drawing plane, each drawn one unit long (a
+// drawing, not the performer), or false when one cannot be drawn.
 bool project(const BoneFrame& frame, UpAxis up_axis, std::array<Point, kBoneCount>& out) {
-    const glm::dvec3 up = up_vector(up_axis);
-    glm::dvec3 front(frame.root_vector);
-    front -= up * glm::dot(front, up);
-    glm::dvec3 left = glm::cross(up, front);
-    if (glm::length(left) == 0.0) return false;
-    left = glm::normalize(left);
+    if (!quality::drawable({frame}, up_axis, 0.0)) return false;
+    const auto projected = quality::frontal_projection(frame, up_axis, 0.0);
     for (int b = 0; b < kBoneCount; ++b) {
-        const glm::dvec3 v(frame.bones[b]);
-        const double length = glm::length(v);
-        const Point p{glm::dot(v, left), glm::dot(v, up)};
-        if (length == 0.0 || std::hypot(p.x, p.y) < 0.1 * length) return false;
-        out[b] = {p.x / length, p.y / length};  // unit-length bones: a drawing, not the performer
+        const double length = glm::length(glm::dvec3(frame.bones[b]));
+        out[b] = {projected[b].x / length, projected[b].y / length};
     }
     return true;
 }
