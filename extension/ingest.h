@@ -57,7 +57,6 @@ public:
     // reads the index settings every clip is keyed with.
     explicit Ingester(sqlite3* db);
 
-    const IndexConfig& index_config() const { return config_; }
     // The pipeline's options for a file ingested with these options. Throws
     // std::invalid_argument for role overrides that cannot be stored.
     ClipOptions clip_options(const IngestOptions& options) const;
