@@ -516,17 +516,26 @@ struct BvhReader::Impl {
 
     // ---- the motion, straight from the buffer ------------------------------
 
-    // Moves p past blanks and line breaks. Returns false at the end of input.
-    bool skip_space(char*& p) {
+    enum class Within { file, row };
+
+    // Moves p past blanks to the next token (true), or to the end of input
+    // (false). Within::file goes on past line breaks; Within::row stops just
+    // past the row's line break (false). A template parameter, so that the
+    // call made after every value compiles to the same tight loop as before.
+    template <Within kWithin>
+    bool to_next_token(char*& p) {
         for (;;) {
             while (is_blank(*p)) ++p;
             if (*p != '\n') return true;
             if (p < end) {
                 ++p;
                 ++line;
+                if (kWithin == Within::row) return false;
                 continue;
             }
             if (eof) return false;
+            // p is at the end of the data: nothing is kept, so refill cannot
+            // fail and the line it is given does not matter.
             p = refill(p, line);
         }
     }
@@ -556,25 +565,9 @@ struct BvhReader::Impl {
         return status;
     }
 
-    // Past blanks to the next value of the same row (true), or past the row's
-    // line break or to the end of input (false).
-    bool more_in_row(char*& p, long at) {
-        for (;;) {
-            while (is_blank(*p)) ++p;
-            if (*p != '\n') return true;
-            if (p < end) {
-                ++p;
-                ++line;
-                return false;
-            }
-            if (eof) return false;
-            p = refill(p, at);
-        }
-    }
-
     void check_nothing_follows() {
         char* p = pos;
-        if (!skip_space(p)) {
+        if (!to_next_token<Within::file>(p)) {
             pos = p;
             return;
         }
@@ -596,7 +589,7 @@ struct BvhReader::Impl {
             return false;
         }
         char* p = pos;
-        if (!skip_space(p))
+        if (!to_next_token<Within::file>(p))
             fail(eof_line(), "unexpected end of file: 'Frames:' announced " + std::to_string(motion.frame_count) +
                                  " frames, found " + std::to_string(rows_read));
         const long row_line = line;
@@ -613,7 +606,7 @@ struct BvhReader::Impl {
                 fail(row_line, "expected a number in frame row, found " + quote(t));
             }
             ++count;
-        } while (more_in_row(p, row_line));
+        } while (to_next_token<Within::row>(p));
         pos = p;
         if (count != expected)
             fail(row_line, "frame row has " + std::to_string(count) + " value" + (count == 1 ? "" : "s") +
