@@ -157,28 +157,33 @@ void ClipWriter::begin_clip(const Skeleton& skeleton, const RigMapping& mapping,
 
 void ClipWriter::frame(long index, const double* values, const BoneFrame* features,
                        const std::array<PartKey, kPartCount>* keys) {
-    encode_channels(values, channel_count_, channel_scratch_);
-    if (features && keys) {
-        unsigned char vectors[kVectorBlobSize];
-        encode_vectors(*features, vectors);
-        encoded_frame(index, channel_scratch_, vectors, keys);
-    } else {
-        encoded_frame(index, channel_scratch_, nullptr, nullptr);
-    }
+    // Encoded straight into the pending bytes, not through a scratch copy.
+    const std::size_t channels_offset = pending_bytes_.size();
+    append_channels(values, channel_count_, pending_bytes_);
+    unsigned char vectors[kVectorBlobSize];
+    const bool indexed = features && keys;
+    if (indexed) encode_vectors(*features, vectors);
+    add_pending(index, channels_offset, indexed ? vectors : nullptr, keys);
 }
 
 void ClipWriter::encoded_frame(long index, std::string_view channels, const unsigned char* vectors,
                                const std::array<PartKey, kPartCount>* keys) {
+    const std::size_t channels_offset = pending_bytes_.size();
+    pending_bytes_.append(channels);
+    add_pending(index, channels_offset, vectors, keys);
+}
+
+void ClipWriter::add_pending(long index, std::size_t channels_offset, const unsigned char* vectors,
+                             const std::array<PartKey, kPartCount>* keys) {
     PendingFrame& pending = pending_.emplace_back();
     pending.frame = index;
-    pending.channels_offset = pending_bytes_.size();
-    pending.channels_size = channels.size();
+    pending.channels_offset = channels_offset;
+    pending.channels_size = pending_bytes_.size() - channels_offset;
     pending.indexed = vectors && keys;
     if (pending.indexed) {
         std::memcpy(pending.vectors, vectors, kVectorBlobSize);
         pending.keys = *keys;
     }
-    pending_bytes_.append(channels);
     if (pending_.size() == static_cast<std::size_t>(kRowsPerInsert)) write_pending();
     ++frames_written_;
     if (progress_ && frames_written_ % kProgressEveryFrames == 0) progress_(frames_written_);

@@ -69,6 +69,9 @@ private:
         std::array<PartKey, kPartCount> keys;
     };
 
+    // Queues a frame whose channel blob ends pending_bytes_ from channels_offset on.
+    void add_pending(long index, std::size_t channels_offset, const unsigned char* vectors,
+                     const std::array<PartKey, kPartCount>* keys);
     std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping);
     void write_pending();
     void write_pending_one_by_one();
@@ -80,7 +83,6 @@ private:
     long frames_written_ = 0;
     double frame_time_ = 0.0;
     std::function<void(long)> progress_;
-    std::string channel_scratch_;
 
     std::vector<PendingFrame> pending_;
     std::string pending_bytes_;
