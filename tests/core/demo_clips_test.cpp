@@ -55,6 +55,13 @@ struct SolvedClip {
     double theta(long frame, Bone b) const { return angles[frame].horizontal_deg[static_cast<int>(b)]; }
     double phi(long frame, Bone b) const { return angles[frame].vertical_deg[static_cast<int>(b)]; }
     long frames() const { return static_cast<long>(world.size()); }
+    // The first frame where bone b is raised highest (smallest φ).
+    long highest_frame(Bone b) const {
+        long best = 0;
+        for (long f = 0; f < frames(); ++f)
+            if (phi(f, b) < phi(best, b)) best = f;
+        return best;
+    }
 };
 
 SolvedClip solve(const fs::path& path) {
@@ -242,9 +249,7 @@ TEST_F(DemoClipsTest, StandingKeepsArmsDownLegsStraightTorsoUpright) {
 TEST_F(DemoClipsTest, ArmsRaisedGoOverTheHeadAndComeDown) {
     const SolvedClip& c = clip("arms_raised");
     ASSERT_GT(c.frames(), 0);
-    long top = 0;
-    for (long f = 0; f < c.frames(); ++f)
-        if (c.phi(f, Bone::left_upper_arm) < c.phi(top, Bone::left_upper_arm)) top = f;
+    const long top = c.highest_frame(Bone::left_upper_arm);
     EXPECT_LT(c.phi(top, Bone::left_upper_arm), 30.0);
     EXPECT_LT(c.phi(top, Bone::right_upper_arm), 30.0);
     EXPECT_LT(c.phi(top, Bone::left_forearm), 30.0);
@@ -302,9 +307,7 @@ TEST_F(DemoClipsTest, SquattingLowersTheHipsWithThighsNearHorizontal) {
 TEST_F(DemoClipsTest, SideKickRaisesTheRightThighToThePerformersRight) {
     const SolvedClip& c = clip("side_kick");
     ASSERT_GT(c.frames(), 0);
-    long peak = 0;
-    for (long f = 0; f < c.frames(); ++f)
-        if (c.phi(f, Bone::right_thigh) < c.phi(peak, Bone::right_thigh)) peak = f;
+    const long peak = c.highest_frame(Bone::right_thigh);
     EXPECT_NEAR(c.theta(peak, Bone::right_thigh), 270.0, 10.0);
     EXPECT_NEAR(c.phi(peak, Bone::right_thigh), 90.0, 10.0);
     EXPECT_NEAR(c.theta(peak, Bone::right_shin), 270.0, 10.0);
