@@ -30,8 +30,7 @@ say() { printf '%s\n' "$*" >&2; }
 die() { say "bench/quality/run.sh: $*"; exit 1; }
 [[ -d $CORPUS ]] || die "corpus not found at $CORPUS (set POSESKETCH_SHARED_DIR)"
 
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} >/dev/null
-cmake --build "$BUILD_DIR" --target posesketch-load posesketch-bench-quality -j"$(nproc)" >/dev/null
+BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-quality >/dev/null
 
 if [[ ! -s $DB ]]; then
     say "building $DB from $CORPUS"
