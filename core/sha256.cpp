@@ -167,8 +167,6 @@ void compress(std::uint32_t* state, const std::uint8_t* p, std::size_t blocks) {
 
 Sha256::Sha256() { std::memcpy(h_, kInitial, sizeof h_); }
 
-void Sha256::block(const std::uint8_t* p) { compress(h_, p, 1); }
-
 const char* sha256_implementation() {
 #ifdef POSESKETCH_SHA_NI
     if (compress_fn() == compress_sha_ni) return "sha-ni";
@@ -186,7 +184,7 @@ void Sha256::update(const void* data, std::size_t n) {
         p += take;
         n -= take;
         if (buf_len_ < 64) return;
-        block(buf_);
+        compress(h_, buf_, 1);
         buf_len_ = 0;
     }
     // Whole blocks straight from the caller's memory, without a copy.

@@ -19,7 +19,6 @@ public:
     std::string hex_digest();
 
 private:
-    void block(const std::uint8_t* p);
     std::uint32_t h_[8];
     std::uint8_t buf_[64];
     std::size_t buf_len_ = 0;
