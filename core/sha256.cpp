@@ -230,7 +230,6 @@ std::string Sha256::hex_digest() {
 std::size_t HashingSource::read(char* buf, std::size_t n) {
     std::size_t got = inner_.read(buf, n);
     sha_.update(buf, got);
-    bytes_ += got;
     return got;
 }
 

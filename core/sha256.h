@@ -17,6 +17,8 @@ public:
     std::array<std::uint8_t, 32> finish();
     // Lower-case hex of finish().
     std::string hex_digest();
+    // Bytes hashed so far.
+    std::uint64_t bytes() const { return total_; }
 
 private:
     std::uint32_t h_[8];
@@ -36,12 +38,11 @@ public:
     explicit HashingSource(ByteSource& inner) : inner_(inner) {}
     std::size_t read(char* buf, std::size_t n) override;
     std::string hex_digest() { return sha_.hex_digest(); }
-    std::uint64_t bytes() const { return bytes_; }
+    std::uint64_t bytes() const { return sha_.bytes(); }
 
 private:
     ByteSource& inner_;
     Sha256 sha_;
-    std::uint64_t bytes_ = 0;
 };
 
 }  // namespace posesketch
