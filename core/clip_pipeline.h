@@ -11,6 +11,7 @@
 #include "body_frame.h"
 #include "bvh_reader.h"
 #include "byte_source.h"
+#include "frontal_projection.h"
 #include "index_config.h"
 #include "part_keys.h"
 #include "rig_mapping.h"
@@ -59,7 +60,8 @@ public:
     void add_frame(const BoneFrame& features, OnKeys&& on_keys) {
         const std::array<PartKey, kPartCount> keys = frame_keys(compute_angles(features, up_), config_);
         on_keys(keys);
-        segments_.add_frame(keys);
+        const std::array<double, kBoneCount> directions = projected_bone_angles(features, up_);
+        segments_.add_frame(keys, &directions);
     }
     // Emits the open runs. Call once after the last frame.
     void finish() { segments_.finish(); }

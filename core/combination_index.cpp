@@ -41,6 +41,7 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     std::unordered_map<Keys, std::uint32_t, KeysHash> numbers;
     std::vector<Keys> keys_of;
     std::vector<CombinationRun> runs;
+    std::vector<RunShape> shapes;
     std::vector<std::uint32_t> run_combination;
 
     const std::size_t n = members.size();
@@ -65,6 +66,13 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
                 auto [it, added] = numbers.try_emplace(keys, static_cast<std::uint32_t>(keys_of.size()));
                 if (added) keys_of.push_back(keys);
                 runs.push_back({clip, lo, hi});
+                RunShape shape{};
+                if (segments.has_directions(clip)) {
+                    const std::uint8_t* first_frame = segments.directions(clip, lo);
+                    for (int b = 0; b < kBoneCount; ++b)
+                        shape[b] = arc_of_cells(first_frame + b, std::size_t(hi - lo + 1), kBoneCount);
+                }
+                shapes.push_back(shape);
                 run_combination.push_back(it->second);
             }
             // Segments ending at hi cannot meet anything later; at least one does.
@@ -87,13 +95,21 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     combinations_.resize(keys_of.size());
     for (std::uint32_t i = 0; i < order.size(); ++i)
         combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i], 0};
-    runs_.resize(runs.size());
+    // Run numbers in their final places: grouped by combination, then longest first.
+    std::vector<std::uint32_t> placed(runs.size());
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-    for (std::size_t r = 0; r < runs.size(); ++r) runs_[fill[position[run_combination[r]]]++] = runs[r];
-    for (Combination& c : combinations_) {
-        std::sort(runs_.begin() + c.first_run, runs_.begin() + c.first_run + c.run_count, longer_then_earlier);
-        c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());
+    for (std::uint32_t r = 0; r < runs.size(); ++r) placed[fill[position[run_combination[r]]]++] = r;
+    for (Combination& c : combinations_)
+        std::sort(placed.begin() + c.first_run, placed.begin() + c.first_run + c.run_count,
+                  [&](std::uint32_t a, std::uint32_t b) { return longer_then_earlier(runs[a], runs[b]); });
+    runs_.reserve(runs.size());
+    run_shapes_.reserve(runs.size());
+    for (std::uint32_t r : placed) {
+        runs_.push_back(runs[r]);
+        run_shapes_.push_back(shapes[r]);
     }
+    for (Combination& c : combinations_)
+        c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());
     for (Part part : members) {
         const int p = static_cast<int>(part);
         auto& keys = part_keys_[p];
@@ -194,7 +210,8 @@ std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frame
 }
 
 std::size_t CombinationIndex::memory_bytes() const {
-    std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
+    std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun) +
+                        run_shapes_.capacity() * sizeof(RunShape);
     for (int p = 0; p < kPartCount; ++p)
         bytes += part_keys_[p].capacity() * sizeof(PartKey) + key_numbers_[p].capacity() * sizeof(std::uint32_t);
     return bytes;

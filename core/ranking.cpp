@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "frontal_projection.h"
+
 namespace posesketch {
 namespace {
 
@@ -50,23 +52,14 @@ void rank_results(std::vector<SearchResult>& results, RankMode mode) {
     for (std::size_t i = 0; i < results.size(); ++i) results[i].rank = static_cast<long>(i) + 1;
 }
 
-double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up_axis) {
-    const glm::dvec3 up = up_vector(up_axis);
-    // A stored r is already horizontal; a hand-made one is projected first.
-    glm::dvec3 front(frame.root_vector);
-    front -= up * glm::dot(front, up);
-    glm::dvec3 left = glm::cross(up, front);
-    const double left_length = glm::length(left);
-    if (left_length > 0.0) left /= left_length;
-
+double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up) {
+    const FrontalPlane plane(frame.root_vector, up);
     double total = 0.0;
     int drawn = 0;
     for (int b = 0; b < kBoneCount; ++b) {
         const auto d = sketch.bone(static_cast<Bone>(b));
         if (!d) continue;
-        const glm::dvec3 v(frame.bones[b]);
-        const glm::dvec2 projected(glm::dot(v, left), glm::dot(v, up));
-        total += angle_between_deg(*d, projected);
+        total += angle_between_deg(*d, plane.project(frame.bones[b]));
         ++drawn;
     }
     if (drawn == 0) throw std::invalid_argument("shape_distance: the sketch draws no bone");
@@ -95,6 +88,32 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
                                  " are missing (got " + std::to_string(buffer.size()) + " of " +
                                  std::to_string(expected) + "); rebuild the index");
     return best_shape_fit(sketch, buffer, start_frame, frames.up_axis(clip_id));
+}
+
+std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
+                                          std::int64_t clip_id, long start_frame, long end_frame,
+                                          const std::uint8_t* cells, double enough, std::vector<BoneFrame>& buffer) {
+    // Frames closest bound first; on equal bounds the earlier first.
+    std::vector<std::pair<unsigned, long>> order;
+    order.reserve(static_cast<std::size_t>(end_frame - start_frame + 1));
+    for (long f = start_frame; f <= end_frame; ++f, cells += kBoneCount) order.push_back({bounds.frame(cells), f});
+    std::sort(order.begin(), order.end());
+    const UpAxis up = frames.up_axis(clip_id);
+    std::optional<ShapeFit> best;
+    for (const auto& [cells_apart, f] : order) {
+        // A frame tied with the best at its bound may still be earlier: read it.
+        const double reach = best ? std::min(best->score, enough) : enough;
+        if (bounds.degrees(cells_apart) - 1e-9 > reach) break;
+        buffer.clear();
+        frames.frames(clip_id, f, f, buffer);
+        if (buffer.size() != 1)
+            throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " frame " +
+                                     std::to_string(f) + " are missing; rebuild the index");
+        const double s = shape_distance(sketch, buffer[0], up);
+        if (!best || s < best->score || (s == best->score && f < best->best_frame)) best = ShapeFit{f, s};
+    }
+    if (best && best->score > enough) return std::nullopt;
+    return best;
 }
 
 }  // namespace posesketch

@@ -9,10 +9,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "body_frame.h"
 #include "search.h"
+#include "shape_bounds.h"
 #include "sketch.h"
 
 namespace posesketch {
@@ -46,5 +48,16 @@ ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& fram
 // (the index is inconsistent).
 ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t clip_id,
                         long start_frame, long end_frame, std::vector<BoneFrame>& buffer);
+
+// The same fit when the frames' direction cells are known (`cells`:
+// kBoneCount bytes a frame, from start_frame on, as SegmentIndex::directions
+// gives them), reading only the frames whose bound (shape_bounds.h) can still
+// reach the best score seen or `enough`, closest bound first. Returns what
+// the form above returns, or nullopt when the run's best score is above
+// `enough` (it cannot make the cut), reading as few frames as it can either
+// way. Throws like the form above when a frame is missing.
+std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
+                                          std::int64_t clip_id, long start_frame, long end_frame,
+                                          const std::uint8_t* cells, double enough, std::vector<BoneFrame>& buffer);
 
 }  // namespace posesketch

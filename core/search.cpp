@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <queue>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -75,19 +76,31 @@ Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, double
     return c;
 }
 
-// Scores results against the drawing from their frames.
+// Scores results against the drawing from their frames, reading only the
+// frames that can matter where the index holds their direction cells.
 class ShapeScorer {
 public:
-    ShapeScorer(const Sketch& sketch, FrameSource& frames) : sketch_(sketch), frames_(frames) {}
+    ShapeScorer(const Sketch& sketch, const DrawingBounds& bounds, const SegmentIndex& index, FrameSource& frames)
+        : sketch_(sketch), bounds_(bounds), index_(index), frames_(frames) {}
 
-    void score(SearchResult& r) {
-        const ShapeFit f = best_shape_fit(sketch_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
-        r.score = f.score;
-        r.best_frame = f.best_frame;
+    // False, leaving r unscored, when its score would be above `enough`.
+    bool score(SearchResult& r, std::uint32_t clip, double enough = std::numeric_limits<double>::infinity()) {
+        std::optional<ShapeFit> fit;
+        if (index_.has_directions(clip))
+            fit = bounded_shape_fit(sketch_, bounds_, frames_, r.clip_id, r.start_frame, r.end_frame,
+                                    index_.directions(clip, static_cast<std::int32_t>(r.start_frame)), enough, buffer_);
+        else
+            fit = best_shape_fit(sketch_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
+        if (!fit || fit->score > enough) return false;
+        r.score = fit->score;
+        r.best_frame = fit->best_frame;
+        return true;
     }
 
 private:
     const Sketch& sketch_;
+    const DrawingBounds& bounds_;
+    const SegmentIndex& index_;
     FrameSource& frames_;
     std::vector<BoneFrame> buffer_;
 };
@@ -96,8 +109,8 @@ class IndexSearch {
 public:
     IndexSearch(const Sketch& sketch, const SearchOptions& options, const Candidates& candidates,
                 const SegmentIndex& index, FrameSource* frames)
-        : options_(options), candidates_(candidates), index_(index) {
-        if (frames) scorer_.emplace(sketch, *frames);
+        : options_(options), candidates_(candidates), index_(index), bound_(sketch) {
+        if (frames) scorer_.emplace(sketch, bound_, index, *frames);
         limit_ = static_cast<std::size_t>(options.limit);
     }
 
@@ -113,6 +126,7 @@ public:
             counts.lowest_level = level;
             seen += n;
         }
+        counts.shape_scored = scored_;
         return finish();
     }
 
@@ -167,15 +181,20 @@ private:
         std::vector<SearchResult> level;
         std::vector<PartMask> masks;
         if (options_.rank == RankMode::shape) {
-            // Every full match competes on its score: all are scored.
-            level.reserve(static_cast<std::size_t>(total));
-            for (const Group& g : groups)
-                for (auto r = combos.runs_begin(*g.combination), e = r + g.frequency; r != e; ++r) {
-                    level.push_back(make(drawn, *r, g.frequency));
-                    scorer_->score(level.back());
-                }
-            masks.assign(level.size(), drawn);
-            take(level, masks);
+            // Every full match competes on its score; the bounds tell which
+            // ones can reach the top.
+            std::vector<Piece> pieces;
+            std::vector<long> frequency;
+            pieces.reserve(static_cast<std::size_t>(total));
+            for (const Group& g : groups) {
+                const auto number = static_cast<std::uint32_t>(frequency.size());
+                const RunShape* shape = combos.shapes_begin(*g.combination);
+                for (auto r = combos.runs_begin(*g.combination), e = r + g.frequency; r != e; ++r, ++shape)
+                    pieces.push_back({r->clip, r->start_frame, r->end_frame, number,
+                                      static_cast<std::uint16_t>(bound_.run(shape->data()))});
+                frequency.push_back(g.frequency);
+            }
+            take_closest(pieces, frequency, std::vector<PartMask>(frequency.size(), drawn));
             return total;
         }
 
@@ -204,14 +223,99 @@ private:
         return total;
     }
 
-    // A result of a partial level before it is known to be kept.
+    // A result of a partial level, or a full match when ranking by shape,
+    // before it is known to be kept.
     struct Piece {
         std::uint32_t clip;
         std::int32_t start_frame, end_frame;
         std::uint32_t combination;  // into the level's frequencies and masks
-        double score;               // shape ranking only
-        long best_frame;
+        std::uint16_t bound;        // DrawingBounds cells of its run (shape ranking only)
     };
+
+    // The shape ranking's top `room()` pieces: what scoring every piece and
+    // sorting would keep. Pieces are taken in order of their runs' bounds;
+    // each one's bound is then sharpened from its frames' cells, and pieces
+    // are scored from their frames in order of that sharper bound, until no
+    // piece left can beat the last one kept.
+    void take_closest(std::vector<Piece>& pieces, const std::vector<long>& frequency,
+                      const std::vector<PartMask>& mask_of) {
+        const std::size_t keep = std::min(room(), pieces.size());
+        if (keep == 0) return;
+        // A counting sort: bounds are small integers.
+        std::uint16_t most = 0;
+        for (const Piece& p : pieces) most = std::max(most, p.bound);
+        std::vector<std::uint32_t> first(std::size_t(most) + 2, 0);
+        for (const Piece& p : pieces) ++first[p.bound + 1];
+        for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
+        std::vector<std::uint32_t> order(pieces.size());
+        for (std::uint32_t i = 0; i < pieces.size(); ++i) order[first[pieces[i].bound]++] = i;
+
+        struct Kept {
+            SearchResult result;
+            PartMask mask;
+        };
+        const auto before = [](const Kept& a, const Kept& b) {
+            return ranks_before(a.result, b.result, RankMode::shape);
+        };
+        std::vector<Kept> best;  // a heap, the worst kept on top
+        // Bounds are exact in cells; the margin covers the scores' rounding.
+        const auto beyond = [&](unsigned cells) {
+            return best.size() == keep && bound_.degrees(cells) - 1e-9 > best.front().result.score;
+        };
+        using Sharpened = std::pair<std::uint16_t, std::uint32_t>;  // frame bound, piece
+        std::priority_queue<Sharpened, std::vector<Sharpened>, std::greater<Sharpened>> sharpened;
+        std::size_t next = 0;
+        for (;;) {
+            const unsigned next_bound = next < order.size() ? pieces[order[next]].bound : ~0u;
+            // Score what no piece still unsharpened can undercut.
+            while (!sharpened.empty() && sharpened.top().first <= next_bound) {
+                const auto [cells, i] = sharpened.top();
+                if (beyond(cells)) return finish_closest(best);
+                sharpened.pop();
+                const Piece& piece = pieces[i];
+                const PartMask mask = mask_of[piece.combination];
+                Kept k{make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                            frequency[piece.combination]),
+                       mask};
+                ++scored_;
+                const double enough = best.size() == keep ? best.front().result.score
+                                                          : std::numeric_limits<double>::infinity();
+                if (!scorer_->score(k.result, piece.clip, enough)) continue;
+                if (best.size() < keep) {
+                    best.push_back(std::move(k));
+                    std::push_heap(best.begin(), best.end(), before);
+                } else if (before(k, best.front())) {
+                    std::pop_heap(best.begin(), best.end(), before);
+                    best.back() = std::move(k);
+                    std::push_heap(best.begin(), best.end(), before);
+                }
+            }
+            if (next == order.size() || beyond(next_bound)) break;
+            const std::uint32_t i = order[next++];
+            const Piece& piece = pieces[i];
+            std::uint16_t cells = piece.bound;
+            if (index_.has_directions(piece.clip)) {
+                // The frames' own cells: the run's arcs are each bone at its closest, on any frame.
+                unsigned least = ~0u;
+                for (std::int32_t f = piece.start_frame; f <= piece.end_frame && least > cells; ++f)
+                    least = std::min(least, bound_.frame(index_.directions(piece.clip, f)));
+                cells = static_cast<std::uint16_t>(std::max<unsigned>(cells, least));
+            }
+            sharpened.push({cells, i});
+        }
+        finish_closest(best);
+    }
+
+    template <typename Kept>
+    void finish_closest(std::vector<Kept>& best) {
+        std::sort(best.begin(), best.end(), [](const Kept& a, const Kept& b) {
+            return ranks_before(a.result, b.result, RankMode::shape);
+        });
+        for (Kept& k : best) {
+            out_.push_back(std::move(k.result));
+            out_masks_.push_back(k.mask);
+        }
+    }
 
     // Enumerates every result with exactly `level` matched parts; returns how many.
     long partial_level(int level) {
@@ -225,38 +329,32 @@ private:
             found_.clear();
             combos.matching(candidates_.pointers(), found_);
             const PartMask others = drawn & ~subset;
+            const bool shape = options_.rank == RankMode::shape;
             for (const Combination* c : found_) {
                 const std::size_t first = pieces.size();
                 const auto number = static_cast<std::uint32_t>(frequency.size());
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
-                for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r)
-                    pieces_outside(*r, others, number, pieces);
+                const RunShape* run_shape = combos.shapes_begin(*c);
+                for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r, ++run_shape)
+                    // A piece lies inside its run, so the run's bound holds for it.
+                    pieces_outside(*r, others, number, shape ? static_cast<std::uint16_t>(bound_.run(run_shape->data())) : std::uint16_t(0), pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
             }
         }
         const long n = static_cast<long>(pieces.size());
-        if (options_.rank == RankMode::shape)
-            for (auto& piece : pieces) {
-                SearchResult r = make(mask_of[piece.combination],
-                                      CombinationRun{piece.clip, piece.start_frame, piece.end_frame}, 0);
-                scorer_->score(r);
-                piece.score = r.score;
-                piece.best_frame = r.best_frame;
-            }
+        if (options_.rank == RankMode::shape) {
+            take_closest(pieces, frequency, mask_of);
+            return n;
+        }
         // ranks_before's order, on the pieces' own fields (dense clip numbers
         // keep the clip_id order).
-        const bool paper = options_.rank == RankMode::paper;
         const auto before = [&](const Piece& a, const Piece& b) {
-            if (paper) {
-                const long fa = frequency[a.combination], fb = frequency[b.combination];
-                if (fa != fb) return fa > fb;
-                const long da = long(a.end_frame) - a.start_frame, db = long(b.end_frame) - b.start_frame;
-                if (da != db) return da > db;
-            } else if (a.score != b.score) {
-                return a.score < b.score;
-            }
+            const long fa = frequency[a.combination], fb = frequency[b.combination];
+            if (fa != fb) return fa > fb;
+            const long da = long(a.end_frame) - a.start_frame, db = long(b.end_frame) - b.start_frame;
+            if (da != db) return da > db;
             if (a.clip != b.clip) return a.clip < b.clip;
             return a.start_frame < b.start_frame;
         };
@@ -264,13 +362,9 @@ private:
         std::partial_sort(pieces.begin(), pieces.begin() + keep, pieces.end(), before);
         for (std::size_t i = 0; i < keep; ++i) {
             const Piece& piece = pieces[i];
-            SearchResult r = make(mask_of[piece.combination], CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
-                                  frequency[piece.combination]);
-            if (!paper) {
-                r.score = piece.score;
-                r.best_frame = piece.best_frame;
-            }
-            out_.push_back(std::move(r));
+            out_.push_back(make(mask_of[piece.combination],
+                                CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                                frequency[piece.combination]));
             out_masks_.push_back(mask_of[piece.combination]);
         }
         return n;
@@ -278,7 +372,7 @@ private:
 
     // The frames of a run where no part of `others` has a candidate key.
     void pieces_outside(const CombinationRun& run, PartMask others, std::uint32_t combination,
-                        std::vector<Piece>& out) {
+                        std::uint16_t bound, std::vector<Piece>& out) {
         covered_.clear();
         for (int q = 0; q < kPartCount; ++q) {
             if (!(others & (1u << q))) continue;
@@ -296,7 +390,7 @@ private:
         std::int32_t from = run.start_frame;
         const auto emit = [&](std::int32_t lo, std::int32_t hi) {
             if (long(hi) - lo + 1 < options_.min_frames) return;
-            out.push_back({run.clip, lo, hi, combination, 0.0, 0});
+            out.push_back({run.clip, lo, hi, combination, bound});
         };
         for (const auto& [lo, hi] : covered_) {
             if (lo > from) emit(from, lo - 1);
@@ -312,7 +406,7 @@ private:
             r.rank = static_cast<long>(i) + 1;
             r.parts = part_names(out_masks_[i]);
             r.unconstrained = unconstrained;
-            if (options_.rank == RankMode::paper && scorer_) scorer_->score(r);
+            if (options_.rank == RankMode::paper && scorer_) scorer_->score(r, *index_.clip_number(r.clip_id));
         }
         return std::move(out_);
     }
@@ -326,6 +420,8 @@ private:
     std::vector<PartMask> out_masks_;
     std::vector<const Combination*> found_;
     std::vector<std::pair<std::int32_t, std::int32_t>> covered_;
+    DrawingBounds bound_;
+    long scored_ = 0;  // results the shape ranking scored from their frames
 };
 
 void check_frames(const SearchOptions& options, const FrameSource* frames) {
@@ -362,7 +458,8 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
             found.clear();
             segments.lookup(static_cast<Part>(p), key, found);
             for (const ClipInterval& s : found)
-                index.add(static_cast<Part>(p), s.key, s.clip_id, s.start_frame, s.end_frame);
+                index.add(static_cast<Part>(p), s.key, s.clip_id, s.start_frame, s.end_frame,
+                          s.directions.empty() ? nullptr : s.directions.data());
         }
     }
     index.finish();

@@ -24,6 +24,8 @@ struct ClipInterval {
     long start_frame;
     long end_frame;  // inclusive
     PartKey key;     // the key of the segment this came from
+    // and its direction cells (Segment::directions); may be empty
+    std::vector<std::uint8_t> directions;
 };
 
 class SegmentSource {
@@ -122,6 +124,7 @@ struct SearchCounts {
     long full_matches = 0;     // over the whole database, after min_frames
     long partial_matches = 0;  // of the partial levels enumerated (0 when none was needed)
     int lowest_level = 0;      // fewest matched parts enumerated
+    long shape_scored = 0;     // results the shape ranking scored from their frames
 };
 
 // The same search over every segment of a database held in memory

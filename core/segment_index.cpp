@@ -12,15 +12,22 @@ namespace posesketch {
 SegmentIndex::SegmentIndex() = default;
 SegmentIndex::~SegmentIndex() = default;
 
-void SegmentIndex::add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame) {
+void SegmentIndex::add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame,
+                       const std::uint8_t* directions) {
     if (finished_) throw std::logic_error("SegmentIndex::add after finish()");
     constexpr long kMost = std::numeric_limits<std::int32_t>::max();
     if (start_frame < 0 || end_frame < 0 || start_frame > kMost || end_frame > kMost)
         throw std::invalid_argument("segment of clip " + std::to_string(clip_id) + " has frames " +
                                     std::to_string(start_frame) + ".." + std::to_string(end_frame) +
                                     " outside [0, 2^31)");
+    std::size_t offset = kNone;
+    if (directions && end_frame >= start_frame) {
+        offset = pending_directions_.size();
+        pending_directions_.insert(pending_directions_.end(), directions,
+                                   directions + 2 * static_cast<std::size_t>(end_frame - start_frame + 1));
+    }
     pending_[static_cast<int>(part)].push_back(
-        {clip_id, static_cast<std::int32_t>(start_frame), static_cast<std::int32_t>(end_frame), key});
+        {clip_id, static_cast<std::int32_t>(start_frame), static_cast<std::int32_t>(end_frame), key, offset});
 }
 
 void SegmentIndex::finish() {
@@ -63,9 +70,58 @@ void SegmentIndex::finish() {
             out.push_back({s.start_frame, s.end_frame, s.key});
         }
         while (clip < clip_ids_.size()) starts[++clip] = static_cast<std::uint32_t>(out.size());
-        std::vector<Pending>().swap(list);
     }
+    lay_out_directions();
+    for (auto& list : pending_) std::vector<Pending>().swap(list);
+    std::vector<std::uint8_t>().swap(pending_directions_);
     finished_ = true;
+}
+
+void SegmentIndex::lay_out_directions() {
+    // A clip's frames: as many as its last segment of any part reaches. Its
+    // directions are complete when every part's segments cover them all.
+    const std::size_t clips = clip_ids_.size();
+    std::vector<std::int32_t> frames(clips, 0);
+    std::vector<std::array<std::int64_t, kPartCount>> covered(clips);
+    directed_.assign(clips, 1);
+    for (int p = 0; p < kPartCount; ++p)
+        for (std::size_t c = 0; c < clips; ++c) {
+            covered[c][p] = 0;
+            for (auto i = clip_starts_[p][c]; i < clip_starts_[p][c + 1]; ++i) {
+                const IndexedSegment& s = segments_[p][i];
+                frames[c] = std::max(frames[c], s.end_frame + 1);
+                covered[c][p] += std::int64_t(s.end_frame) - s.start_frame + 1;
+                if (pending_[p][i].directions == kNone) directed_[c] = 0;
+            }
+        }
+    for (std::size_t c = 0; c < clips; ++c)
+        for (int p = 0; p < kPartCount; ++p)
+            if (covered[c][p] != frames[c]) directed_[c] = 0;  // segments are disjoint: a gap
+    clip_frames_.assign(clips + 1, 0);
+    for (std::size_t c = 0; c < clips; ++c)
+        clip_frames_[c + 1] = clip_frames_[c] + (directed_[c] ? static_cast<std::size_t>(frames[c]) : 0);
+    frame_directions_.assign(clip_frames_[clips] * kBoneCount, 0);
+    for (int p = 0; p < kPartCount; ++p) {
+        const auto bones = part_bones(static_cast<Part>(p));
+        for (std::size_t c = 0; c < clips; ++c) {
+            if (!directed_[c]) continue;
+            for (auto i = clip_starts_[p][c]; i < clip_starts_[p][c + 1]; ++i) {
+                const Pending& s = pending_[p][i];
+                const std::uint8_t* from = pending_directions_.data() + s.directions;
+                for (std::int32_t f = s.start_frame; f <= s.end_frame; ++f, from += 2) {
+                    std::uint8_t* row = frame_directions_.data() + (clip_frames_[c] + std::size_t(f)) * kBoneCount;
+                    row[static_cast<int>(bones[0])] = from[0];
+                    row[static_cast<int>(bones[1])] = from[1];
+                }
+            }
+        }
+    }
+}
+
+std::optional<std::uint32_t> SegmentIndex::clip_number(std::int64_t clip_id) const {
+    const auto it = std::lower_bound(clip_ids_.begin(), clip_ids_.end(), clip_id);
+    if (it == clip_ids_.end() || *it != clip_id) return std::nullopt;
+    return static_cast<std::uint32_t>(it - clip_ids_.begin());
 }
 
 std::size_t SegmentIndex::segment_count() const {
@@ -95,7 +151,8 @@ const CombinationIndex& SegmentIndex::combinations(PartMask parts) const {
 }
 
 std::size_t SegmentIndex::memory_bytes() const {
-    std::size_t bytes = clip_ids_.capacity() * sizeof(std::int64_t);
+    std::size_t bytes = clip_ids_.capacity() * sizeof(std::int64_t) + frame_directions_.capacity() +
+                        clip_frames_.capacity() * sizeof(std::size_t) + directed_.capacity();
     for (int p = 0; p < kPartCount; ++p)
         bytes += segments_[p].capacity() * sizeof(IndexedSegment) +
                  clip_starts_[p].capacity() * sizeof(std::uint32_t);

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "part_keys.h"
@@ -46,7 +47,11 @@ public:
     SegmentIndex& operator=(const SegmentIndex&) = delete;
 
     // Adds one stored segment, in any order. Frames must fit 32 bits.
-    void add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame);
+    // directions: the direction cells of the part's two bones on each of its
+    // frames (Segment::directions, 2 bytes a frame); a clip with a segment
+    // given without them has no directions (has_directions).
+    void add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame,
+             const std::uint8_t* directions = nullptr);
     // Lays the segments out; call once, after the last add(). Throws
     // std::runtime_error naming the part, clip and frames when a segment ends
     // before it starts or two segments of one part overlap (the index is
@@ -55,11 +60,21 @@ public:
 
     std::size_t clip_count() const { return clip_ids_.size(); }
     std::int64_t clip_id(std::uint32_t clip) const { return clip_ids_[clip]; }
+    // The dense number of a clip_id; nullopt for a clip without segments.
+    std::optional<std::uint32_t> clip_number(std::int64_t clip_id) const;
     std::size_t segment_count() const;
 
     // The segments of one part in one clip (dense number), ordered by start.
     const IndexedSegment* begin(Part part, std::uint32_t clip) const;
     const IndexedSegment* end(Part part, std::uint32_t clip) const;
+    // Per frame of a clip, the direction cells of the ten bones (Bone order),
+    // for the shape ranking's bounds (shape_bounds.h). Only for clips whose
+    // every frame has a segment of every part (no minimum duration cut any
+    // out) that came with its directions.
+    bool has_directions(std::uint32_t clip) const { return directed_[clip] != 0; }
+    const std::uint8_t* directions(std::uint32_t clip, std::int32_t frame) const {
+        return frame_directions_.data() + (clip_frames_[clip] + static_cast<std::size_t>(frame)) * kBoneCount;
+    }
 
     // The runs of the parts in `parts` (non-empty), built on the first call
     // for that set and kept. Safe to call from several threads.
@@ -69,14 +84,22 @@ public:
     std::size_t memory_bytes() const;
 
 private:
+    void lay_out_directions();
+
     struct Pending {
         std::int64_t clip_id;
         std::int32_t start_frame, end_frame;
         PartKey key;
+        std::size_t directions;  // offset into pending_directions_, or kNone
     };
+    static constexpr std::size_t kNone = ~std::size_t(0);
     std::array<std::vector<Pending>, kPartCount> pending_;
+    std::vector<std::uint8_t> pending_directions_;
     std::vector<std::int64_t> clip_ids_;
     std::array<std::vector<IndexedSegment>, kPartCount> segments_;
+    std::vector<std::size_t> clip_frames_;         // first frame's row in frame_directions_, per clip
+    std::vector<std::uint8_t> directed_;           // per clip: has_directions
+    std::vector<std::uint8_t> frame_directions_;   // kBoneCount bytes a frame
     std::array<std::vector<std::uint32_t>, kPartCount> clip_starts_;  // clip_count + 1 offsets
     mutable std::mutex combinations_mutex_;
     mutable std::array<std::unique_ptr<CombinationIndex>, 1u << kPartCount> combinations_;

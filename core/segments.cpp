@@ -5,33 +5,41 @@
 #include <string>
 #include <utility>
 
+#include "shape_bounds.h"
+
 namespace posesketch {
 
 SegmentBuilder::SegmentBuilder(long min_frames, Sink sink)
     : min_frames_(min_frames < 1 ? 1 : min_frames), sink_(std::move(sink)) {}
 
-void SegmentBuilder::add_frame(const std::array<PartKey, kPartCount>& keys) {
+void SegmentBuilder::emit(int part, long end_frame) {
+    if (end_frame - start_[part] + 1 < min_frames_) return;
+    Segment s{static_cast<Part>(part), key_[part], start_[part], end_frame, {}};
+    if (directed_) s.directions.swap(directions_[part]);
+    sink_(s);
+}
+
+void SegmentBuilder::add_frame(const std::array<PartKey, kPartCount>& keys,
+                               const std::array<double, kBoneCount>* directions) {
+    if (frame_ == 0) directed_ = directions != nullptr;
+    directed_ = directed_ && directions != nullptr;
     for (int p = 0; p < kPartCount; ++p) {
-        if (frame_ == 0) {
-            key_[p] = keys[p];
-            start_[p] = 0;
-        } else if (keys[p] != key_[p]) {
-            if (frame_ - start_[p] >= min_frames_)
-                sink_(Segment{static_cast<Part>(p), key_[p], start_[p], frame_ - 1});
+        if (frame_ == 0 || keys[p] != key_[p]) {
+            if (frame_ > 0) emit(p, frame_ - 1);
             key_[p] = keys[p];
             start_[p] = frame_;
+            directions_[p].clear();
         }
+        if (directed_)
+            for (Bone b : part_bones(static_cast<Part>(p)))
+                directions_[p].push_back(direction_cell((*directions)[static_cast<int>(b)]));
     }
     ++frame_;
 }
 
 void SegmentBuilder::finish() {
-    if (frame_ > 0) {
-        for (int p = 0; p < kPartCount; ++p) {
-            if (frame_ - start_[p] >= min_frames_)
-                sink_(Segment{static_cast<Part>(p), key_[p], start_[p], frame_ - 1});
-        }
-    }
+    if (frame_ > 0)
+        for (int p = 0; p < kPartCount; ++p) emit(p, frame_ - 1);
     // Ready for the next clip; a second finish() emits nothing.
     frame_ = 0;
 }

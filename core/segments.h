@@ -1,9 +1,11 @@
 // Segments (METHOD §3): maximal runs of consecutive frames of one clip in which
-// one part keeps one key. Built as frames stream in; runs shorter than the
-// configured minimum duration are dropped.
+// one part keeps one key, each with the cells of its bones' projected
+// directions frame by frame (shape_bounds.h). Built as frames stream in; runs
+// shorter than the configured minimum duration are dropped.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -17,6 +19,9 @@ struct Segment {
     PartKey key;
     long start_frame;  // 0-based
     long end_frame;    // inclusive
+    // Per frame, the direction cells of the part's two bones (part_bones
+    // order): 2 bytes a frame; empty when the frames' directions were not given.
+    std::vector<std::uint8_t> directions;
 };
 
 class SegmentBuilder {
@@ -24,7 +29,10 @@ public:
     using Sink = std::function<void(const Segment&)>;
     // min_frames: runs with fewer frames are dropped (1 keeps everything).
     SegmentBuilder(long min_frames, Sink sink);
-    void add_frame(const std::array<PartKey, kPartCount>& keys);
+    // directions: each bone's projected angle on this frame
+    // (projected_bone_angles); without them the segments' arcs are whole circles.
+    void add_frame(const std::array<PartKey, kPartCount>& keys,
+                   const std::array<double, kBoneCount>* directions = nullptr);
     // Emits the open runs. Call once after the last frame.
     void finish();
 
@@ -34,6 +42,9 @@ private:
     long frame_ = 0;
     std::array<PartKey, kPartCount> key_{};
     std::array<long, kPartCount> start_{};
+    std::array<std::vector<std::uint8_t>, kPartCount> directions_;
+    bool directed_ = false;  // every frame so far came with directions
+    void emit(int part, long end_frame);
 };
 
 // Frames a run must have to last at least min_seconds at this frame time.

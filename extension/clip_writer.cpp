@@ -52,7 +52,8 @@ void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t fra
 }
 
 Statement prepare_segment_insert(sqlite3* db) {
-    return Statement(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame) VALUES (?, ?, ?, ?, ?)",
+    return Statement(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame, directions) "
+                         "VALUES (?, ?, ?, ?, ?, ?)",
                      true);
 }
 
@@ -61,7 +62,8 @@ void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segm
         .bind(2, static_cast<std::int64_t>(segment.key))
         .bind(3, clip_id)
         .bind(4, static_cast<std::int64_t>(segment.start_frame))
-        .bind(5, static_cast<std::int64_t>(segment.end_frame));
+        .bind(5, static_cast<std::int64_t>(segment.end_frame))
+        .bind_static_blob(6, segment.directions.data(), segment.directions.size());
     insert.run();
 }
 

@@ -33,7 +33,8 @@ void check_schema(sqlite3* db) {
     query.reset();
     if (!integer || version != kSchemaVersion)
         throw SchemaError("database schema version " + text + ", this posesketch reads version " +
-                          std::to_string(kSchemaVersion));
+                          std::to_string(kSchemaVersion) +
+                          (integer && version < kSchemaVersion ? " (import the clips again into a new database)" : ""));
 }
 
 void ensure_schema(sqlite3* db) {

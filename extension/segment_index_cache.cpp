@@ -9,7 +9,7 @@ namespace posesketch {
 
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     auto index = std::make_shared<SegmentIndex>();
-    Statement rows(db, "SELECT part, key, clip_id, start_frame, end_frame FROM segments");
+    Statement rows(db, "SELECT part, key, clip_id, start_frame, end_frame, directions FROM segments");
     while (rows.step()) {
         const std::int64_t part = rows.column_int64(0);
         if (part < 0 || part >= kPartCount) {
@@ -18,8 +18,19 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
             throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) +
                                      " has part " + std::to_string(part) + "; rebuild the index");
         }
-        index->add(static_cast<Part>(part), rows.column_int64(1), rows.column_int64(2),
-                   static_cast<long>(rows.column_int64(3)), static_cast<long>(rows.column_int64(4)));
+        const std::int64_t clip = rows.column_int64(2);
+        const long start = static_cast<long>(rows.column_int64(3)), end = static_cast<long>(rows.column_int64(4));
+        // Two direction cells a frame; anything else would misplace every bound.
+        const auto* directions = static_cast<const std::uint8_t*>(rows.column_blob(5));
+        const long bytes = static_cast<long>(rows.column_bytes(5));
+        if (end >= start && bytes != 2 * (end - start + 1)) {
+            rows.reset();
+            throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) + " (frames " +
+                                     std::to_string(start) + ".." + std::to_string(end) + ") has " +
+                                     std::to_string(bytes) + " bytes of directions, not " +
+                                     std::to_string(2 * (end - start + 1)) + "; rebuild the index");
+        }
+        index->add(static_cast<Part>(part), rows.column_int64(1), clip, start, end, directions);
     }
     index->finish();
     return index;

@@ -17,7 +17,7 @@ public:
         // the (clip, start) order lookup promises.
         for (int c = 0; c < static_cast<int>(corpus.clips.size()); ++c)
             for (const auto& s : corpus.clips[c].segments)
-                by_key_[{s.part, s.key}].push_back({c, s.start_frame, s.end_frame, s.key});
+                by_key_[{s.part, s.key}].push_back({c, s.start_frame, s.end_frame, s.key, s.directions});
         for (auto& [key, list] : by_key_)
             std::sort(list.begin(), list.end(), [](const ClipInterval& a, const ClipInterval& b) {
                 return a.clip_id != b.clip_id ? a.clip_id < b.clip_id : a.start_frame < b.start_frame;

@@ -12,13 +12,23 @@
 # would write, in a fraction of its time (it imports about 82k frames in 30 to
 # 100 s on two shared cores). Prints one database path per COPIES value. A
 # database is kept in WORK_DIR as db-<COPIES>x.db with a .done marker and
-# reused by later runs; a larger one starts as a copy of the largest smaller
-# one already built.
+# reused by later runs while its schema version is the one sql/schema.sql
+# writes; a larger one starts as a copy of the largest smaller one already
+# built.
 set -euo pipefail
 LOADER=$1 CORPUS=$2 WORK=$3 LOADER_MAX=$4
 shift 4
 mkdir -p "$WORK"
 mapfile -t FILES < <(cd "$CORPUS" && find . -name '*.bvh' | LC_ALL=C sort)
+SCHEMA_VERSION=$(sed -n "s/^INSERT INTO posesketch_meta VALUES ('schema_version', \([0-9]*\));/\1/p" \
+  "$(dirname "$0")/../../sql/schema.sql")
+
+# Markers of databases written by an older schema go: those are built again.
+for done in "$WORK"/db-*x.db.done; do
+  [[ -e $done ]] || continue
+  version=$(sqlite3 "${done%.done}" "SELECT value FROM posesketch_meta WHERE key = 'schema_version'" 2>/dev/null || true)
+  [[ $version == "$SCHEMA_VERSION" ]] || rm -f "$done"
+done
 
 import_copy() {  # database, copy number
   local db=$1 n=$2 dir="$WORK/copy"
@@ -51,7 +61,7 @@ INSERT INTO frames SELECT s.new_id, f.frame, f.channels FROM frames AS f JOIN so
 INSERT INTO frame_vectors SELECT s.new_id, v.frame, v.vectors FROM frame_vectors AS v JOIN source AS s ON s.old_id = v.clip_id;
 INSERT INTO frame_keys SELECT s.new_id, k.frame, k.right_arm, k.left_arm, k.right_leg, k.left_leg, k.torso
   FROM frame_keys AS k JOIN source AS s ON s.old_id = k.clip_id;
-INSERT INTO segments SELECT g.part, g.key, s.new_id, g.start_frame, g.end_frame
+INSERT INTO segments SELECT g.part, g.key, s.new_id, g.start_frame, g.end_frame, g.shape
   FROM segments AS g JOIN source AS s ON s.old_id = g.clip_id;
 COMMIT;
 SQL

@@ -71,7 +71,7 @@ std::vector<Segment> runs_of(const std::vector<std::array<PartKey, kPartCount>>&
         long start = 0;
         for (long f = 1; f <= static_cast<long>(keys.size()); ++f) {
             if (f == static_cast<long>(keys.size()) || keys[f][p] != keys[start][p]) {
-                if (f - start >= min_frames) out.push_back({static_cast<Part>(p), keys[start][p], start, f - 1});
+                if (f - start >= min_frames) out.push_back({static_cast<Part>(p), keys[start][p], start, f - 1, {}});
                 start = f;
             }
         }

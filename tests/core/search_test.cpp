@@ -16,6 +16,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include "frontal_projection.h"
 #include "segments.h"
 
 namespace posesketch {
@@ -29,32 +30,6 @@ struct Clip {
     std::int64_t id;
     std::vector<FrameKeys> keys;
     UpAxis up = UpAxis::y;
-};
-
-class MemorySegments : public SegmentSource {
-public:
-    MemorySegments(const std::vector<Clip>& clips, long min_frames) {
-        for (const Clip& clip : clips) {  // in increasing clip order
-            SegmentBuilder builder(min_frames, [&](const Segment& s) {
-                by_key_[{s.part, s.key}].push_back({clip.id, s.start_frame, s.end_frame, s.key});
-            });
-            for (const auto& k : clip.keys) builder.add_frame(k);
-            builder.finish();
-        }
-        for (auto& [k, v] : by_key_)
-            std::sort(v.begin(), v.end(), [](const ClipInterval& a, const ClipInterval& b) {
-                return std::tie(a.clip_id, a.start_frame) < std::tie(b.clip_id, b.start_frame);
-            });
-    }
-    void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) override {
-        ++lookups;
-        auto it = by_key_.find({part, key});
-        if (it != by_key_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
-    }
-    long lookups = 0;
-
-private:
-    std::map<std::pair<Part, PartKey>, std::vector<ClipInterval>> by_key_;
 };
 
 // Bone vectors made up per (clip, frame), the same on every call.
@@ -84,6 +59,40 @@ public:
 
 private:
     std::map<std::int64_t, UpAxis> up_;
+};
+
+// Each bone's projected direction on frame f of a clip, for the segments' arcs.
+std::array<double, kBoneCount> directions_of(const Clip& clip, long f) {
+    return projected_bone_angles(SyntheticFrames::frame(clip.id, f, clip.up), clip.up);
+}
+
+class MemorySegments : public SegmentSource {
+public:
+    MemorySegments(const std::vector<Clip>& clips, long min_frames) {
+        for (const Clip& clip : clips) {  // in increasing clip order
+            SegmentBuilder builder(min_frames, [&](const Segment& s) {
+                by_key_[{s.part, s.key}].push_back({clip.id, s.start_frame, s.end_frame, s.key, s.directions});
+            });
+            for (std::size_t f = 0; f < clip.keys.size(); ++f) {
+                const auto directions = directions_of(clip, static_cast<long>(f));
+                builder.add_frame(clip.keys[f], &directions);
+            }
+            builder.finish();
+        }
+        for (auto& [k, v] : by_key_)
+            std::sort(v.begin(), v.end(), [](const ClipInterval& a, const ClipInterval& b) {
+                return std::tie(a.clip_id, a.start_frame) < std::tie(b.clip_id, b.start_frame);
+            });
+    }
+    void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) override {
+        ++lookups;
+        auto it = by_key_.find({part, key});
+        if (it != by_key_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+    }
+    long lookups = 0;
+
+private:
+    std::map<std::pair<Part, PartKey>, std::vector<ClipInterval>> by_key_;
 };
 
 // The shape distance written out independently: acos of normalized dot
@@ -359,9 +368,12 @@ TEST(Search, MatchesABruteForceScanOfPerFrameKeys) {
 void index_every_segment(const std::vector<Clip>& clips, long min_frames, SegmentIndex& index) {
     for (const Clip& clip : clips) {
         SegmentBuilder builder(min_frames, [&](const Segment& s) {
-            index.add(s.part, s.key, clip.id, s.start_frame, s.end_frame);
+            index.add(s.part, s.key, clip.id, s.start_frame, s.end_frame, s.directions.data());
         });
-        for (const auto& k : clip.keys) builder.add_frame(k);
+        for (std::size_t f = 0; f < clip.keys.size(); ++f) {
+            const auto directions = directions_of(clip, static_cast<long>(f));
+            builder.add_frame(clip.keys[f], &directions);
+        }
         builder.finish();
     }
     index.finish();
@@ -415,6 +427,129 @@ TEST(Search, IndexOfEverySegmentMatchesABruteForceForManySketches) {
     }
     EXPECT_GT(partial_levels, 100);
     EXPECT_GT(limited, 50);
+}
+
+// Frames whose bones wander smoothly, keyed as an import keys them: here the
+// segments' arcs are narrow, so the shape ranking's bounds prune. Its top
+// `limit` must still be exactly the head of the ranking that scores every
+// result, and it must have scored fewer results than there are.
+class WanderingFrames : public FrameSource {
+public:
+    struct Take {
+        UpAxis up;
+        std::vector<BoneFrame> frames;
+    };
+    WanderingFrames(std::mt19937& rng, int clips) {
+        std::normal_distribution<double> g;
+        // Takes start near one of a few poses, as a library holds many takes of one move.
+        std::array<std::array<glm::dvec3, kBoneCount>, 4> poses;
+        for (auto& pose : poses)
+            for (auto& b : pose) b = glm::normalize(glm::dvec3(g(rng), g(rng), g(rng)));
+        for (int c = 0; c < clips; ++c) {
+            Take take{c % 3 == 2 ? UpAxis::z : UpAxis::y, {}};
+            const glm::dvec3 up = take.up == UpAxis::y ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+            const glm::dvec3 side = take.up == UpAxis::y ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+            const glm::dvec3 ahead = glm::cross(side, up);
+            std::array<glm::dvec3, kBoneCount> bones = poses[std::size_t(c) % poses.size()];
+            for (auto& b : bones) b = glm::normalize(b + 0.3 * glm::dvec3(g(rng), g(rng), g(rng)));
+            double heading = 0.3 * g(rng);
+            const long n = 40 + static_cast<long>(rng() % 120);
+            for (long f = 0; f < n; ++f) {
+                BoneFrame frame{};
+                for (int b = 0; b < kBoneCount; ++b) {
+                    bones[b] = glm::normalize(bones[b] + 0.08 * glm::dvec3(g(rng), g(rng), g(rng)));
+                    frame.bones[b] = glm::vec3(bones[b]);
+                }
+                heading += 0.02 * g(rng);
+                frame.root_vector = glm::vec3(std::cos(heading) * ahead + std::sin(heading) * side);
+                take.frames.push_back(frame);
+            }
+            takes_.push_back(std::move(take));
+        }
+    }
+    const std::vector<Take>& takes() const { return takes_; }
+
+    void frames(std::int64_t clip, long start, long end, std::vector<BoneFrame>& out) override {
+        for (long f = start; f <= end; ++f) out.push_back(takes_.at(std::size_t(clip)).frames.at(std::size_t(f)));
+    }
+    double frame_time(std::int64_t) override { return 1.0 / 30.0; }
+    UpAxis up_axis(std::int64_t clip) override { return takes_.at(std::size_t(clip)).up; }
+
+private:
+    std::vector<Take> takes_;
+};
+
+// A drawing of a frame: each bone projected on the frontal plane, turned by
+// jitter and drawn at a length of its own.
+Sketch drawing_of(const BoneFrame& frame, UpAxis up, double jitter_deg, std::mt19937& rng) {
+    std::normal_distribution<double> g;
+    std::uniform_real_distribution<double> u(0.5, 1.5);
+    Sketch s;
+    for (Role r : {Role::pelvis, Role::right_shoulder, Role::left_shoulder, Role::right_hip, Role::left_hip})
+        s.joints[int(r)] = glm::dvec2(g(rng), g(rng));
+    const FrontalPlane plane(frame.root_vector, up);
+    for (int b = 0; b < kBoneCount; ++b) {  // every bone's first joint is placed before it
+        const glm::dvec2 p = plane.project(frame.bones[b]);
+        const double a = std::atan2(p.y, p.x) + jitter_deg * kPi / 180.0 * g(rng);
+        s.joints[int(bone_to(Bone(b)))] = *s.joints[int(bone_from(Bone(b)))] + u(rng) * glm::dvec2(std::cos(a), std::sin(a));
+    }
+    return s;
+}
+
+TEST(Search, ShapeRankingSkipsRunsItsBoundsRuleOutAndKeepsTheSameTop) {
+    std::mt19937 rng(2024);
+    long scored = 0, results = 0;
+    for (int database = 0; database < 6; ++database) {
+        WanderingFrames frames(rng, 60);
+        const IndexConfig config;
+        SegmentIndex index;
+        for (std::size_t c = 0; c < frames.takes().size(); ++c) {
+            const auto& take = frames.takes()[c];
+            SegmentBuilder builder(1, [&](const Segment& s) {
+                index.add(s.part, s.key, std::int64_t(c), s.start_frame, s.end_frame, s.directions.data());
+            });
+            for (const BoneFrame& f : take.frames) {
+                const auto directions = projected_bone_angles(f, take.up);
+                builder.add_frame(frame_keys(compute_angles(f, take.up), config), &directions);
+            }
+            builder.finish();
+        }
+        index.finish();
+        for (int q = 0; q < 15; ++q) {
+            const auto& take = frames.takes()[rng() % frames.takes().size()];
+            Sketch sketch = drawing_of(take.frames[rng() % take.frames.size()], take.up, 10.0, rng);
+            if (q % 5 == 4) sketch.joints[int(Role::left_ankle)].reset();  // a leg left undrawn
+            SearchOptions options;
+            options.rank = RankMode::shape;
+            options.tolerance_deg = 20.0;
+            options.limit = 100000;
+            const auto everything = search(sketch, options, config, index, &frames);
+            for (long limit : {1L, 3L, 10L, 40L}) {
+                options.limit = limit;
+                SearchCounts counts;
+                const auto top = search(sketch, options, config, index, &frames, &counts);
+                const std::string context = "database " + std::to_string(database) + " drawing " +
+                                            std::to_string(q) + " limit " + std::to_string(limit);
+                ASSERT_EQ(top.size(), std::min<std::size_t>(std::size_t(limit), everything.size())) << context;
+                for (std::size_t i = 0; i < top.size(); ++i) {
+                    EXPECT_EQ(top[i].clip_id, everything[i].clip_id) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].start_frame, everything[i].start_frame) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].end_frame, everything[i].end_frame) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].score, everything[i].score) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].best_frame, everything[i].best_frame) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].frequency, everything[i].frequency) << context << " rank " << i + 1;
+                    EXPECT_EQ(top[i].parts, everything[i].parts) << context << " rank " << i + 1;
+                }
+                if (limit <= 10) {
+                    scored += counts.shape_scored;
+                    results += counts.full_matches + counts.partial_matches;
+                }
+            }
+        }
+    }
+    // Bounds that never prune would score every result (limits up to 10 here).
+    EXPECT_GT(results, 3000);
+    EXPECT_LT(scored * 2, results) << scored << " scored of " << results;
 }
 
 TEST(Search, ShapeRankingAndBestFrameMatchABruteForce) {
@@ -534,8 +669,8 @@ TEST(Search, Errors) {
 class BrokenSegments : public SegmentSource {
 public:
     void lookup(Part, PartKey key, std::vector<ClipInterval>& out) override {
-        out.push_back({3, 0, 10, key});
-        out.push_back({3, 5, 12, key});
+        out.push_back({3, 0, 10, key, {}});
+        out.push_back({3, 5, 12, key, {}});
     }
 };
 

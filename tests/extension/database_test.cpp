@@ -69,9 +69,22 @@ TEST_F(DatabaseTest, OtherSchemaVersionIsRefusedWithTheVersions) {
         ensure_schema(db_);
         FAIL() << "no error";
     } catch (const SchemaError& e) {
-        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 1");
+        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 2");
     }
     EXPECT_THROW(check_schema(db_), SchemaError);
+}
+
+TEST_F(DatabaseTest, OlderSchemaVersionSaysHowToMoveOn) {
+    ensure_schema(db_);
+    exec_sql(db_, "UPDATE posesketch_meta SET value = 1 WHERE key = 'schema_version'");
+    try {
+        check_schema(db_);
+        FAIL() << "no error";
+    } catch (const SchemaError& e) {
+        EXPECT_STREQ(e.what(),
+                     "database schema version 1, this posesketch reads version 2 "
+                     "(import the clips again into a new database)");
+    }
 }
 
 TEST_F(DatabaseTest, NoSchemaIsSaidSo) {

@@ -21,6 +21,7 @@
 #include "body_frame.h"
 #include "database.h"
 #include "frame_encoding.h"
+#include "frontal_projection.h"
 #include "part_keys.h"
 #include "search.h"
 #include "segments.h"
@@ -98,13 +99,14 @@ void write_clips(sqlite3* db, const std::vector<SyntheticClip>& clips, const Ind
                        "skeleton_id) VALUES (?1, ?2, ?2, ?2, 0, ?3, ?4, ?5)");
     Statement vectors(db, "INSERT INTO frame_vectors(clip_id, frame, vectors) VALUES (?1, ?2, ?3)");
     Statement key_row(db, "INSERT INTO frame_keys VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
-    Statement segment(db, "INSERT INTO segments VALUES (?1, ?2, ?3, ?4, ?5)");
+    Statement segment(db, "INSERT INTO segments VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     for (const auto& c : clips) {
         clip_row.bind(1, c.id).bind_text(2, c.name).bind(3, std::int64_t(c.frames.size()));
         clip_row.bind(4, c.frame_time).bind(5, std::int64_t(c.up == UpAxis::y ? 1 : 2)).run();
         SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, c.frame_time), [&](const Segment& s) {
             segment.bind(1, std::int64_t(s.part)).bind(2, s.key).bind(3, c.id);
-            segment.bind(4, std::int64_t(s.start_frame)).bind(5, std::int64_t(s.end_frame)).run();
+            segment.bind(4, std::int64_t(s.start_frame)).bind(5, std::int64_t(s.end_frame));
+            segment.bind_static_blob(6, s.directions.data(), s.directions.size()).run();
         });
         for (std::size_t f = 0; f < c.frames.size(); ++f) {
             unsigned char blob[kVectorBlobSize];
@@ -113,7 +115,8 @@ void write_clips(sqlite3* db, const std::vector<SyntheticClip>& clips, const Ind
             key_row.bind(1, c.id).bind(2, std::int64_t(f));
             for (int p = 0; p < kPartCount; ++p) key_row.bind(3 + p, c.keys[f][p]);
             key_row.run();
-            builder.add_frame(c.keys[f]);
+            const auto directions = projected_bone_angles(c.frames[f], c.up);
+            builder.add_frame(c.keys[f], &directions);
         }
         builder.finish();
     }
@@ -128,9 +131,13 @@ public:
             clips_[c.id] = &c;
             SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, c.frame_time),
                                    [&](const Segment& s) {
-                                       segments_[{s.part, s.key}].push_back({c.id, s.start_frame, s.end_frame, s.key});
+                                       segments_[{s.part, s.key}].push_back(
+                                           {c.id, s.start_frame, s.end_frame, s.key, s.directions});
                                    });
-            for (const auto& k : c.keys) builder.add_frame(k);
+            for (std::size_t f = 0; f < c.keys.size(); ++f) {
+                const auto directions = projected_bone_angles(c.frames[f], c.up);
+                builder.add_frame(c.keys[f], &directions);
+            }
             builder.finish();
         }
     }

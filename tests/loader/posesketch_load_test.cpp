@@ -174,7 +174,7 @@ TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
     sql(db_, "UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'");
     const LoadRun run = load(q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 1);
-    EXPECT_EQ(run.err, "posesketch-load: database schema version 3, this posesketch reads version 1\n");
+    EXPECT_EQ(run.err, "posesketch-load: database schema version 3, this posesketch reads version 2\n");
 }
 
 // The tables depend on the files and their order only: any number of parser
