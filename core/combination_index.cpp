@@ -68,7 +68,7 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
                 runs.push_back({clip, lo, hi});
                 RunShape shape{};
                 if (segments.has_directions(clip)) {
-                    const std::uint8_t* first_frame = segments.directions(clip, lo);
+                    const DirectionCell* first_frame = segments.directions(clip, lo);
                     for (int b = 0; b < kBoneCount; ++b)
                         shape[b] = arc_of_cells(first_frame + b, std::size_t(hi - lo + 1), kBoneCount);
                 }

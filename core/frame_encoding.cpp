@@ -302,4 +302,21 @@ float read_float32_le(const unsigned char* p) {
     return f;
 }
 
+void encode_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out) {
+    out.resize(2 * cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        out[2 * i] = static_cast<unsigned char>(cells[i] & 0xFF);
+        out[2 * i + 1] = static_cast<unsigned char>(cells[i] >> 8);
+    }
+}
+
+void decode_direction_cells(const void* blob, std::size_t size, std::vector<std::uint16_t>& out) {
+    if (size % 2 != 0)
+        throw std::invalid_argument("direction cells blob of " + std::to_string(size) + " bytes (must be even)");
+    const auto* p = static_cast<const unsigned char*>(blob);
+    out.resize(size / 2);
+    for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = static_cast<std::uint16_t>(p[2 * i] | (p[2 * i + 1] << 8));
+}
+
 }  // namespace posesketch

@@ -50,6 +50,13 @@ void encode_vectors(const BoneFrame& frame, unsigned char* out);
 // Throws std::invalid_argument when size is not kVectorBlobSize.
 BoneFrame decode_vectors(const void* blob, std::size_t size);
 
+// A segment's direction cells (Segment::directions) as segments.directions
+// stores them: each a little-endian uint16.
+void encode_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out);
+// Replaces out with the cells of such a blob. Throws std::invalid_argument
+// for an odd size.
+void decode_direction_cells(const void* blob, std::size_t size, std::vector<std::uint16_t>& out);
+
 // The little-endian float32 stored at p (4 bytes).
 float read_float32_le(const unsigned char* p);
 

@@ -92,7 +92,7 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
 
 std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
                                           std::int64_t clip_id, long start_frame, long end_frame,
-                                          const std::uint8_t* cells, double enough, std::vector<BoneFrame>& buffer) {
+                                          const DirectionCell* cells, double enough, std::vector<BoneFrame>& buffer) {
     // Frames closest bound first; on equal bounds the earlier first.
     std::vector<std::pair<unsigned, long>> order;
     order.reserve(static_cast<std::size_t>(end_frame - start_frame + 1));

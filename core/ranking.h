@@ -50,7 +50,7 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
                         long start_frame, long end_frame, std::vector<BoneFrame>& buffer);
 
 // The same fit when the frames' direction cells are known (`cells`:
-// kBoneCount bytes a frame, from start_frame on, as SegmentIndex::directions
+// kBoneCount a frame, from start_frame on, as SegmentIndex::directions
 // gives them), reading only the frames whose bound (shape_bounds.h) can still
 // reach the best score seen or `enough`, closest bound first. Returns what
 // the form above returns, or nullopt when the run's best score is above
@@ -58,6 +58,6 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
 // way. Throws like the form above when a frame is missing.
 std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
                                           std::int64_t clip_id, long start_frame, long end_frame,
-                                          const std::uint8_t* cells, double enough, std::vector<BoneFrame>& buffer);
+                                          const DirectionCell* cells, double enough, std::vector<BoneFrame>& buffer);
 
 }  // namespace posesketch

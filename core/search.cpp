@@ -160,15 +160,68 @@ private:
         }
     }
 
+    // A combination of the drawn parts whose keys are candidates, and its
+    // number of runs (of at least min_frames).
+    struct Group {
+        const Combination* combination;
+        long frequency;
+    };
+
+    // Every full match competes on its score; the runs' bounds tell which can
+    // reach the top. They are computed for every run (two bytes each), but
+    // only the runs with the lowest are gathered and offered, in rounds:
+    // first those up to a little past the limit-th lowest bound, then, if the
+    // scores kept leave room, those up to what the last one kept scored.
+    void closest_full_matches(const CombinationIndex& combos, const std::vector<Group>& groups, long total) {
+        const std::size_t keep = std::min<std::size_t>(room(), static_cast<std::size_t>(total));
+        if (keep == 0) return;
+        std::vector<std::uint16_t> bounds;
+        bounds.reserve(static_cast<std::size_t>(total));
+        std::vector<std::uint32_t> count;  // runs per bound
+        std::vector<long> frequency;
+        for (const Group& g : groups) {
+            const RunShape* shape = combos.shapes_begin(*g.combination);
+            for (const RunShape* e = shape + g.frequency; shape != e; ++shape) {
+                const std::uint16_t b = run_bound(*shape);
+                if (b >= count.size()) count.resize(std::size_t(b) + 1, 0);
+                ++count[b];
+                bounds.push_back(b);
+            }
+            frequency.push_back(g.frequency);
+        }
+        const std::vector<PartMask> masks(frequency.size(), candidates_.drawn);
+        // The first round: up to the keep-th lowest bound, and 3° further.
+        const unsigned most = static_cast<unsigned>(count.size()) - 1;
+        std::size_t seen = 0;
+        unsigned high = 0;
+        while (seen + count[high] < keep) seen += count[high++];
+        high = std::min(most, high + static_cast<unsigned>(std::ceil(3.0 / bound_.degrees(kCellsPerArcCell))));
+        ClosestSelection selection(*this, keep, frequency, masks);
+        std::vector<Piece> pieces;
+        for (unsigned low = 0;;) {
+            pieces.clear();
+            std::size_t i = 0;
+            for (std::uint32_t number = 0; number < groups.size(); ++number) {
+                const CombinationRun* r = combos.runs_begin(*groups[number].combination);
+                for (const CombinationRun* e = r + groups[number].frequency; r != e; ++r, ++i)
+                    if (bounds[i] >= low && bounds[i] <= high)
+                        pieces.push_back({r->clip, r->start_frame, r->end_frame, number, bounds[i]});
+            }
+            const bool last = high >= most;
+            selection.offer(pieces, last ? ~0u : (high + 1) * kCellsPerArcCell);
+            const unsigned reach = selection.reach();
+            if (last || reach <= high) break;
+            low = high + 1;
+            high = std::min(reach, most);
+        }
+        selection.finish();
+    }
+
     long full_level() {
         const PartMask drawn = candidates_.drawn;
         const CombinationIndex& combos = index_.combinations(drawn);
         found_.clear();
         combos.matching(candidates_.pointers(), found_);
-        struct Group {
-            const Combination* combination;
-            long frequency;
-        };
         std::vector<Group> groups;
         long total = 0;
         for (const Combination* c : found_) {
@@ -181,20 +234,7 @@ private:
         std::vector<SearchResult> level;
         std::vector<PartMask> masks;
         if (options_.rank == RankMode::shape) {
-            // Every full match competes on its score; the bounds tell which
-            // ones can reach the top.
-            std::vector<Piece> pieces;
-            std::vector<long> frequency;
-            pieces.reserve(static_cast<std::size_t>(total));
-            for (const Group& g : groups) {
-                const auto number = static_cast<std::uint32_t>(frequency.size());
-                const RunShape* shape = combos.shapes_begin(*g.combination);
-                for (auto r = combos.runs_begin(*g.combination), e = r + g.frequency; r != e; ++r, ++shape)
-                    pieces.push_back({r->clip, r->start_frame, r->end_frame, number,
-                                      static_cast<std::uint16_t>(bound_.run(shape->data()))});
-                frequency.push_back(g.frequency);
-            }
-            take_closest(pieces, frequency, std::vector<PartMask>(frequency.size(), drawn));
+            closest_full_matches(combos, groups, total);
             return total;
         }
 
@@ -223,99 +263,130 @@ private:
         return total;
     }
 
+    // The drawing's bound on a run, in arc cells: small enough to count-sort.
+    std::uint16_t run_bound(const RunShape& shape) const {
+        return static_cast<std::uint16_t>(bound_.run(shape.data()) / kCellsPerArcCell);
+    }
+
     // A result of a partial level, or a full match when ranking by shape,
     // before it is known to be kept.
     struct Piece {
         std::uint32_t clip;
         std::int32_t start_frame, end_frame;
         std::uint32_t combination;  // into the level's frequencies and masks
-        std::uint16_t bound;        // DrawingBounds cells of its run (shape ranking only)
+        std::uint16_t bound;        // of its run, in arc cells (shape ranking only)
     };
 
-    // The shape ranking's top `room()` pieces: what scoring every piece and
-    // sorting would keep. Pieces are taken in order of their runs' bounds;
-    // each one's bound is then sharpened from its frames' cells, and pieces
-    // are scored from their frames in order of that sharper bound, until no
-    // piece left can beat the last one kept.
-    void take_closest(std::vector<Piece>& pieces, const std::vector<long>& frequency,
-                      const std::vector<PartMask>& mask_of) {
-        const std::size_t keep = std::min(room(), pieces.size());
-        if (keep == 0) return;
-        // A counting sort: bounds are small integers.
-        std::uint16_t most = 0;
-        for (const Piece& p : pieces) most = std::max(most, p.bound);
-        std::vector<std::uint32_t> first(std::size_t(most) + 2, 0);
-        for (const Piece& p : pieces) ++first[p.bound + 1];
-        for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
-        std::vector<std::uint32_t> order(pieces.size());
-        for (std::uint32_t i = 0; i < pieces.size(); ++i) order[first[pieces[i].bound]++] = i;
+    // The shape ranking's top `keep` of the pieces offered to it: what scoring
+    // every piece and sorting would keep. Pieces come in rounds of increasing
+    // bounds, each round sorted by its runs' bounds; each piece's bound is
+    // sharpened from its frames' cells, and pieces are scored from their
+    // frames in order of that sharper bound, as soon as no piece not yet
+    // sharpened can undercut it, and until none left can beat the last kept.
+    class ClosestSelection {
+    public:
+        ClosestSelection(IndexSearch& search, std::size_t keep, const std::vector<long>& frequency,
+                         const std::vector<PartMask>& mask_of)
+            : search_(search), keep_(keep), frequency_(frequency), mask_of_(mask_of) {}
 
+        // next: the least bound, in direction cells, of any piece of a later
+        // round (~0u when none will come).
+        void offer(std::vector<Piece>& pieces, unsigned next) {
+            if (keep_ == 0) return;
+            std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
+            for (const Piece& piece : pieces) {
+                const unsigned at = piece.bound * kCellsPerArcCell;
+                score_up_to(at);
+                if (beyond(at)) return;
+                sharpen(piece);
+            }
+            score_up_to(next);
+        }
+
+        // The highest run bound, in arc cells, that can still beat the last kept.
+        unsigned reach() const {
+            if (best_.size() < keep_) return ~0u;
+            const double arc_cell = search_.bound_.degrees(kCellsPerArcCell);
+            return arc_cell > 0 ? static_cast<unsigned>(std::floor((best_.front().result.score + 1e-9) / arc_cell)) : ~0u;
+        }
+
+        // Scores what is left to score and hands the kept results out, in rank order.
+        void finish() {
+            score_up_to(~0u);
+            std::sort(best_.begin(), best_.end(), before);
+            for (Kept& k : best_) {
+                search_.out_.push_back(std::move(k.result));
+                search_.out_masks_.push_back(k.mask);
+            }
+            best_.clear();
+        }
+
+    private:
         struct Kept {
             SearchResult result;
             PartMask mask;
         };
-        const auto before = [](const Kept& a, const Kept& b) {
-            return ranks_before(a.result, b.result, RankMode::shape);
-        };
-        std::vector<Kept> best;  // a heap, the worst kept on top
+        static bool before(const Kept& a, const Kept& b) { return ranks_before(a.result, b.result, RankMode::shape); }
+
         // Bounds are exact in cells; the margin covers the scores' rounding.
-        const auto beyond = [&](unsigned cells) {
-            return best.size() == keep && bound_.degrees(cells) - 1e-9 > best.front().result.score;
-        };
-        using Sharpened = std::pair<std::uint16_t, std::uint32_t>;  // frame bound, piece
-        std::priority_queue<Sharpened, std::vector<Sharpened>, std::greater<Sharpened>> sharpened;
-        std::size_t next = 0;
-        for (;;) {
-            const unsigned next_bound = next < order.size() ? pieces[order[next]].bound : ~0u;
-            // Score what no piece still unsharpened can undercut.
-            while (!sharpened.empty() && sharpened.top().first <= next_bound) {
-                const auto [cells, i] = sharpened.top();
-                if (beyond(cells)) return finish_closest(best);
-                sharpened.pop();
-                const Piece& piece = pieces[i];
-                const PartMask mask = mask_of[piece.combination];
-                Kept k{make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
-                            frequency[piece.combination]),
-                       mask};
-                ++scored_;
-                const double enough = best.size() == keep ? best.front().result.score
-                                                          : std::numeric_limits<double>::infinity();
-                if (!scorer_->score(k.result, piece.clip, enough)) continue;
-                if (best.size() < keep) {
-                    best.push_back(std::move(k));
-                    std::push_heap(best.begin(), best.end(), before);
-                } else if (before(k, best.front())) {
-                    std::pop_heap(best.begin(), best.end(), before);
-                    best.back() = std::move(k);
-                    std::push_heap(best.begin(), best.end(), before);
-                }
-            }
-            if (next == order.size() || beyond(next_bound)) break;
-            const std::uint32_t i = order[next++];
-            const Piece& piece = pieces[i];
-            std::uint16_t cells = piece.bound;
-            if (index_.has_directions(piece.clip)) {
+        bool beyond(unsigned cells) const {
+            return best_.size() == keep_ && search_.bound_.degrees(cells) - 1e-9 > best_.front().result.score;
+        }
+
+        void sharpen(const Piece& piece) {
+            unsigned cells = piece.bound * kCellsPerArcCell;
+            if (search_.index_.has_directions(piece.clip)) {
                 // The frames' own cells: the run's arcs are each bone at its closest, on any frame.
                 unsigned least = ~0u;
                 for (std::int32_t f = piece.start_frame; f <= piece.end_frame && least > cells; ++f)
-                    least = std::min(least, bound_.frame(index_.directions(piece.clip, f)));
-                cells = static_cast<std::uint16_t>(std::max<unsigned>(cells, least));
+                    least = std::min(least, search_.bound_.frame(search_.index_.directions(piece.clip, f)));
+                cells = std::max(cells, least);
             }
-            sharpened.push({cells, i});
+            sharpened_.push({cells, piece});
         }
-        finish_closest(best);
-    }
 
-    template <typename Kept>
-    void finish_closest(std::vector<Kept>& best) {
-        std::sort(best.begin(), best.end(), [](const Kept& a, const Kept& b) {
-            return ranks_before(a.result, b.result, RankMode::shape);
-        });
-        for (Kept& k : best) {
-            out_.push_back(std::move(k.result));
-            out_masks_.push_back(k.mask);
+        // Scores the sharpened pieces whose bound is at most `limit`.
+        void score_up_to(unsigned limit) {
+            while (!sharpened_.empty() && sharpened_.top().cells <= limit) {
+                const Sharpened top = sharpened_.top();
+                if (beyond(top.cells)) {
+                    sharpened_ = {};  // nothing queued can make the cut any more
+                    return;
+                }
+                sharpened_.pop();
+                const Piece& piece = top.piece;
+                const PartMask mask = mask_of_[piece.combination];
+                Kept k{search_.make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                                    frequency_[piece.combination]),
+                       mask};
+                ++search_.scored_;
+                const double enough =
+                    best_.size() == keep_ ? best_.front().result.score : std::numeric_limits<double>::infinity();
+                if (!search_.scorer_->score(k.result, piece.clip, enough)) continue;
+                if (best_.size() < keep_) {
+                    best_.push_back(std::move(k));
+                    std::push_heap(best_.begin(), best_.end(), before);
+                } else if (before(k, best_.front())) {
+                    std::pop_heap(best_.begin(), best_.end(), before);
+                    best_.back() = std::move(k);
+                    std::push_heap(best_.begin(), best_.end(), before);
+                }
+            }
         }
-    }
+
+        struct Sharpened {
+            unsigned cells;  // the piece's bound from its frames, in direction cells
+            Piece piece;
+            bool operator>(const Sharpened& o) const { return cells > o.cells; }
+        };
+
+        IndexSearch& search_;
+        std::size_t keep_;
+        const std::vector<long>& frequency_;
+        const std::vector<PartMask>& mask_of_;
+        std::vector<Kept> best_;  // a heap, the worst kept on top
+        std::priority_queue<Sharpened, std::vector<Sharpened>, std::greater<Sharpened>> sharpened_;
+    };
 
     // Enumerates every result with exactly `level` matched parts; returns how many.
     long partial_level(int level) {
@@ -337,7 +408,7 @@ private:
                 const RunShape* run_shape = combos.shapes_begin(*c);
                 for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r, ++run_shape)
                     // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(*r, others, number, shape ? static_cast<std::uint16_t>(bound_.run(run_shape->data())) : std::uint16_t(0), pieces);
+                    pieces_outside(*r, others, number, shape ? run_bound(*run_shape) : std::uint16_t(0), pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
@@ -345,7 +416,9 @@ private:
         }
         const long n = static_cast<long>(pieces.size());
         if (options_.rank == RankMode::shape) {
-            take_closest(pieces, frequency, mask_of);
+            ClosestSelection selection(*this, std::min(room(), pieces.size()), frequency, mask_of);
+            selection.offer(pieces, ~0u);
+            selection.finish();
             return n;
         }
         // ranks_before's order, on the pieces' own fields (dense clip numbers

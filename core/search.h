@@ -25,7 +25,7 @@ struct ClipInterval {
     long end_frame;  // inclusive
     PartKey key;     // the key of the segment this came from
     // and its direction cells (Segment::directions); may be empty
-    std::vector<std::uint8_t> directions;
+    std::vector<std::uint16_t> directions;
 };
 
 class SegmentSource {

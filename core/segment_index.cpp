@@ -13,7 +13,7 @@ SegmentIndex::SegmentIndex() = default;
 SegmentIndex::~SegmentIndex() = default;
 
 void SegmentIndex::add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame,
-                       const std::uint8_t* directions) {
+                       const std::uint16_t* directions) {
     if (finished_) throw std::logic_error("SegmentIndex::add after finish()");
     constexpr long kMost = std::numeric_limits<std::int32_t>::max();
     if (start_frame < 0 || end_frame < 0 || start_frame > kMost || end_frame > kMost)
@@ -73,7 +73,7 @@ void SegmentIndex::finish() {
     }
     lay_out_directions();
     for (auto& list : pending_) std::vector<Pending>().swap(list);
-    std::vector<std::uint8_t>().swap(pending_directions_);
+    std::vector<DirectionCell>().swap(pending_directions_);
     finished_ = true;
 }
 
@@ -107,9 +107,9 @@ void SegmentIndex::lay_out_directions() {
             if (!directed_[c]) continue;
             for (auto i = clip_starts_[p][c]; i < clip_starts_[p][c + 1]; ++i) {
                 const Pending& s = pending_[p][i];
-                const std::uint8_t* from = pending_directions_.data() + s.directions;
+                const DirectionCell* from = pending_directions_.data() + s.directions;
                 for (std::int32_t f = s.start_frame; f <= s.end_frame; ++f, from += 2) {
-                    std::uint8_t* row = frame_directions_.data() + (clip_frames_[c] + std::size_t(f)) * kBoneCount;
+                    DirectionCell* row = frame_directions_.data() + (clip_frames_[c] + std::size_t(f)) * kBoneCount;
                     row[static_cast<int>(bones[0])] = from[0];
                     row[static_cast<int>(bones[1])] = from[1];
                 }
@@ -151,7 +151,7 @@ const CombinationIndex& SegmentIndex::combinations(PartMask parts) const {
 }
 
 std::size_t SegmentIndex::memory_bytes() const {
-    std::size_t bytes = clip_ids_.capacity() * sizeof(std::int64_t) + frame_directions_.capacity() +
+    std::size_t bytes = clip_ids_.capacity() * sizeof(std::int64_t) + frame_directions_.capacity() * sizeof(DirectionCell) +
                         clip_frames_.capacity() * sizeof(std::size_t) + directed_.capacity();
     for (int p = 0; p < kPartCount; ++p)
         bytes += segments_[p].capacity() * sizeof(IndexedSegment) +

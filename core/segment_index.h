@@ -21,6 +21,7 @@
 
 #include "part_keys.h"
 #include "roles.h"
+#include "shape_bounds.h"
 
 namespace posesketch {
 
@@ -48,10 +49,10 @@ public:
 
     // Adds one stored segment, in any order. Frames must fit 32 bits.
     // directions: the direction cells of the part's two bones on each of its
-    // frames (Segment::directions, 2 bytes a frame); a clip with a segment
+    // frames (Segment::directions, 2 a frame); a clip with a segment
     // given without them has no directions (has_directions).
     void add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame,
-             const std::uint8_t* directions = nullptr);
+             const std::uint16_t* directions = nullptr);
     // Lays the segments out; call once, after the last add(). Throws
     // std::runtime_error naming the part, clip and frames when a segment ends
     // before it starts or two segments of one part overlap (the index is
@@ -72,7 +73,7 @@ public:
     // every frame has a segment of every part (no minimum duration cut any
     // out) that came with its directions.
     bool has_directions(std::uint32_t clip) const { return directed_[clip] != 0; }
-    const std::uint8_t* directions(std::uint32_t clip, std::int32_t frame) const {
+    const DirectionCell* directions(std::uint32_t clip, std::int32_t frame) const {
         return frame_directions_.data() + (clip_frames_[clip] + static_cast<std::size_t>(frame)) * kBoneCount;
     }
 
@@ -94,12 +95,12 @@ private:
     };
     static constexpr std::size_t kNone = ~std::size_t(0);
     std::array<std::vector<Pending>, kPartCount> pending_;
-    std::vector<std::uint8_t> pending_directions_;
+    std::vector<DirectionCell> pending_directions_;
     std::vector<std::int64_t> clip_ids_;
     std::array<std::vector<IndexedSegment>, kPartCount> segments_;
     std::vector<std::size_t> clip_frames_;         // first frame's row in frame_directions_, per clip
     std::vector<std::uint8_t> directed_;           // per clip: has_directions
-    std::vector<std::uint8_t> frame_directions_;   // kBoneCount bytes a frame
+    std::vector<DirectionCell> frame_directions_;  // kBoneCount a frame
     std::array<std::vector<std::uint32_t>, kPartCount> clip_starts_;  // clip_count + 1 offsets
     mutable std::mutex combinations_mutex_;
     mutable std::array<std::unique_ptr<CombinationIndex>, 1u << kPartCount> combinations_;

@@ -20,8 +20,8 @@ struct Segment {
     long start_frame;  // 0-based
     long end_frame;    // inclusive
     // Per frame, the direction cells of the part's two bones (part_bones
-    // order): 2 bytes a frame; empty when the frames' directions were not given.
-    std::vector<std::uint8_t> directions;
+    // order, shape_bounds.h); empty when the frames' directions were not given.
+    std::vector<std::uint16_t> directions;
 };
 
 class SegmentBuilder {
@@ -42,7 +42,7 @@ private:
     long frame_ = 0;
     std::array<PartKey, kPartCount> key_{};
     std::array<long, kPartCount> start_{};
-    std::array<std::vector<std::uint8_t>, kPartCount> directions_;
+    std::array<std::vector<std::uint16_t>, kPartCount> directions_;
     bool directed_ = false;  // every frame so far came with directions
     void emit(int part, long end_frame);
 };

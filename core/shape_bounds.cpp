@@ -2,54 +2,53 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
 
 namespace posesketch {
 namespace {
 
-constexpr int kCap = kDirectionCells / 4;  // 90°
+constexpr int kArcCap = kArcCells / 4;  // 90°
 
-// A direction x of cell [d, d+1) counter-clockwise past the start of an arc
-// [0, e] lies at least d - e past its end and more than 255 - d before its start.
+// A direction x of arc cell [d, d+1) counter-clockwise past the start of an
+// arc [0, e] lies at least d - e past its end and more than 255 - d before
+// its start.
 struct DistanceTable {
     ArcDistanceTable distance;
     DistanceTable() {
-        for (int e = 0; e < kDirectionCells; ++e)
-            for (int d = 0; d < kDirectionCells; ++d) {
-                const int apart = (e == AngleArc::kWholeCircle || d <= e) ? 0 : std::min(d - e, kDirectionCells - 1 - d);
-                distance[e][d] = static_cast<std::uint8_t>(std::min(apart, kCap));
+        for (int e = 0; e < kArcCells; ++e)
+            for (int d = 0; d < kArcCells; ++d) {
+                const int apart = (e == AngleArc::kWholeCircle || d <= e) ? 0 : std::min(d - e, kArcCells - 1 - d);
+                distance[e][d] = static_cast<std::uint8_t>(std::min(apart, kArcCap));
             }
     }
 };
 
+long floor_div(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
 }  // namespace
 
-std::uint8_t direction_cell(double angle_deg) {
+DirectionCell direction_cell(double angle_deg) {
     if (std::isnan(angle_deg)) return 0;
     const double cell = std::floor(angle_deg / kDegreesPerCell);
     const double wrapped = cell - kDirectionCells * std::floor(cell / kDirectionCells);
-    return static_cast<std::uint8_t>(static_cast<int>(wrapped) & (kDirectionCells - 1));
+    return static_cast<DirectionCell>(static_cast<long>(wrapped) & (kDirectionCells - 1));
 }
 
-AngleArc arc_of_cells(const std::uint8_t* cells, std::size_t count, std::size_t stride) {
+AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride) {
     AngleArc arc;  // the whole circle
     if (count == 0) return arc;
-    int unwrapped = 0, low = 0, high = 0;
-    std::uint8_t last = cells[0];
+    long unwrapped = cells[0], low = unwrapped, high = unwrapped;
+    DirectionCell last = cells[0];
     for (std::size_t i = 1; i < count; ++i) {
-        const std::uint8_t c = cells[i * stride];
-        // The shorter way round from the last cell: -128..127 cells.
-        int step = (c - last) & (kDirectionCells - 1);
-        if (step >= kDirectionCells / 2) step -= kDirectionCells;
-        unwrapped += step;
+        const DirectionCell c = cells[i * stride];
+        unwrapped += static_cast<std::int16_t>(static_cast<DirectionCell>(c - last));  // the shorter way round
         low = std::min(low, unwrapped);
         high = std::max(high, unwrapped);
         last = c;
     }
-    const int extent = high - low + 1;  // cells low..high, each one cell wide
-    if (extent >= AngleArc::kWholeCircle) return arc;
-    arc.start = static_cast<std::uint8_t>((cells[0] + low) & (kDirectionCells - 1));
-    arc.extent = static_cast<std::uint8_t>(extent);
+    const long first = floor_div(low, kCellsPerArcCell), final = floor_div(high, kCellsPerArcCell);
+    if (final - first + 1 >= AngleArc::kWholeCircle) return arc;
+    arc.start = static_cast<std::uint8_t>(first & (kArcCells - 1));
+    arc.extent = static_cast<std::uint8_t>(final - first + 1);
     return arc;
 }
 
@@ -67,7 +66,9 @@ DrawingBounds::DrawingBounds(const Sketch& sketch) : table_(arc_distance_table()
         // A drawn bone of no length is 90° from everything: it bounds nothing.
         if (d->x == 0.0 && d->y == 0.0) continue;
         bone_[count_] = b;
-        cell_[count_++] = direction_cell(std::atan2(d->y, d->x) * 180.0 / 3.14159265358979323846);
+        cell_[count_] = direction_cell(std::atan2(d->y, d->x) * 180.0 / 3.14159265358979323846);
+        arc_cell_[count_] = static_cast<std::uint8_t>(cell_[count_] / kCellsPerArcCell);
+        ++count_;
     }
     degrees_per_cell_ = drawn ? kDegreesPerCell / drawn : 0.0;
 }

@@ -58,12 +58,14 @@ Statement prepare_segment_insert(sqlite3* db) {
 }
 
 void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment) {
+    thread_local std::vector<unsigned char> directions;
+    encode_direction_cells(segment.directions, directions);
     insert.bind(1, static_cast<std::int64_t>(segment.part))
         .bind(2, static_cast<std::int64_t>(segment.key))
         .bind(3, clip_id)
         .bind(4, static_cast<std::int64_t>(segment.start_frame))
         .bind(5, static_cast<std::int64_t>(segment.end_frame))
-        .bind_static_blob(6, segment.directions.data(), segment.directions.size());
+        .bind_static_blob(6, directions.data(), directions.size());
     insert.run();
 }
 

@@ -2,14 +2,17 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "database.h"
+#include "frame_encoding.h"
 
 namespace posesketch {
 
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     auto index = std::make_shared<SegmentIndex>();
     Statement rows(db, "SELECT part, key, clip_id, start_frame, end_frame, directions FROM segments");
+    std::vector<std::uint16_t> directions;
     while (rows.step()) {
         const std::int64_t part = rows.column_int64(0);
         if (part < 0 || part >= kPartCount) {
@@ -21,16 +24,16 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
         const std::int64_t clip = rows.column_int64(2);
         const long start = static_cast<long>(rows.column_int64(3)), end = static_cast<long>(rows.column_int64(4));
         // Two direction cells a frame; anything else would misplace every bound.
-        const auto* directions = static_cast<const std::uint8_t*>(rows.column_blob(5));
         const long bytes = static_cast<long>(rows.column_bytes(5));
-        if (end >= start && bytes != 2 * (end - start + 1)) {
+        if (end >= start && bytes != 4 * (end - start + 1)) {
             rows.reset();
             throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) + " (frames " +
                                      std::to_string(start) + ".." + std::to_string(end) + ") has " +
                                      std::to_string(bytes) + " bytes of directions, not " +
-                                     std::to_string(2 * (end - start + 1)) + "; rebuild the index");
+                                     std::to_string(4 * (end - start + 1)) + "; rebuild the index");
         }
-        index->add(static_cast<Part>(part), rows.column_int64(1), clip, start, end, directions);
+        decode_direction_cells(rows.column_blob(5), static_cast<std::size_t>(bytes), directions);
+        index->add(static_cast<Part>(part), rows.column_int64(1), clip, start, end, directions.data());
     }
     index->finish();
     return index;

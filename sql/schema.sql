@@ -127,16 +127,16 @@ CREATE TABLE frame_keys(
 -- (METHOD §3), shorter runs than the configured minimum left out. The primary
 -- key is the lookup order of sketch_search: (part, key), then time.
 -- directions holds, frame by frame, the cell of each of the part's two bones'
--- direction projected on the body's frontal plane, the circle cut into 256
--- cells of 1.40625° (core/shape_bounds.h; view segment_directions): what the
--- shape ranking bounds its scores with before it reads frame vectors.
+-- direction projected on the body's frontal plane, the circle cut into 65536
+-- cells (core/shape_bounds.h; view segment_directions): what the shape
+-- ranking bounds its scores with before it reads frame vectors.
 CREATE TABLE segments(
   part        INTEGER NOT NULL,             -- parts.part
   key         INTEGER NOT NULL,             -- packed as in frame_keys
   clip_id     INTEGER NOT NULL,
   start_frame INTEGER NOT NULL,             -- 0-based
   end_frame   INTEGER NOT NULL,             -- inclusive
-  directions  BLOB NOT NULL,                -- 2 bytes a frame: first bone's cell, second bone's
+  directions  BLOB NOT NULL,                -- per frame the two bones' cells, little-endian uint16 each
   PRIMARY KEY (part, key, clip_id, start_frame)
 ) WITHOUT ROWID;
 
@@ -159,21 +159,22 @@ CREATE VIEW part_segments(part, key, clip_id, start_frame, end_frame, frame_coun
          s.clip_id, s.start_frame, s.end_frame, s.end_frame - s.start_frame + 1
   FROM segments AS s JOIN parts AS p USING (part);
 
--- Each frame's direction cell per bone, from the segments, as the range of
--- angles it stands for: the bone's projection on the frontal plane, counter-
--- clockwise from the body's left, lies in [low_deg, high_deg). A bone seen
--- end-on has cell 0. Plain SQL: a byte of a blob is read through hex().
+-- Each frame's direction cell per bone, from the segments, with the range
+-- of angles it stands for: the bone's projection on the frontal plane,
+-- counter-clockwise from the body's left, lies in [low_deg, high_deg). A bone
+-- seen end-on has cell 0. Plain SQL: the blob's bytes are read through hex().
 CREATE VIEW segment_directions(clip_id, frame, part, bone, cell, low_deg, high_deg) AS
   WITH cells AS (
-    SELECT s.clip_id, k.frame, s.part, b.bone, b.name AS bone_name,
-           hex(substr(s.directions, 2 * (k.frame - s.start_frame) + (b.bone % 2) + 1, 1)) AS h
+    SELECT s.clip_id, k.frame, s.part, b.name AS bone,
+           hex(substr(s.directions, 4 * (k.frame - s.start_frame) + 2 * (b.bone % 2) + 1, 2)) AS h
     FROM segments AS s
     JOIN frame_keys AS k ON k.clip_id = s.clip_id AND k.frame BETWEEN s.start_frame AND s.end_frame
     JOIN bones AS b ON b.part = s.part),
-  numbered AS (
-    SELECT *, (instr('0123456789ABCDEF', substr(h, 1, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 2, 1)) - 1 AS cell
+  numbered AS (  -- h is the low byte's two hex digits, then the high byte's
+    SELECT *, ((instr('0123456789ABCDEF', substr(h, 3, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 4, 1)) - 1) * 256
+              + (instr('0123456789ABCDEF', substr(h, 1, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 2, 1)) - 1 AS cell
     FROM cells)
-  SELECT n.clip_id, n.frame, p.name, n.bone_name, n.cell, n.cell * 1.40625, (n.cell + 1) * 1.40625
+  SELECT n.clip_id, n.frame, p.name, n.bone, n.cell, n.cell * (360.0 / 65536), (n.cell + 1) * (360.0 / 65536)
   FROM numbered AS n JOIN parts AS p USING (part);
 
 -- The views below decode frame_vectors and need the extension loaded

@@ -265,5 +265,16 @@ TEST(Vectors, RootFirstThenBonesAsLittleEndianFloats) {
     EXPECT_THROW(decode_vectors(blob, sizeof blob - 4), std::invalid_argument);
 }
 
+TEST(DirectionCells, LittleEndianPairsThatReadBack) {
+    const std::vector<std::uint16_t> cells{0, 1, 0x1234, 65535};
+    std::vector<unsigned char> blob;
+    encode_direction_cells(cells, blob);
+    EXPECT_EQ(blob, (std::vector<unsigned char>{0, 0, 1, 0, 0x34, 0x12, 0xFF, 0xFF}));
+    std::vector<std::uint16_t> back{7};
+    decode_direction_cells(blob.data(), blob.size(), back);
+    EXPECT_EQ(back, cells);
+    EXPECT_THROW(decode_direction_cells(blob.data(), 3, back), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace posesketch

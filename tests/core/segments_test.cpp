@@ -225,14 +225,14 @@ TEST(MinSegmentFrames, BadFrameTimeIsAnErrorOnlyWhenItMatters) {
     EXPECT_THROW(min_segment_frames(0.1, -0.01), std::invalid_argument);
 }
 
-// Each segment carries its own frames' direction cells, two bytes a frame in
+// Each segment carries its own frames' direction cells, two a frame in
 // part_bones order, and none when no directions are given.
 TEST(SegmentBuilder, SegmentsCarryTheirOwnFramesDirectionCells) {
     const std::vector<FrameKeys> frames = uniform_frames({7, 7, 7, 3, 3});
     std::vector<std::array<double, kBoneCount>> directions(frames.size());
     for (std::size_t f = 0; f < frames.size(); ++f) {
-        directions[f].fill(10.0 * double(f));  // cells 0, 7, 14, 21, 28
-        directions[f][9] = -1.0;                // the head: just below left, cell 255
+        directions[f].fill(10.0 * double(f));  // cells 0, 1820, 3640, 5461, 7281 (of 65536)
+        directions[f][9] = -1.0;                // the head: just below left, cell 65353
     }
     directions[4][9] = std::nan("");  // seen end-on on the last frame: cell 0
     std::vector<Segment> out;
@@ -241,8 +241,8 @@ TEST(SegmentBuilder, SegmentsCarryTheirOwnFramesDirectionCells) {
     builder.finish();
     const auto torso = of_part(out, Part::torso);
     ASSERT_EQ(torso.size(), 2u);
-    EXPECT_EQ(torso[0].directions, (std::vector<std::uint8_t>{0, 255, 7, 255, 14, 255}));
-    EXPECT_EQ(torso[1].directions, (std::vector<std::uint8_t>{21, 255, 28, 0}));
+    EXPECT_EQ(torso[0].directions, (std::vector<std::uint16_t>{0, 65353, 1820, 65353, 3640, 65353}));
+    EXPECT_EQ(torso[1].directions, (std::vector<std::uint16_t>{5461, 65353, 7281, 0}));
 
     for (const Segment& s : build(frames, 1)) EXPECT_TRUE(s.directions.empty());
 }

@@ -1,69 +1,82 @@
 // Direction cells, the arcs they make over frames and the bounds they give
-// (shape_bounds.h), against hand-worked cells and a brute force over
-// directions.
+// (shape_bounds.h), against hand-worked cells, a brute force over directions
+// and the shape distance itself.
 #include "shape_bounds.h"
 
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+
+#include "frontal_projection.h"
+#include "ranking.h"
 
 namespace posesketch {
 namespace {
 
-AngleArc arc_of(const std::vector<std::uint8_t>& cells) { return arc_of_cells(cells.data(), cells.size(), 1); }
+constexpr double kDegreesPerArcCell = 360.0 / kArcCells;
+
+AngleArc arc_of(const std::vector<DirectionCell>& cells) { return arc_of_cells(cells.data(), cells.size(), 1); }
 
 // Whether a direction lies in the arc, written out without the library's arithmetic.
 bool inside(const AngleArc& arc, double angle_deg) {
     if (arc.whole()) return true;
-    double past = angle_deg - arc.start * kDegreesPerCell;
+    double past = angle_deg - arc.start * kDegreesPerArcCell;
     while (past < 0) past += 360;
     while (past >= 360) past -= 360;
-    return past <= arc.extent * kDegreesPerCell + 1e-9;
+    return past <= arc.extent * kDegreesPerArcCell + 1e-9;
 }
 
 double angle_between(double a, double b) { return std::fabs(std::remainder(a - b, 360.0)); }
 
 TEST(DirectionCell, FloorOfTheAngleInCellsAroundTheCircle) {
     EXPECT_EQ(direction_cell(0.0), 0);
-    EXPECT_EQ(direction_cell(45.0), 32);       // exactly 32 cells
-    EXPECT_EQ(direction_cell(46.0), 32);
-    EXPECT_EQ(direction_cell(-90.0), 192);
-    EXPECT_EQ(direction_cell(-0.001), 255);
-    EXPECT_EQ(direction_cell(360.0 + 46.0), 32);
+    EXPECT_EQ(direction_cell(45.0), 8192);
+    EXPECT_EQ(direction_cell(90.0 + 0.5 * kDegreesPerCell), 16384);
+    EXPECT_EQ(direction_cell(-90.0), 49152);
+    EXPECT_EQ(direction_cell(-1e-6), 65535);
+    EXPECT_EQ(direction_cell(360.0 + 45.0), 8192);
     EXPECT_EQ(direction_cell(std::nan("")), 0);
 }
 
-TEST(ArcOfCells, OneCellIsOneCellWide) {
-    EXPECT_EQ(arc_of({32}), (AngleArc{32, 1}));
-    EXPECT_TRUE(inside(arc_of({32}), 45.0));
-    EXPECT_TRUE(inside(arc_of({32}), 46.4));
-    EXPECT_FALSE(inside(arc_of({32}), 47.0));
+TEST(CellDistance, TheShorterWayRoundLessACellAndAtMostARightAngle) {
+    EXPECT_EQ(cell_distance(0, 0), 0u);
+    EXPECT_EQ(cell_distance(8192, 0), 8191u);
+    EXPECT_EQ(cell_distance(0, 8192), 8191u);
+    EXPECT_EQ(cell_distance(0, 65535), 0u);  // neighbours: their directions may touch
+    EXPECT_EQ(cell_distance(65000, 1000), 1535u);
+    EXPECT_EQ(cell_distance(0, 32768), kRightAngleCells);
+}
+
+TEST(ArcOfCells, OneCellLiesInOneArcCell) {
+    EXPECT_EQ(arc_of({8192}), (AngleArc{32, 1}));
+    EXPECT_TRUE(inside(arc_of({8192}), 45.0));
+    EXPECT_FALSE(inside(arc_of({8192}), 47.0));
 }
 
 TEST(ArcOfCells, ASlowTurnThroughTheBackStaysNarrow) {
-    // Cells 120..136 passing 128 (180°): 17 cells from 120, not most of the circle.
-    const AngleArc arc = arc_of({120, 124, 127, 130, 136, 133});
-    EXPECT_EQ(arc, (AngleArc{120, 17}));
-    // Passing 0: 250, 254, 3, 6 is 250 through 6.
-    EXPECT_EQ(arc_of({250, 254, 3, 6, 1}), (AngleArc{250, 13}));
+    // Through 180° (cell 32768): arc cells 121 to 132.
+    EXPECT_EQ(arc_of({31000, 32000, 33000, 34000, 33500}), (AngleArc{121, 12}));
+    // Through 0°: 64000 (arc cell 250) round to 1500 (arc cell 261, that is 5).
+    EXPECT_EQ(arc_of({64000, 65000, 500, 1500}), (AngleArc{250, 12}));
 }
 
-TEST(ArcOfCells, ReadsEveryStrideBytes) {
-    const std::uint8_t rows[] = {10, 99, 12, 99, 11, 99};
+TEST(ArcOfCells, ReadsEveryStrideCells) {
+    const DirectionCell rows[] = {2560, 9, 3072, 9, 2816, 9};  // arc cells 10, 12, 11
     EXPECT_EQ(arc_of_cells(rows, 3, 2), (AngleArc{10, 3}));
 }
 
 TEST(ArcOfCells, WholeCircleWhenEmptyOrSweptAround) {
     EXPECT_TRUE(arc_of({}).whole());
-    std::vector<std::uint8_t> sweep;
-    for (int c = 0; c <= 260; c += 20) sweep.push_back(std::uint8_t(c));  // ..., 240, 4: once round
+    std::vector<DirectionCell> sweep;
+    for (long c = 0; c <= 70000; c += 5000) sweep.push_back(DirectionCell(c & 0xFFFF));  // once round
     EXPECT_TRUE(arc_of(sweep).whole());
-    EXPECT_FALSE(arc_of({0, 100, 200}).whole());  // 201 cells: not yet round
+    EXPECT_FALSE(arc_of({0, 20000, 40000}).whole());  // 220°: not yet round
 }
 
-TEST(ArcOfCells, EveryCellAddedLiesInTheArc) {
+TEST(ArcOfCells, EveryDirectionAddedLiesInTheArc) {
     std::mt19937 rng(5);
     std::normal_distribution<double> step(0.0, 25.0);
     std::uniform_real_distribution<double> start(-540.0, 540.0);
@@ -71,25 +84,26 @@ TEST(ArcOfCells, EveryCellAddedLiesInTheArc) {
         std::vector<double> angles{start(rng)};
         const int n = 1 + static_cast<int>(rng() % 30);
         for (int i = 1; i < n; ++i) angles.push_back(angles.back() + step(rng));
-        std::vector<std::uint8_t> cells;
+        std::vector<DirectionCell> cells;
         for (double a : angles) cells.push_back(direction_cell(a));
         const AngleArc arc = arc_of(cells);
         for (double a : angles) ASSERT_TRUE(inside(arc, a)) << "trial " << trial << " angle " << a;
     }
 }
 
-TEST(ArcDistance, HandWorkedInCells) {
+TEST(ArcDistance, HandWorkedInArcCells) {
     const AngleArc arc{64, 32};  // 90° to 135°
-    EXPECT_EQ(arc_distance_cells(arc, direction_cell(100.0)), 0);
-    EXPECT_EQ(arc_distance_cells(arc, direction_cell(150.0)), 10);  // cell 106: 10 past the end
-    EXPECT_EQ(arc_distance_cells(arc, direction_cell(80.0)), 7);    // cell 56: more than 7 before the start
-    EXPECT_EQ(arc_distance_cells(arc, direction_cell(-60.0)), 64);  // 150° away, capped at 90°
-    EXPECT_EQ(arc_distance_cells(AngleArc{}, 17), 0);
+    const auto at = [](double deg) { return std::uint8_t(direction_cell(deg) / kCellsPerArcCell); };
+    EXPECT_EQ(arc_distance(arc, at(100.0)), 0);
+    EXPECT_EQ(arc_distance(arc, at(150.0)), 10);  // arc cell 106: 10 past the end
+    EXPECT_EQ(arc_distance(arc, at(80.0)), 7);    // arc cell 56: more than 7 before the start
+    EXPECT_EQ(arc_distance(arc, at(-60.0)), 64);  // 150° away, capped at 90°
+    EXPECT_EQ(arc_distance(AngleArc{}, 17), 0);
 }
 
-// The bound against the least angle to a dense sample of the arc, for
-// random directions of the drawn cell.
-TEST(ArcDistance, NeverAboveTheTrueDistanceNorNinetyDegrees) {
+// The arc bound against the least angle to a dense sample of the arc, for
+// random directions.
+TEST(ArcDistance, NeverAboveTheTrueDistanceNorARightAngle) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> direction(-360.0, 360.0);
     for (int trial = 0; trial < 3000; ++trial) {
@@ -97,14 +111,67 @@ TEST(ArcDistance, NeverAboveTheTrueDistanceNorNinetyDegrees) {
         const double d = direction(rng);
         double least = 180.0;
         for (int i = 0; i <= 4000; ++i) {
-            const double a = (arc.start + (arc.whole() ? 256.0 : arc.extent) * i / 4000.0) * kDegreesPerCell;
+            const double a = (arc.start + (arc.whole() ? 256.0 : arc.extent) * i / 4000.0) * kDegreesPerArcCell;
             least = std::min(least, angle_between(a, d));
         }
-        const double bound = arc_distance_cells(arc, direction_cell(d)) * kDegreesPerCell;
+        const double bound =
+            arc_distance(arc, std::uint8_t(direction_cell(d) / kCellsPerArcCell)) * kDegreesPerArcCell;
         EXPECT_LE(bound, least + 1e-9) << int(arc.start) << "+" << int(arc.extent) << " at " << d;
         EXPECT_LE(bound, 90.0);
-        EXPECT_GE(bound, std::min(least, 90.0) - 2 * kDegreesPerCell - 1e-9)
-            << "the bound loses at most a cell on each side";
+        EXPECT_GE(bound, std::min(least, 90.0) - 2 * kDegreesPerArcCell - 1e-9)
+            << "the bound loses at most an arc cell on each side";
+    }
+}
+
+// What the search relies on: on random frames and drawings, the frame bound
+// is at most the shape distance, and within a hundredth of a degree of it
+// when no drawn bone is 90° or more away; the bound of a run's arcs is at
+// most its frames' bounds.
+TEST(DrawingBounds, NeverAboveTheShapeDistance) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    for (int trial = 0; trial < 500; ++trial) {
+        Sketch sketch;
+        for (auto& j : sketch.joints)
+            if (rng() % 5) j = glm::dvec2(g(rng), g(rng));
+        if (trial % 7 == 0) sketch.joints[int(Role::right_elbow)] = sketch.joints[int(Role::right_shoulder)];
+        bool any = false;
+        for (int b = 0; b < kBoneCount; ++b) any |= sketch.bone(Bone(b)).has_value();
+        if (!any) continue;
+        const DrawingBounds bounds(sketch);
+        const UpAxis up = trial % 2 ? UpAxis::y : UpAxis::z;
+        std::vector<DirectionCell> cells;
+        unsigned least = ~0u;
+        for (int f = 0; f < 6; ++f) {
+            BoneFrame frame{};
+            for (auto& v : frame.bones) v = glm::vec3(g(rng), g(rng), g(rng));
+            if (f == 3) frame.bones[0] = glm::vec3(0, 0, 0);  // projects to a point
+            const glm::vec3 u = up == UpAxis::y ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+            glm::vec3 r(g(rng), g(rng), g(rng));
+            frame.root_vector = glm::normalize(r - u * glm::dot(r, u));
+            const auto angles = projected_bone_angles(frame, up);
+            std::array<DirectionCell, kBoneCount> row;
+            for (int b = 0; b < kBoneCount; ++b) row[b] = direction_cell(angles[b]);
+            cells.insert(cells.end(), row.begin(), row.end());
+            const unsigned bound = bounds.frame(row.data());
+            least = std::min(least, bound);
+            const double score = shape_distance(sketch, frame, up);
+            ASSERT_LE(bounds.degrees(bound), score + 1e-9) << "trial " << trial << " frame " << f;
+            // Tight unless some drawn bone is capped at 90°.
+            const FrontalPlane plane(frame.root_vector, up);
+            bool capped = false;
+            for (int b = 0; b < kBoneCount; ++b) {
+                const auto d = sketch.bone(Bone(b));
+                if (!d) continue;
+                const glm::dvec2 p = plane.project(frame.bones[b]);
+                capped |= glm::length(*d) == 0 || glm::length(p) == 0 ||
+                          angle_between(std::atan2(d->y, d->x) * 180 / M_PI, std::atan2(p.y, p.x) * 180 / M_PI) >= 89.99;
+            }
+            if (!capped) EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
+        }
+        std::array<AngleArc, kBoneCount> arcs;
+        for (int b = 0; b < kBoneCount; ++b) arcs[b] = arc_of_cells(cells.data() + b, 6, kBoneCount);
+        EXPECT_LE(bounds.run(arcs.data()), least) << "trial " << trial;
     }
 }
 

@@ -30,7 +30,7 @@ struct Connection {
 void add_segment(sqlite3* db, int part, std::int64_t key, std::int64_t clip, long start, long end) {
     Statement insert(db, "INSERT INTO segments VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     insert.bind(1, std::int64_t(part)).bind(2, key).bind(3, clip).bind(4, std::int64_t(start)).bind(5, std::int64_t(end));
-    const std::vector<unsigned char> directions(2 * static_cast<std::size_t>(end - start + 1), 0);
+    const std::vector<unsigned char> directions(4 * static_cast<std::size_t>(end - start + 1), 0);
     insert.bind_static_blob(6, directions.data(), directions.size());
     insert.run();
 }

@@ -106,7 +106,9 @@ void write_clips(sqlite3* db, const std::vector<SyntheticClip>& clips, const Ind
         SegmentBuilder builder(min_segment_frames(config.min_segment_seconds, c.frame_time), [&](const Segment& s) {
             segment.bind(1, std::int64_t(s.part)).bind(2, s.key).bind(3, c.id);
             segment.bind(4, std::int64_t(s.start_frame)).bind(5, std::int64_t(s.end_frame));
-            segment.bind_static_blob(6, s.directions.data(), s.directions.size()).run();
+            std::vector<unsigned char> directions;
+            encode_direction_cells(s.directions, directions);
+            segment.bind_static_blob(6, directions.data(), directions.size()).run();
         });
         for (std::size_t f = 0; f < c.frames.size(); ++f) {
             unsigned char blob[kVectorBlobSize];
