@@ -10,10 +10,11 @@
 #    and reused by later runs;
 #  - a fixed set of 55 drawings (bench/search/bench_sketches.h);
 #  - per database: sketch_search latency p50/p95/p99 (warm; the cold first
-#    search apart), selecting the plain columns, selecting * (scores read), and
-#    ranked by shape; the plain-SQL scan of frame_keys that answers the same
-#    full-match question, its p50 and its ratio to the search, and the number
-#    of full matches, checked against the scan's;
+#    search apart) with the default options (the shape ranking, 20°) and with
+#    {"rank": "paper"} (10°; the plain columns, and SELECT *, scores read);
+#    for each tolerance the plain-SQL scan of frame_keys that answers the
+#    same full-match question, its p50 and its ratio to the search, and the
+#    number of full matches, checked against the scan's;
 #  - latency by answer size: drawings grouped by their number of full matches.
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
@@ -53,32 +54,32 @@ results=$TMP/results.txt
 : >"$results"
 for i in "${!COPIES[@]}"; do
   copies=${COPIES[$i]} db=${DATABASES[$i]}
-  # The scan and the shape ranking take seconds a drawing at 10M frames: every fifth drawing there.
+  # The scans take seconds a drawing at 10M frames: every fifth drawing there.
   every=1
   ((copies >= 100)) && every=5
   say "bench: timing ${db##*/}"
-  "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" --shape-every "$every" \
+  "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" \
     --label "${copies}×" --per-sketch >>"$results"
 done
 
 frames_header='| corpus copies | frames | clips | segments | index MB | load ms | cold ms'
 echo
-echo "### Latency (ms) and the scan"
+echo "### Latency (ms) and the scans"
 echo
-echo "$frames_header | search p50 / p95 / p99 | SELECT * p50 / p95 / p99 | rank shape p50 / p95 / p99 | core p50 | scan p50 | scan / search | full matches median / max | answers checked |"
-echo "|---|---:|---:|---:|---:|---:|---:|---|---|---|---:|---:|---:|---|---|"
+echo "$frames_header | shape (default) p50 / p95 / p99 | its scan p50 | scan / shape | its full matches median / max | paper p50 / p95 / p99 | paper SELECT * p50 / p95 / p99 | paper core p50 | its scan p50 | scan / paper | its full matches median / max | answers checked |"
+echo "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|---|---:|---:|---:|---|---|"
 grep '^SUMMARY|' "$results" | sed 's/^SUMMARY|/|/'
 echo
 echo "### Search p50 (ms) by number of full matches"
 echo
-echo "| corpus copies | full matches | drawings | median of p50 | largest p50 | partial results enumerated (median) |"
-echo "|---|---|---:|---:|---:|---:|"
+echo "| corpus copies | ranking | full matches | drawings | median of p50 | largest p50 | partial results enumerated (median) |"
+echo "|---|---|---|---:|---:|---:|---:|"
 grep '^BUCKET|' "$results" | sed 's/^BUCKET|/|/'
 echo
 echo "### Per drawing (ms)"
 echo
-echo "| corpus copies | drawing | full matches | partial results | lowest level | core | search | SELECT * | rank shape | scan |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| corpus copies | drawing | shape: full matches | shape | its scan | paper: full matches | partial results | core | paper | SELECT * | its scan |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 grep '^SKETCH|' "$results" | sed 's/^SKETCH|/|/'
 
 if [[ -n ${COMPARE_EXTENSION:-} ]]; then

@@ -50,6 +50,8 @@ public:
 enum class RankMode { paper, shape };
 const char* rank_mode_name(RankMode m);
 
+// A struct's defaults are the paper's ranking, which needs no frames; what
+// sketch_search uses without options is default_search_options().
 struct SearchOptions {
     long limit = 100;
     long min_frames = 1;
@@ -58,14 +60,14 @@ struct SearchOptions {
     bool canvas_coordinates = false;
 };
 
-// The default ranking is the paper's. The shape ranking finds drawn frames
-// several times as often (bench/quality: hit@10 66.5% against 11.8% at 10° of
-// drawing jitter) but scores every full match from its frame vectors, which
-// costs milliseconds to seconds on large databases (bench/search), so it is
-// asked for with {"rank": "shape"} until it meets the latency goal. Without
-// tolerance_deg the tolerance follows the rank: 10° for the paper's (it only
-// gets worse wider), 20° for the shape ranking (drawings with more jitter keep
-// their key, at 1.7 points of hit@10 on the least jittered ones).
+// The default ranking is the shape ranking: it finds drawn frames several
+// times as often as the paper's (bench/quality: hit@10 66.5% against 11.8% at
+// 10° of drawing jitter), and its bounds (shape_bounds.h) keep it within the
+// search's latency goal (bench/search). {"rank": "paper"} asks for the
+// paper's. Without tolerance_deg the tolerance follows the rank: 10° for the
+// paper's (it only gets worse wider), 20° for the shape ranking (drawings with
+// more jitter keep their key, at 1.7 points of hit@10 on the least jittered
+// ones).
 double default_tolerance_deg(RankMode rank);
 SearchOptions default_search_options();
 

@@ -61,7 +61,7 @@ double default_tolerance_deg(RankMode rank) {
 
 SearchOptions default_search_options() {
     SearchOptions options;
-    options.rank = RankMode::paper;
+    options.rank = RankMode::shape;
     options.tolerance_deg = default_tolerance_deg(options.rank);
     return options;
 }

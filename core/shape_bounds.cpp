@@ -6,8 +6,6 @@
 namespace posesketch {
 namespace {
 
-constexpr int kArcCap = kArcCells / 4;  // 90°
-
 // A direction x of arc cell [d, d+1) counter-clockwise past the start of an
 // arc [0, e] lies at least d - e past its end and more than 255 - d before
 // its start.
@@ -17,7 +15,7 @@ struct DistanceTable {
         for (int e = 0; e < kArcCells; ++e)
             for (int d = 0; d < kArcCells; ++d) {
                 const int apart = (e == AngleArc::kWholeCircle || d <= e) ? 0 : std::min(d - e, kArcCells - 1 - d);
-                distance[e][d] = static_cast<std::uint8_t>(std::min(apart, kArcCap));
+                distance[e][d] = static_cast<std::uint8_t>(apart);
             }
     }
 };
@@ -35,11 +33,12 @@ DirectionCell direction_cell(double angle_deg) {
 
 AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride) {
     AngleArc arc;  // the whole circle
-    if (count == 0) return arc;
+    if (count == 0 || cells[0] == 0) return arc;
     long unwrapped = cells[0], low = unwrapped, high = unwrapped;
     DirectionCell last = cells[0];
     for (std::size_t i = 1; i < count; ++i) {
         const DirectionCell c = cells[i * stride];
+        if (c == 0) return arc;
         unwrapped += static_cast<std::int16_t>(static_cast<DirectionCell>(c - last));  // the shorter way round
         low = std::min(low, unwrapped);
         high = std::max(high, unwrapped);

@@ -10,9 +10,10 @@
 // and so a bound within a few thousandths of a degree of it. Over a run of
 // frames a bone's cells make an arc, kept coarser (256ths of the circle, one
 // byte each for start and extent) for scanning many runs: the run's bound.
-// Every bound is capped at 90°: a bone that projects to a point (pointing
-// straight at the viewer) scores 90° whatever is drawn, and its cell (0) says
-// nothing.
+// A bone that projects to a point (pointing straight at the viewer) scores 90°
+// whatever is drawn and gets cell 0, which is also the cell of directions
+// within 0.0055° above the left: a frame's cell 0 bounds at most 90°, and an
+// arc through cell 0 is the whole circle.
 #pragma once
 
 #include <array>
@@ -33,12 +34,14 @@ constexpr unsigned kRightAngleCells = kDirectionCells / 4;
 // 65536; 0 for NaN (no direction).
 DirectionCell direction_cell(double angle_deg);
 
-// The least angle, in cells, between a direction of cell `a` and one of cell
-// `b`, capped at 90°.
-inline unsigned cell_distance(DirectionCell a, DirectionCell b) {
-    const int apart = static_cast<std::int16_t>(static_cast<DirectionCell>(a - b));  // the shorter way round
+// A lower bound, in cells, of the angle between a direction of cell `drawn`
+// and the bone whose cell on a frame is `frame`: the angle between the cells
+// less one, at most 90° for cell 0 (the bone may have had no direction).
+inline unsigned cell_distance(DirectionCell drawn, DirectionCell frame) {
+    const int apart = static_cast<std::int16_t>(static_cast<DirectionCell>(drawn - frame));  // the shorter way round
     const unsigned cells = static_cast<unsigned>(apart < 0 ? -apart : apart);
-    return cells == 0 ? 0 : (cells - 1 < kRightAngleCells ? cells - 1 : kRightAngleCells);
+    const unsigned least = cells == 0 ? 0 : cells - 1;
+    return frame == 0 && least > kRightAngleCells ? kRightAngleCells : least;
 }
 
 // Coarse cells for arcs: 256 to the circle, a direction cell's top byte.
@@ -58,12 +61,13 @@ struct AngleArc {
 
 // The arc holding `count` direction cells read `stride` cells apart, as a
 // bone turns through them frame by frame: each cell is unwrapped against the
-// one before, so a bone turning slowly through ±180° keeps a narrow arc.
+// one before, so a bone turning slowly through ±180° keeps a narrow arc. The
+// whole circle when a cell is 0 (maybe no direction).
 AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride);
 
 // A lower bound, in arc cells, of the angle between any direction of arc
-// cell `drawn` and any direction of the arc, capped at 64 (90°): row
-// arc.extent, column (drawn - arc.start) mod 256 of a table made once.
+// cell `drawn` and any direction of the arc: row arc.extent, column
+// (drawn - arc.start) mod 256 of a table made once.
 using ArcDistanceTable = std::uint8_t[kArcCells][kArcCells];
 const ArcDistanceTable& arc_distance_table();
 inline std::uint8_t arc_distance(const ArcDistanceTable& table, const AngleArc& arc, std::uint8_t drawn) {
@@ -88,7 +92,7 @@ public:
     }
     unsigned frame(const DirectionCell* cells) const {
         unsigned sum = 0;
-        for (int i = 0; i < count_; ++i) sum += cell_distance(cells[bone_[i]], cell_[i]);
+        for (int i = 0; i < count_; ++i) sum += cell_distance(cell_[i], cells[bone_[i]]);
         return sum;
     }
     double degrees(unsigned cells) const { return cells * degrees_per_cell_; }

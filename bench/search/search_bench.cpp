@@ -1,11 +1,13 @@
-// posesketch-bench-search DB [--repeat N] [--brute-every K] [--shape-every K]
+// posesketch-bench-search DB [--repeat N] [--brute-every K]
 //                         [--label TEXT] [--per-sketch] [--dump-sketches FILE] [--profile NAME]
 //
 // Times sketch_search on one database over the fixed set of drawings
-// (bench_sketches.h), through SQL as a user calls it, and in the same run the
-// plain-SQL scan of frame_keys that answers the same full-match question
-// (brute_force_query.h). Prints markdown table rows (see bench/search.sh):
-// one summary row, then one row per size of answer.
+// (bench_sketches.h), through SQL as a user calls it: with the default
+// options (the shape ranking, 20° tolerance) and with {"rank": "paper"}
+// (10°); and in the same run, for each tolerance, the plain-SQL scan of
+// frame_keys that answers the same full-match question (brute_force_query.h).
+// Prints markdown table rows (see bench/search.sh): one summary row, then
+// one row per size of answer for each ranking.
 //
 // The first search of a connection reads the segments into memory; it is
 // reported on its own (cold) and every later search is timed warm.
@@ -44,7 +46,6 @@ struct Args {
     std::string db;
     int repeat = 5;
     int brute_every = 1;
-    int shape_every = 1;
     std::string label;
     std::string dump_sketches;  // write the drawings here, one JSON object a line, and stop
     bool per_sketch = false;    // also one row per drawing
@@ -61,7 +62,6 @@ Args parse_args(int argc, char** argv) {
         };
         if (s == "--repeat") a.repeat = std::stoi(value());
         else if (s == "--brute-every") a.brute_every = std::stoi(value());
-        else if (s == "--shape-every") a.shape_every = std::stoi(value());
         else if (s == "--label") a.label = value();
         else if (s == "--dump-sketches") a.dump_sketches = value();
         else if (s == "--per-sketch") a.per_sketch = true;
@@ -69,9 +69,9 @@ Args parse_args(int argc, char** argv) {
         else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
         else throw std::invalid_argument("unknown argument " + s);
     }
-    if (a.db.empty() || a.repeat < 1 || a.brute_every < 1 || a.shape_every < 1)
+    if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
         throw std::invalid_argument(
-            "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--shape-every K] [--label TEXT] "
+            "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT] "
             "[--per-sketch] [--dump-sketches FILE]");
     return a;
 }
@@ -174,23 +174,33 @@ int run(const Args& args) {
         sqlite3_close_v2(db);
         return 0;
     }
-    std::vector<SearchCounts> counts(sketches.size());
+    // Answer sizes from the core, at each ranking's default tolerance.
+    const SearchOptions paper_options = parse_search_options(R"({"rank": "paper"})");
+    const SearchOptions shape_options = default_search_options();
+    std::vector<SearchCounts> counts(sketches.size()), shape_counts(sketches.size());
     std::vector<double> core_ms;
     std::vector<std::vector<double>> core_by_sketch(sketches.size());
     for (int r = 0; r < 2; ++r)
         for (std::size_t i = 0; i < sketches.size(); ++i) {
             const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
             t = Clock::now();
-            search(sketch, SearchOptions{}, config, *index, nullptr, &counts[i]);
+            search(sketch, paper_options, config, *index, nullptr, &counts[i]);
             if (r == 1) {  // the first round builds the combination indexes
                 core_ms.push_back(ms_since(t));
                 core_by_sketch[i].push_back(core_ms.back());
             }
         }
+    for (std::size_t i = 0; i < sketches.size(); ++i) {
+        SearchOptions o = paper_options;  // the same matches, without frames to score
+        o.tolerance_deg = shape_options.tolerance_deg;
+        search(parse_sketch_json(sketches[i].joints_json), o, config, *index, nullptr, &shape_counts[i]);
+    }
 
-    Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
-    Statement all(db, "SELECT * FROM sketch_search(?1)");
-    Statement shape(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"shape\"}')");
+    Statement shape(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
+    Statement plain(db,
+                    "SELECT rank, clip_id, start_frame, end_frame, parts, frequency "
+                    "FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
+    Statement all(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
 
     // Cold: the connection's first search reads the segments.
     plain.bind_text(1, sketches[0].joints_json);
@@ -201,106 +211,125 @@ int run(const Args& args) {
     for (const auto& s : sketches) {
         plain.bind_text(1, s.joints_json);
         run_to_end(plain);
+        shape.bind_text(1, s.joints_json);
+        run_to_end(shape);
     }
 
     std::vector<double> plain_ms, all_ms, shape_ms;
     std::vector<std::vector<double>> plain_by_sketch(sketches.size()), all_by_sketch(sketches.size()),
         shape_by_sketch(sketches.size());
+    const auto time = [&](Statement& statement, const std::string& joints, std::vector<double>& all_times,
+                          std::vector<double>& of_sketch) {
+        statement.bind_text(1, joints);
+        const auto start = Clock::now();
+        run_to_end(statement);
+        all_times.push_back(ms_since(start));
+        of_sketch.push_back(all_times.back());
+    };
     for (int r = 0; r < args.repeat; ++r)
         for (std::size_t i = 0; i < sketches.size(); ++i) {
-            const auto& s = sketches[i];
-            plain.bind_text(1, s.joints_json);
-            t = Clock::now();
-            run_to_end(plain);
-            plain_ms.push_back(ms_since(t));
-            plain_by_sketch[i].push_back(plain_ms.back());
-            all.bind_text(1, s.joints_json);
-            t = Clock::now();
-            run_to_end(all);
-            all_ms.push_back(ms_since(t));
-            all_by_sketch[i].push_back(all_ms.back());
+            time(shape, sketches[i].joints_json, shape_ms, shape_by_sketch[i]);
+            time(plain, sketches[i].joints_json, plain_ms, plain_by_sketch[i]);
+            time(all, sketches[i].joints_json, all_ms, all_by_sketch[i]);
         }
-    // The shape ranking scores every full match: once per drawing (every K-th).
-    for (std::size_t i = 0; i < sketches.size(); i += args.shape_every) {
-        shape.bind_text(1, sketches[i].joints_json);
-        t = Clock::now();
-        run_to_end(shape);
-        shape_ms.push_back(ms_since(t));
-        shape_by_sketch[i].push_back(shape_ms.back());
-    }
 
-    // The scan, once per drawing (every K-th one on large databases).
-    std::vector<double> brute_ms, ratio;
-    std::vector<double> brute_by_sketch(sketches.size(), -1.0);
-    long checked = 0, mismatched = 0;
+    // The scans, once per drawing (every K-th one on large databases), at
+    // each ranking's tolerance: their rows are exactly the full matches.
+    struct Scan {
+        std::vector<double> ms, ratio, by_sketch;
+        long checked = 0, mismatched = 0;
+    };
     const bool comparable = config.min_segment_seconds == 0.0;
-    for (std::size_t i = 0; i < sketches.size(); i += args.brute_every) {
-        const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
-        Statement scan(db, brute_force_full_matches_sql(sketch, config, SearchOptions{}.tolerance_deg).c_str());
-        t = Clock::now();
-        const long rows = run_to_end(scan);
-        brute_ms.push_back(ms_since(t));
-        brute_by_sketch[i] = brute_ms.back();
-        ratio.push_back(brute_ms.back() / percentile(plain_by_sketch[i], 0.5));
-        if (comparable) {
-            ++checked;
-            if (rows != counts[i].full_matches) {
-                ++mismatched;
-                std::fprintf(stderr, "bench: %s: scan found %ld full matches, the search %ld\n",
-                             sketches[i].name.c_str(), rows, counts[i].full_matches);
+    const auto scan_all = [&](double tolerance, const std::vector<SearchCounts>& expected,
+                              const std::vector<std::vector<double>>& search_times) {
+        Scan out;
+        out.by_sketch.assign(sketches.size(), -1.0);
+        for (std::size_t i = 0; i < sketches.size(); i += args.brute_every) {
+            const Sketch sketch = parse_sketch_json(sketches[i].joints_json);
+            Statement scan(db, brute_force_full_matches_sql(sketch, config, tolerance).c_str());
+            const auto start = Clock::now();
+            const long rows = run_to_end(scan);
+            out.ms.push_back(ms_since(start));
+            out.by_sketch[i] = out.ms.back();
+            out.ratio.push_back(out.ms.back() / percentile(search_times[i], 0.5));
+            if (comparable) {
+                ++out.checked;
+                if (rows != expected[i].full_matches) {
+                    ++out.mismatched;
+                    std::fprintf(stderr, "bench: %s at %g°: scan found %ld full matches, the search %ld\n",
+                                 sketches[i].name.c_str(), tolerance, rows, expected[i].full_matches);
+                }
             }
         }
-    }
+        return out;
+    };
+    const Scan paper_scan = scan_all(paper_options.tolerance_deg, counts, plain_by_sketch);
+    const Scan shape_scan = scan_all(shape_options.tolerance_deg, shape_counts, shape_by_sketch);
+    const long checked = paper_scan.checked + shape_scan.checked;
+    const long mismatched = paper_scan.mismatched + shape_scan.mismatched;
 
-    std::vector<double> full_sizes;
-    for (const auto& c : counts) full_sizes.push_back(double(c.full_matches));
+    const auto sizes = [](const std::vector<SearchCounts>& of) {
+        std::vector<double> out;
+        for (const auto& c : of) out.push_back(double(c.full_matches));
+        return out;
+    };
+    const std::vector<double> full_sizes = sizes(counts), shape_sizes = sizes(shape_counts);
     const Latency p = summarize(plain_ms), a = summarize(all_ms), s = summarize(shape_ms), c = summarize(core_ms);
     const std::string label = args.label.empty() ? args.db : args.label;
-    // Summary row: | db | frames | clips | segments | index MB | load | cold | plain p50/p95/p99 | * p50/p95/p99 |
-    //              shape p50/p95/p99 | core p50 | scan p50 | scan/search | full matches median/max | checked |
-    std::printf("SUMMARY| %s | %s | %s | %s | %s | %s | %s | %s / %s / %s | %s / %s / %s | %s / %s / %s | %s | %s | %s× | %s / %s | %s |\n",
+    // Summary row: | db | frames | clips | segments | index MB | load | cold |
+    //   shape p50/p95/p99 | its scan p50 | scan/shape | its full matches median/max |
+    //   paper p50/p95/p99 | SELECT * p50/p95/p99 | core p50 | its scan p50 | scan/paper | its full matches | checked |
+    std::printf("SUMMARY| %s | %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s× | %s / %s | %s / %s / %s | %s / %s / %s | %s | %s | %s× | %s / %s | %s |\n",
                 label.c_str(), grouped(frames).c_str(), grouped(clips).c_str(),
                 grouped(long(index->segment_count())).c_str(), fmt(index->memory_bytes() / 1e6, 0).c_str(),
-                fmt(load_ms, 0).c_str(), fmt(cold_ms, 0).c_str(), fmt(p.p50, 3).c_str(), fmt(p.p95, 3).c_str(),
+                fmt(load_ms, 0).c_str(), fmt(cold_ms, 0).c_str(), fmt(s.p50, 3).c_str(), fmt(s.p95, 3).c_str(),
+                fmt(s.p99, 3).c_str(), fmt(percentile(shape_scan.ms, 0.5), 0).c_str(),
+                fmt(percentile(shape_scan.ratio, 0.5), 0).c_str(), grouped(long(percentile(shape_sizes, 0.5))).c_str(),
+                grouped(long(percentile(shape_sizes, 1.0))).c_str(), fmt(p.p50, 3).c_str(), fmt(p.p95, 3).c_str(),
                 fmt(p.p99, 3).c_str(), fmt(a.p50).c_str(), fmt(a.p95).c_str(), fmt(a.p99).c_str(),
-                fmt(s.p50).c_str(), fmt(s.p95).c_str(), fmt(s.p99).c_str(), fmt(c.p50, 3).c_str(),
-                fmt(percentile(brute_ms, 0.5), 0).c_str(), fmt(percentile(ratio, 0.5), 0).c_str(),
-                grouped(long(percentile(full_sizes, 0.5))).c_str(),
+                fmt(c.p50, 3).c_str(), fmt(percentile(paper_scan.ms, 0.5), 0).c_str(),
+                fmt(percentile(paper_scan.ratio, 0.5), 0).c_str(), grouped(long(percentile(full_sizes, 0.5))).c_str(),
                 grouped(long(percentile(full_sizes, 1.0))).c_str(),
                 comparable ? (std::to_string(checked - mismatched) + " of " + std::to_string(checked) + " equal").c_str()
                            : "n/a (min segment duration)");
 
     // By answer size: median over the drawings of each one's median latency.
-    std::map<long, std::vector<std::size_t>> buckets;
-    for (std::size_t i = 0; i < sketches.size(); ++i) {
-        long lo = 0;
-        if (counts[i].full_matches > 0) {
-            lo = 1;
-            while (lo * 10 <= counts[i].full_matches) lo *= 10;
+    const auto by_answer_size = [&](const char* ranking, const std::vector<SearchCounts>& of,
+                                    const std::vector<std::vector<double>>& times) {
+        std::map<long, std::vector<std::size_t>> buckets;
+        for (std::size_t i = 0; i < sketches.size(); ++i) {
+            long lo = 0;
+            if (of[i].full_matches > 0) {
+                lo = 1;
+                while (lo * 10 <= of[i].full_matches) lo *= 10;
+            }
+            buckets[lo].push_back(i);
         }
-        buckets[lo].push_back(i);
-    }
-    for (const auto& [lo, members] : buckets) {
-        std::vector<double> plain_med, partial;
-        for (std::size_t i : members) {
-            plain_med.push_back(percentile(plain_by_sketch[i], 0.5));
-            partial.push_back(double(counts[i].partial_matches));
+        for (const auto& [lo, members] : buckets) {
+            std::vector<double> med, partial;
+            for (std::size_t i : members) {
+                med.push_back(percentile(times[i], 0.5));
+                partial.push_back(double(of[i].partial_matches));
+            }
+            std::printf("BUCKET| %s | %s | %s | %zu | %s | %s | %s |\n", label.c_str(), ranking,
+                        answer_bucket(members.empty() ? 0 : of[members[0]].full_matches).c_str(), members.size(),
+                        fmt(percentile(med, 0.5), 3).c_str(), fmt(percentile(med, 1.0), 3).c_str(),
+                        grouped(long(percentile(partial, 0.5))).c_str());
         }
-        std::printf("BUCKET| %s | %s | %zu | %s | %s | %s |\n", label.c_str(),
-                    answer_bucket(members.empty() ? 0 : counts[members[0]].full_matches).c_str(), members.size(),
-                    fmt(percentile(plain_med, 0.5), 3).c_str(), fmt(percentile(plain_med, 1.0), 3).c_str(),
-                    grouped(long(percentile(partial, 0.5))).c_str());
-    }
+    };
+    by_answer_size("shape (default)", shape_counts, shape_by_sketch);
+    by_answer_size("paper", counts, plain_by_sketch);
     if (args.per_sketch)
         for (std::size_t i = 0; i < sketches.size(); ++i)
-            std::printf("SKETCH| %s | %s | %s | %s | %d | %s | %s | %s | %s | %s |\n", label.c_str(),
-                        sketches[i].name.c_str(), grouped(counts[i].full_matches).c_str(),
-                        grouped(counts[i].partial_matches).c_str(), counts[i].lowest_level,
+            std::printf("SKETCH| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", label.c_str(),
+                        sketches[i].name.c_str(), grouped(shape_counts[i].full_matches).c_str(),
+                        fmt(percentile(shape_by_sketch[i], 0.5), 3).c_str(),
+                        shape_scan.by_sketch[i] < 0 ? "" : fmt(shape_scan.by_sketch[i], 0).c_str(),
+                        grouped(counts[i].full_matches).c_str(), grouped(counts[i].partial_matches).c_str(),
                         fmt(percentile(core_by_sketch[i], 0.5), 3).c_str(),
                         fmt(percentile(plain_by_sketch[i], 0.5), 3).c_str(),
                         fmt(percentile(all_by_sketch[i], 0.5), 2).c_str(),
-                        shape_by_sketch[i].empty() ? "" : fmt(percentile(shape_by_sketch[i], 0.5), 1).c_str(),
-                        brute_by_sketch[i] < 0 ? "" : fmt(brute_by_sketch[i], 0).c_str());
+                        paper_scan.by_sketch[i] < 0 ? "" : fmt(paper_scan.by_sketch[i], 0).c_str());
     sqlite3_close_v2(db);  // the statements above finalize after this
     return mismatched ? 2 : 0;
 }

@@ -717,9 +717,9 @@ TEST(SearchOptionsParse, DefaultsAndEveryOption) {
         const SearchOptions d = parse_search_options(empty);
         EXPECT_EQ(d.limit, 100) << empty;
         EXPECT_EQ(d.min_frames, 1);
-        // The default: the paper's ranking with its 10° tolerance.
-        EXPECT_DOUBLE_EQ(d.tolerance_deg, 10.0);
-        EXPECT_EQ(d.rank, RankMode::paper);
+        // The default: the shape ranking with its 20° tolerance.
+        EXPECT_DOUBLE_EQ(d.tolerance_deg, 20.0);
+        EXPECT_EQ(d.rank, RankMode::shape);
         EXPECT_FALSE(d.canvas_coordinates);
     }
     // Without tolerance_deg the tolerance follows the rank; a given one is kept.

@@ -41,13 +41,20 @@ TEST(DirectionCell, FloorOfTheAngleInCellsAroundTheCircle) {
     EXPECT_EQ(direction_cell(std::nan("")), 0);
 }
 
-TEST(CellDistance, TheShorterWayRoundLessACellAndAtMostARightAngle) {
-    EXPECT_EQ(cell_distance(0, 0), 0u);
-    EXPECT_EQ(cell_distance(8192, 0), 8191u);
-    EXPECT_EQ(cell_distance(0, 8192), 8191u);
-    EXPECT_EQ(cell_distance(0, 65535), 0u);  // neighbours: their directions may touch
+TEST(CellDistance, TheShorterWayRoundLessACell) {
+    EXPECT_EQ(cell_distance(5, 5), 0u);
+    EXPECT_EQ(cell_distance(8192, 1), 8190u);
+    EXPECT_EQ(cell_distance(1, 8192), 8190u);
+    EXPECT_EQ(cell_distance(1, 65535), 1u);
+    EXPECT_EQ(cell_distance(65535, 1), 1u);
     EXPECT_EQ(cell_distance(65000, 1000), 1535u);
-    EXPECT_EQ(cell_distance(0, 32768), kRightAngleCells);
+    EXPECT_EQ(cell_distance(0, 32768), 32767u);  // opposite directions: 180° less a cell
+}
+
+TEST(CellDistance, AFramesCellZeroBoundsAtMostARightAngle) {
+    EXPECT_EQ(cell_distance(32768, 0), kRightAngleCells);  // the bone may have had no direction: 90°
+    EXPECT_EQ(cell_distance(1000, 0), 999u);
+    EXPECT_EQ(cell_distance(0, 0), 0u);
 }
 
 TEST(ArcOfCells, OneCellLiesInOneArcCell) {
@@ -68,12 +75,14 @@ TEST(ArcOfCells, ReadsEveryStrideCells) {
     EXPECT_EQ(arc_of_cells(rows, 3, 2), (AngleArc{10, 3}));
 }
 
-TEST(ArcOfCells, WholeCircleWhenEmptyOrSweptAround) {
+TEST(ArcOfCells, WholeCircleWhenEmptySweptAroundOrThroughCellZero) {
     EXPECT_TRUE(arc_of({}).whole());
+    EXPECT_TRUE(arc_of({100, 0, 101}).whole());  // a frame that may have had no direction
+    EXPECT_TRUE(arc_of({0}).whole());
     std::vector<DirectionCell> sweep;
-    for (long c = 0; c <= 70000; c += 5000) sweep.push_back(DirectionCell(c & 0xFFFF));  // once round
+    for (long c = 1; c <= 70001; c += 5000) sweep.push_back(DirectionCell(c & 0xFFFF));  // once round
     EXPECT_TRUE(arc_of(sweep).whole());
-    EXPECT_FALSE(arc_of({0, 20000, 40000}).whole());  // 220°: not yet round
+    EXPECT_FALSE(arc_of({1, 20000, 40000}).whole());  // 220°: not yet round
 }
 
 TEST(ArcOfCells, EveryDirectionAddedLiesInTheArc) {
@@ -97,13 +106,13 @@ TEST(ArcDistance, HandWorkedInArcCells) {
     EXPECT_EQ(arc_distance(arc, at(100.0)), 0);
     EXPECT_EQ(arc_distance(arc, at(150.0)), 10);  // arc cell 106: 10 past the end
     EXPECT_EQ(arc_distance(arc, at(80.0)), 7);    // arc cell 56: more than 7 before the start
-    EXPECT_EQ(arc_distance(arc, at(-60.0)), 64);  // 150° away, capped at 90°
+    EXPECT_EQ(arc_distance(arc, at(-60.0)), 106);  // arc cell 213: 106 before the start (150°, less a cell)
     EXPECT_EQ(arc_distance(AngleArc{}, 17), 0);
 }
 
 // The arc bound against the least angle to a dense sample of the arc, for
 // random directions.
-TEST(ArcDistance, NeverAboveTheTrueDistanceNorARightAngle) {
+TEST(ArcDistance, NeverAboveTheTrueDistance) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> direction(-360.0, 360.0);
     for (int trial = 0; trial < 3000; ++trial) {
@@ -117,16 +126,15 @@ TEST(ArcDistance, NeverAboveTheTrueDistanceNorARightAngle) {
         const double bound =
             arc_distance(arc, std::uint8_t(direction_cell(d) / kCellsPerArcCell)) * kDegreesPerArcCell;
         EXPECT_LE(bound, least + 1e-9) << int(arc.start) << "+" << int(arc.extent) << " at " << d;
-        EXPECT_LE(bound, 90.0);
-        EXPECT_GE(bound, std::min(least, 90.0) - 2 * kDegreesPerArcCell - 1e-9)
+        EXPECT_GE(bound, least - 2 * kDegreesPerArcCell - 1e-9)
             << "the bound loses at most an arc cell on each side";
     }
 }
 
 // What the search relies on: on random frames and drawings, the frame bound
 // is at most the shape distance, and within a hundredth of a degree of it
-// when no drawn bone is 90° or more away; the bound of a run's arcs is at
-// most its frames' bounds.
+// unless a bone has no length (drawn or on the frame); the bound of a run's
+// arcs is at most its frames' bounds.
 TEST(DrawingBounds, NeverAboveTheShapeDistance) {
     std::mt19937 rng(3);
     std::normal_distribution<double> g;
@@ -157,17 +165,13 @@ TEST(DrawingBounds, NeverAboveTheShapeDistance) {
             least = std::min(least, bound);
             const double score = shape_distance(sketch, frame, up);
             ASSERT_LE(bounds.degrees(bound), score + 1e-9) << "trial " << trial << " frame " << f;
-            // Tight unless some drawn bone is capped at 90°.
             const FrontalPlane plane(frame.root_vector, up);
-            bool capped = false;
+            bool pointless = false;
             for (int b = 0; b < kBoneCount; ++b) {
                 const auto d = sketch.bone(Bone(b));
-                if (!d) continue;
-                const glm::dvec2 p = plane.project(frame.bones[b]);
-                capped |= glm::length(*d) == 0 || glm::length(p) == 0 ||
-                          angle_between(std::atan2(d->y, d->x) * 180 / M_PI, std::atan2(p.y, p.x) * 180 / M_PI) >= 89.99;
+                if (d) pointless |= glm::length(*d) == 0 || glm::length(plane.project(frame.bones[b])) == 0;
             }
-            if (!capped) EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
+            if (!pointless) EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
         }
         std::array<AngleArc, kBoneCount> arcs;
         for (int b = 0; b < kBoneCount; ++b) arcs[b] = arc_of_cells(cells.data() + b, 6, kBoneCount);
