@@ -18,6 +18,8 @@
 #  - latency by answer size: drawings grouped by their number of full matches.
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
+# PRAGMAS (settings for the timed connection, ';'-separated, e.g.
+# "mmap_size = 4000000000"; default none: SQLite's 2 MB page cache),
 # REPEAT (5: timed passes over the drawings), LOADER_COPIES (12: copies parsed
 # by the loader; LOADER_COPIES=120 builds the 10M database with the loader
 # alone, which takes one to two hours on two shared cores), COMPARE_EXTENSION
@@ -58,7 +60,10 @@ for i in "${!COPIES[@]}"; do
   every=1
   ((copies >= 100)) && every=5
   say "bench: timing ${db##*/}"
-  "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" \
+  pragmas=()
+  IFS=';' read -ra settings <<<"${PRAGMAS:-}"
+  for p in "${settings[@]}"; do [[ -n ${p// /} ]] && pragmas+=(--pragma "$p"); done
+  "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" "${pragmas[@]}" \
     --label "${copies}×" --per-sketch >>"$results"
 done
 

@@ -41,7 +41,7 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     std::unordered_map<Keys, std::uint32_t, KeysHash> numbers;
     std::vector<Keys> keys_of;
     std::vector<CombinationRun> runs;
-    std::vector<RunShape> shapes;
+    std::vector<std::array<AngleArc, kBoneCount>> shapes;
     std::vector<std::uint32_t> run_combination;
 
     const std::size_t n = members.size();
@@ -66,7 +66,7 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
                 auto [it, added] = numbers.try_emplace(keys, static_cast<std::uint32_t>(keys_of.size()));
                 if (added) keys_of.push_back(keys);
                 runs.push_back({clip, lo, hi});
-                RunShape shape{};
+                std::array<AngleArc, kBoneCount> shape{};
                 if (segments.has_directions(clip)) {
                     const DirectionCell* first_frame = segments.directions(clip, lo);
                     for (int b = 0; b < kBoneCount; ++b)
@@ -103,10 +103,16 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
         std::sort(placed.begin() + c.first_run, placed.begin() + c.first_run + c.run_count,
                   [&](std::uint32_t a, std::uint32_t b) { return longer_then_earlier(runs[a], runs[b]); });
     runs_.reserve(runs.size());
-    run_shapes_.reserve(runs.size());
+    for (int b = 0; b < kBoneCount; ++b) {
+        arc_starts_[b].reserve(runs.size());
+        arc_extents_[b].reserve(runs.size());
+    }
     for (std::uint32_t r : placed) {
         runs_.push_back(runs[r]);
-        run_shapes_.push_back(shapes[r]);
+        for (int b = 0; b < kBoneCount; ++b) {
+            arc_starts_[b].push_back(shapes[r][b].start);
+            arc_extents_[b].push_back(shapes[r][b].extent);
+        }
     }
     for (Combination& c : combinations_)
         c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());
@@ -211,7 +217,7 @@ std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frame
 
 std::size_t CombinationIndex::memory_bytes() const {
     std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun) +
-                        run_shapes_.capacity() * sizeof(RunShape);
+                        2 * kBoneCount * runs_.capacity();
     for (int p = 0; p < kPartCount; ++p)
         bytes += part_keys_[p].capacity() * sizeof(PartKey) + key_numbers_[p].capacity() * sizeof(std::uint32_t);
     return bytes;

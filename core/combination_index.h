@@ -28,11 +28,6 @@ struct CombinationRun {
     long frame_count() const { return long(end_frame) - start_frame + 1; }
 };
 
-// Each bone's arc of direction cells over the frames of a run
-// (shape_bounds.h), every bone whatever the set; whole circles in clips
-// without directions.
-using RunShape = std::array<AngleArc, kBoneCount>;
-
 struct Combination {
     std::array<PartKey, kPartCount> keys;  // 0 for parts outside the set
     std::uint32_t first_run;
@@ -55,8 +50,15 @@ public:
     // order among results of equal frequency.
     const CombinationRun* runs_begin(const Combination& c) const { return runs_.data() + c.first_run; }
     const CombinationRun* runs_end(const Combination& c) const { return runs_begin(c) + c.run_count; }
-    // The shape of the run at runs_begin(c) + i is at shapes_begin(c) + i.
-    const RunShape* shapes_begin(const Combination& c) const { return run_shapes_.data() + c.first_run; }
+    // Each bone's arc of direction cells over the frames of each run
+    // (shape_bounds.h), every bone whatever the set; whole circles in clips
+    // without directions. The arc of the run at runs_begin(c) + i starts at
+    // arc_starts(c, bone)[i] and extends arc_extents(c, bone)[i]: one array
+    // per bone, so that bounding many runs reads them in order.
+    const std::uint8_t* arc_starts(const Combination& c, int bone) const { return arc_starts_[bone].data() + c.first_run; }
+    const std::uint8_t* arc_extents(const Combination& c, int bone) const {
+        return arc_extents_[bone].data() + c.first_run;
+    }
     // How many of its runs last at least min_frames.
     std::size_t runs_at_least(const Combination& c, long min_frames) const;
 
@@ -74,7 +76,7 @@ private:
     PartMask parts_;
     std::vector<Combination> combinations_;  // sorted by keys, in Part order
     std::vector<CombinationRun> runs_;
-    std::vector<RunShape> run_shapes_;  // parallel to runs_
+    std::array<std::vector<std::uint8_t>, kBoneCount> arc_starts_, arc_extents_;  // parallel to runs_
     // Per part of the set: its distinct keys (sorted), and each combination's
     // key as a number into them, one array per part so that a scan over the
     // combinations reads 4 bytes of each.

@@ -175,19 +175,22 @@ private:
     void closest_full_matches(const CombinationIndex& combos, const std::vector<Group>& groups, long total) {
         const std::size_t keep = std::min<std::size_t>(room(), static_cast<std::size_t>(total));
         if (keep == 0) return;
-        std::vector<std::uint16_t> bounds;
-        bounds.reserve(static_cast<std::size_t>(total));
-        std::vector<std::uint32_t> count;  // runs per bound
+        // Bone by bone over each combination's runs: the arcs lie in order.
+        std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total), 0);
         std::vector<long> frequency;
+        std::size_t at = 0;
         for (const Group& g : groups) {
-            const RunShape* shape = combos.shapes_begin(*g.combination);
-            for (const RunShape* e = shape + g.frequency; shape != e; ++shape) {
-                const std::uint16_t b = run_bound(*shape);
-                if (b >= count.size()) count.resize(std::size_t(b) + 1, 0);
-                ++count[b];
-                bounds.push_back(b);
-            }
+            const auto n = static_cast<std::size_t>(g.frequency);
+            for (int i = 0; i < bound_.count(); ++i)
+                bound_.add_arc_distances(i, combos.arc_starts(*g.combination, bound_.bone(i)),
+                                         combos.arc_extents(*g.combination, bound_.bone(i)), n, bounds.data() + at);
+            at += n;
             frequency.push_back(g.frequency);
+        }
+        std::vector<std::uint32_t> count;  // runs per bound
+        for (std::uint16_t b : bounds) {
+            if (b >= count.size()) count.resize(std::size_t(b) + 1, 0);
+            ++count[b];
         }
         const std::vector<PartMask> masks(frequency.size(), candidates_.drawn);
         // The first round: up to the keep-th lowest bound, and 3° further.
@@ -263,9 +266,13 @@ private:
         return total;
     }
 
-    // The drawing's bound on a run, in arc cells: small enough to count-sort.
-    std::uint16_t run_bound(const RunShape& shape) const {
-        return static_cast<std::uint16_t>(bound_.run(shape.data()) / kCellsPerArcCell);
+    // The drawing's bound on run i of a combination, in arc cells.
+    std::uint16_t run_bound(const CombinationIndex& combos, const Combination& c, std::size_t i) const {
+        unsigned sum = 0;
+        for (int b = 0; b < bound_.count(); ++b)
+            sum += arc_distance(bound_.arc_cell(b), combos.arc_starts(c, bound_.bone(b))[i],
+                                combos.arc_extents(c, bound_.bone(b))[i]);
+        return static_cast<std::uint16_t>(sum);
     }
 
     // A result of a partial level, or a full match when ranking by shape,
@@ -405,10 +412,10 @@ private:
                 const std::size_t first = pieces.size();
                 const auto number = static_cast<std::uint32_t>(frequency.size());
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
-                const RunShape* run_shape = combos.shapes_begin(*c);
-                for (auto r = combos.runs_begin(*c), e = r + usable; r != e; ++r, ++run_shape)
+                for (std::size_t i = 0; i < usable; ++i)
                     // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(*r, others, number, shape ? run_bound(*run_shape) : std::uint16_t(0), pieces);
+                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? run_bound(combos, *c, i) : std::uint16_t(0),
+                                   pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);

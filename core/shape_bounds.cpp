@@ -6,20 +6,6 @@
 namespace posesketch {
 namespace {
 
-// A direction x of arc cell [d, d+1) counter-clockwise past the start of an
-// arc [0, e] lies at least d - e past its end and more than 255 - d before
-// its start.
-struct DistanceTable {
-    ArcDistanceTable distance;
-    DistanceTable() {
-        for (int e = 0; e < kArcCells; ++e)
-            for (int d = 0; d < kArcCells; ++d) {
-                const int apart = (e == AngleArc::kWholeCircle || d <= e) ? 0 : std::min(d - e, kArcCells - 1 - d);
-                distance[e][d] = static_cast<std::uint8_t>(apart);
-            }
-    }
-};
-
 long floor_div(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
 }  // namespace
@@ -51,12 +37,7 @@ AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t
     return arc;
 }
 
-const ArcDistanceTable& arc_distance_table() {
-    static const DistanceTable table;
-    return table.distance;
-}
-
-DrawingBounds::DrawingBounds(const Sketch& sketch) : table_(arc_distance_table()) {
+DrawingBounds::DrawingBounds(const Sketch& sketch) {
     int drawn = 0;
     for (int b = 0; b < kBoneCount; ++b) {
         const auto d = sketch.bone(static_cast<Bone>(b));

@@ -66,29 +66,40 @@ struct AngleArc {
 AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride);
 
 // A lower bound, in arc cells, of the angle between any direction of arc
-// cell `drawn` and any direction of the arc: row arc.extent, column
-// (drawn - arc.start) mod 256 of a table made once.
-using ArcDistanceTable = std::uint8_t[kArcCells][kArcCells];
-const ArcDistanceTable& arc_distance_table();
-inline std::uint8_t arc_distance(const ArcDistanceTable& table, const AngleArc& arc, std::uint8_t drawn) {
-    return table[arc.extent][static_cast<std::uint8_t>(drawn - arc.start)];
+// cell `drawn` and any direction of the arc [start, start + extent]: a
+// direction of [d, d+1) cells past its start lies at least d - extent past
+// its end, and more than 255 - d before its start. Byte arithmetic only, so
+// that a loop over many arcs runs many side by side.
+inline std::uint8_t arc_distance(std::uint8_t drawn, std::uint8_t start, std::uint8_t extent) {
+    const std::uint8_t past_start = static_cast<std::uint8_t>(drawn - start);
+    const std::uint8_t past_end = static_cast<std::uint8_t>((past_start > extent ? past_start : extent) - extent);
+    const std::uint8_t before_start = static_cast<std::uint8_t>(kArcCells - 1 - past_start);
+    return past_end < before_start ? past_end : before_start;  // 0 inside the arc and for the whole circle
 }
 inline std::uint8_t arc_distance(const AngleArc& arc, std::uint8_t drawn) {
-    return arc_distance(arc_distance_table(), arc, drawn);
+    return arc_distance(drawn, arc.start, arc.extent);
 }
 
 // One drawing's bounds: the least its shape distance can be on any frame of
-// a run, from the run's arcs (one per bone, Bone order), or on one frame,
-// from its cells (kBoneCount, Bone order); both in direction cells summed
-// over the drawn bones, converted by degrees().
+// a run, from the run's arcs, or on one frame, from its cells (kBoneCount,
+// Bone order); in direction cells summed over the drawn bones, converted by
+// degrees(). A run's bound is the sum over the drawn bones (bone(i), i <
+// count()) of arc_distance(arc_cell(i), ...) in arc cells.
 class DrawingBounds {
 public:
     explicit DrawingBounds(const Sketch& sketch);
 
-    unsigned run(const AngleArc* arcs) const {
-        unsigned sum = 0;
-        for (int i = 0; i < count_; ++i) sum += arc_distance(table_, arcs[bone_[i]], arc_cell_[i]);
-        return sum * kCellsPerArcCell;
+    int count() const { return count_; }                       // drawn bones of some length
+    int bone(int i) const { return bone_[i]; }                 // as a Bone
+    std::uint8_t arc_cell(int i) const { return arc_cell_[i]; }
+
+    // Adds, for n runs, drawn bone i's distance to each run's arc of that
+    // bone (given as starts and extents) to sums[r], in arc cells.
+    // (Distinct arrays: restrict lets the compiler run the loop side by side.)
+    void add_arc_distances(int i, const std::uint8_t* __restrict starts, const std::uint8_t* __restrict extents,
+                           std::size_t n, std::uint16_t* __restrict sums) const {
+        const std::uint8_t cell = arc_cell_[i];
+        for (std::size_t r = 0; r < n; ++r) sums[r] = static_cast<std::uint16_t>(sums[r] + arc_distance(cell, starts[r], extents[r]));
     }
     unsigned frame(const DirectionCell* cells) const {
         unsigned sum = 0;
@@ -98,7 +109,6 @@ public:
     double degrees(unsigned cells) const { return cells * degrees_per_cell_; }
 
 private:
-    const ArcDistanceTable& table_;
     std::array<int, kBoneCount> bone_{};            // the drawn bones of some length
     std::array<DirectionCell, kBoneCount> cell_{};  // their cells
     std::array<std::uint8_t, kBoneCount> arc_cell_{};  // their arc cells

@@ -1,4 +1,4 @@
-// posesketch-bench-search DB [--repeat N] [--brute-every K]
+// posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING]...
 //                         [--label TEXT] [--per-sketch] [--dump-sketches FILE] [--profile NAME]
 //
 // Times sketch_search on one database over the fixed set of drawings
@@ -46,6 +46,7 @@ struct Args {
     std::string db;
     int repeat = 5;
     int brute_every = 1;
+    std::vector<std::string> pragmas;  // run on the connection first, e.g. "mmap_size = 4000000000"
     std::string label;
     std::string dump_sketches;  // write the drawings here, one JSON object a line, and stop
     bool per_sketch = false;    // also one row per drawing
@@ -62,6 +63,7 @@ Args parse_args(int argc, char** argv) {
         };
         if (s == "--repeat") a.repeat = std::stoi(value());
         else if (s == "--brute-every") a.brute_every = std::stoi(value());
+        else if (s == "--pragma") a.pragmas.push_back(value());
         else if (s == "--label") a.label = value();
         else if (s == "--dump-sketches") a.dump_sketches = value();
         else if (s == "--per-sketch") a.per_sketch = true;
@@ -71,7 +73,7 @@ Args parse_args(int argc, char** argv) {
     }
     if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
         throw std::invalid_argument(
-            "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--label TEXT] "
+            "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING] [--label TEXT] "
             "[--per-sketch] [--dump-sketches FILE]");
     return a;
 }
@@ -118,6 +120,9 @@ int run(const Args& args) {
     sqlite3* db = nullptr;
     if (sqlite3_open_v2(args.db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
         throw std::runtime_error("cannot open " + args.db + ": " + sqlite3_errmsg(db));
+    for (const std::string& pragma : args.pragmas)
+        if (sqlite3_exec(db, ("PRAGMA " + pragma).c_str(), nullptr, nullptr, nullptr) != SQLITE_OK)
+            throw std::runtime_error("PRAGMA " + pragma + ": " + sqlite3_errmsg(db));
     char* error = nullptr;
     if (sqlite3_posesketch_init(db, &error, nullptr) != SQLITE_OK)
         throw std::runtime_error(std::string("cannot load posesketch: ") + (error ? error : "?"));

@@ -175,7 +175,14 @@ TEST(DrawingBounds, NeverAboveTheShapeDistance) {
         }
         std::array<AngleArc, kBoneCount> arcs;
         for (int b = 0; b < kBoneCount; ++b) arcs[b] = arc_of_cells(cells.data() + b, 6, kBoneCount);
-        EXPECT_LE(bounds.run(arcs.data()), least) << "trial " << trial;
+        unsigned run = 0;
+        for (int i = 0; i < bounds.count(); ++i) run += arc_distance(arcs[bounds.bone(i)], bounds.arc_cell(i));
+        EXPECT_LE(run * kCellsPerArcCell, least) << "trial " << trial;
+        // The loop form adds the same distances.
+        std::vector<std::uint16_t> sums(1, 0);
+        for (int i = 0; i < bounds.count(); ++i)
+            bounds.add_arc_distances(i, &arcs[bounds.bone(i)].start, &arcs[bounds.bone(i)].extent, 1, sums.data());
+        EXPECT_EQ(sums[0], run);
     }
 }
 
