@@ -457,8 +457,10 @@ std::string render(const Args& args, const Corpus& corpus, const IndexConfig& co
     if (corpus.skipped_clips) o << " (" << corpus.skipped_clips << " clips not indexable, left out)";
     o << ". Search: "
       << (args.db.empty() ? "the core search in process" : "`sketch_search` on a database built by `posesketch-load`")
-      << ", index settings " << config_summary(config) << ", options `{\"rank\": ..., \"limit\": 10}` (tolerance_deg "
-      << SearchOptions{}.tolerance_deg << ", the default). " << sampled.sources.size()
+      << ", index settings " << config_summary(config) << ", options `{\"rank\": ..., \"limit\": 10}` (each "
+      << "ranking's default tolerance_deg: " << default_tolerance_deg(RankMode::shape) << " for the shape ranking, "
+      << default_tolerance_deg(RankMode::paper) << " for the paper's; key recall at "
+      << default_tolerance_deg(RankMode::paper) << "). " << sampled.sources.size()
       << " queries per level, drawn from the same source frames at every level (stratified by folder), seed "
       << args.seed << "; " << sampled.rejected_frames
       << " sampled frames were passed over because a bone pointed within 5.7° of the line of sight.\n\n";
