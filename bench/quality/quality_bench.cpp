@@ -305,15 +305,8 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const Query& q, 
     if (sweep) {
         timed(kTimeSweep, [&] {
             for (double t : s.args.tolerances) {
+                // Both rankings searched afresh at t: their default tolerances differ.
                 SweepOutcome w;
-                if (t == default_tolerance) {
-                    w.reached = o.reached;
-                    w.no_full = o.no_result || o.partial_only;
-                    w.paper_first = o.pose_first[kPaper];
-                    w.shape_first = o.pose_first[kShape];
-                    o.sweep.push_back(w);
-                    continue;
-                }
                 w.reached = keys_reach_frame(q, s.corpus, config, t);
                 const auto paper = backend.search(q.drawn, options_json(RankMode::paper, kDepth, t));
                 const auto shape = backend.search(q.drawn, options_json(RankMode::shape, kDepth, t));
