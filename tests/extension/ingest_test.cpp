@@ -5,7 +5,9 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -201,6 +203,59 @@ TEST_F(IngestTest, RestPoseHasTheHandWorkedVectorsAndKeys) {
     // One segment per part covering the whole clip.
     EXPECT_EQ(db_->rows("SELECT part, start_frame, end_frame FROM segments ORDER BY part"),
               "0|0|2\n1|0|2\n2|0|2\n3|0|2\n4|0|2\n");
+}
+
+// Each frame's direction cells (segments.directions, read through the plain
+// SQL view): hand-worked on the rest pose, where left is +X and up +Y.
+TEST_F(IngestTest, RestPoseHasTheHandWorkedDirectionCells) {
+    ClipSpec spec;
+    spec.frames = 3;
+    spec.motion = 0.0;
+    import(clip("rest.bvh", spec));
+    // right upper arm (-10, -20): atan2 -116.565° = 243.435°; left forearm (5, -20): 284.036°;
+    // torso (1, 50): 88.854°; head (-1, 10): 95.711°; a cell is 360/65536°.
+    EXPECT_EQ(db_->rows("SELECT bone, cell FROM segment_directions WHERE frame = 1 AND bone IN "
+                        "('right_upper_arm', 'left_forearm', 'torso', 'head') ORDER BY bone"),
+              "head|17423\nleft_forearm|51707\nright_upper_arm|44315\ntorso|16175\n");
+    EXPECT_EQ(db_->rows("SELECT printf('%.4f %.4f', low_deg, high_deg) FROM segment_directions "
+                        "WHERE frame = 1 AND bone = 'torso'"),
+              "88.8519 88.8574\n");
+    EXPECT_EQ(db_->number("SELECT count(*) FROM segment_directions"), 3 * 10);
+}
+
+// On a moving clip, every frame's cell holds the direction computed here
+// from the stored vectors, without the library's projection.
+TEST_F(IngestTest, DirectionCellsHoldEachFramesProjectedBones) {
+    ClipSpec spec;
+    spec.frames = 40;
+    spec.yaw = 30.0;
+    import(clip("walk.bvh", spec));
+    std::map<long, BoneFrame> frames;
+    sqlite3_stmt* stmt = nullptr;
+    sqlite3_prepare_v2(db_->get(), "SELECT frame, vectors FROM frame_vectors", -1, &stmt, nullptr);
+    while (sqlite3_step(stmt) == SQLITE_ROW)
+        frames[sqlite3_column_int64(stmt, 0)] = decode_vectors(sqlite3_column_blob(stmt, 1), sqlite3_column_bytes(stmt, 1));
+    sqlite3_finalize(stmt);
+    ASSERT_EQ(frames.size(), 40u);
+    sqlite3_prepare_v2(db_->get(), "SELECT frame, b.bone, low_deg, high_deg FROM segment_directions AS d "
+                                   "JOIN bones AS b ON b.name = d.bone", -1, &stmt, nullptr);
+    long rows = 0;
+    while (sqlite3_step(stmt) == SQLITE_ROW) {
+        const BoneFrame& f = frames.at(sqlite3_column_int64(stmt, 0));
+        const int bone = sqlite3_column_int(stmt, 1);
+        const double low = sqlite3_column_double(stmt, 2), high = sqlite3_column_double(stmt, 3);
+        const double rx = f.root_vector.x, rz = f.root_vector.z;  // horizontal for Y-up
+        const double n = std::sqrt(rx * rx + rz * rz);
+        const double left_x = rz / n, left_z = -rx / n;  // (0, 1, 0) x r
+        const glm::vec3 v = f.bones[bone];
+        double angle = std::atan2(double(v.y), v.x * left_x + v.z * left_z) * 180.0 / 3.14159265358979323846;
+        if (angle < 0) angle += 360.0;
+        EXPECT_LE(low, angle + 1e-9) << "frame " << sqlite3_column_int64(stmt, 0) << " bone " << bone;
+        EXPECT_LT(angle, high + 1e-9) << "frame " << sqlite3_column_int64(stmt, 0) << " bone " << bone;
+        ++rows;
+    }
+    sqlite3_finalize(stmt);
+    EXPECT_EQ(rows, 40 * 10);
 }
 
 TEST_F(IngestTest, KeysFollowTheBodyNotTheWorld) {
