@@ -48,8 +48,10 @@ BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch pose
   >"$TMP/build.log" 2>&1 || { tail -n 30 "$TMP/build.log" >&2; say "bench/search.sh: build failed"; exit 1; }
 
 start=$(date +%s)
-mapfile -t DATABASES < <(bench/search/build_databases.sh "$BUILD_DIR/posesketch-load" "$CORPUS" "$TMP" \
-  "$LOADER_COPIES" "${COPIES[@]}")
+# Through a file, so that a failure stops the bench (a process substitution would hide it).
+bench/search/build_databases.sh "$BUILD_DIR/posesketch-load" "$CORPUS" "$TMP" "$LOADER_COPIES" "${COPIES[@]}" \
+  >"$TMP/databases.txt" || { say "bench/search.sh: building the databases failed"; exit 1; }
+mapfile -t DATABASES <"$TMP/databases.txt"
 say "bench: databases ready ($(($(date +%s) - start)) s)"
 
 results=$TMP/results.txt

@@ -61,7 +61,7 @@ INSERT INTO frames SELECT s.new_id, f.frame, f.channels FROM frames AS f JOIN so
 INSERT INTO frame_vectors SELECT s.new_id, v.frame, v.vectors FROM frame_vectors AS v JOIN source AS s ON s.old_id = v.clip_id;
 INSERT INTO frame_keys SELECT s.new_id, k.frame, k.right_arm, k.left_arm, k.right_leg, k.left_leg, k.torso
   FROM frame_keys AS k JOIN source AS s ON s.old_id = k.clip_id;
-INSERT INTO segments SELECT g.part, g.key, s.new_id, g.start_frame, g.end_frame, g.shape
+INSERT INTO segments SELECT g.part, g.key, s.new_id, g.start_frame, g.end_frame, g.directions
   FROM segments AS g JOIN source AS s ON s.old_id = g.clip_id;
 COMMIT;
 SQL
