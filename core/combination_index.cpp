@@ -69,8 +69,11 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
                 std::array<AngleArc, kBoneCount> shape{};
                 if (segments.has_directions(clip)) {
                     const DirectionCell* first_frame = segments.directions(clip, lo);
-                    for (int b = 0; b < kBoneCount; ++b)
-                        shape[b] = arc_of_cells(first_frame + b, std::size_t(hi - lo + 1), kBoneCount);
+                    for (std::size_t m = 0; m < n; ++m)
+                        for (Bone bone : part_bones(members[m])) {
+                            const int b = static_cast<int>(bone);
+                            shape[b] = arc_of_cells(first_frame + b, std::size_t(hi - lo + 1), kBoneCount);
+                        }
                 }
                 shapes.push_back(shape);
                 run_combination.push_back(it->second);
@@ -103,13 +106,18 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
         std::sort(placed.begin() + c.first_run, placed.begin() + c.first_run + c.run_count,
                   [&](std::uint32_t a, std::uint32_t b) { return longer_then_earlier(runs[a], runs[b]); });
     runs_.reserve(runs.size());
-    for (int b = 0; b < kBoneCount; ++b) {
+    // Arcs for the set's own bones only: the bones of other parts would cost
+    // as much memory again for a bound that only partial matches use.
+    std::vector<int> bones;
+    for (Part part : members)
+        for (Bone b : part_bones(part)) bones.push_back(static_cast<int>(b));
+    for (int b : bones) {
         arc_starts_[b].reserve(runs.size());
         arc_extents_[b].reserve(runs.size());
     }
     for (std::uint32_t r : placed) {
         runs_.push_back(runs[r]);
-        for (int b = 0; b < kBoneCount; ++b) {
+        for (int b : bones) {
             arc_starts_[b].push_back(shapes[r][b].start);
             arc_extents_[b].push_back(shapes[r][b].extent);
         }

@@ -50,11 +50,12 @@ public:
     // order among results of equal frequency.
     const CombinationRun* runs_begin(const Combination& c) const { return runs_.data() + c.first_run; }
     const CombinationRun* runs_end(const Combination& c) const { return runs_begin(c) + c.run_count; }
-    // Each bone's arc of direction cells over the frames of each run
-    // (shape_bounds.h), every bone whatever the set; whole circles in clips
+    // The arc of direction cells over the frames of each run (shape_bounds.h)
+    // of each bone of the set's parts (has_arcs); whole circles in clips
     // without directions. The arc of the run at runs_begin(c) + i starts at
     // arc_starts(c, bone)[i] and extends arc_extents(c, bone)[i]: one array
     // per bone, so that bounding many runs reads them in order.
+    bool has_arcs(int bone) const { return !arc_starts_[bone].empty() || runs_.empty(); }
     const std::uint8_t* arc_starts(const Combination& c, int bone) const { return arc_starts_[bone].data() + c.first_run; }
     const std::uint8_t* arc_extents(const Combination& c, int bone) const {
         return arc_extents_[bone].data() + c.first_run;

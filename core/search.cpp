@@ -182,7 +182,8 @@ private:
         for (const Group& g : groups) {
             const auto n = static_cast<std::size_t>(g.frequency);
             for (int i = 0; i < bound_.count(); ++i)
-                bound_.add_arc_distances(i, combos.arc_starts(*g.combination, bound_.bone(i)),
+                if (combos.has_arcs(bound_.bone(i)))  // a drawn bone of a part not wholly drawn has none
+                    bound_.add_arc_distances(i, combos.arc_starts(*g.combination, bound_.bone(i)),
                                          combos.arc_extents(*g.combination, bound_.bone(i)), n, bounds.data() + at);
             at += n;
             frequency.push_back(g.frequency);
@@ -270,8 +271,9 @@ private:
     std::uint16_t run_bound(const CombinationIndex& combos, const Combination& c, std::size_t i) const {
         unsigned sum = 0;
         for (int b = 0; b < bound_.count(); ++b)
-            sum += arc_distance(bound_.arc_cell(b), combos.arc_starts(c, bound_.bone(b))[i],
-                                combos.arc_extents(c, bound_.bone(b))[i]);
+            if (combos.has_arcs(bound_.bone(b)))
+                sum += arc_distance(bound_.arc_cell(b), combos.arc_starts(c, bound_.bone(b))[i],
+                                    combos.arc_extents(c, bound_.bone(b))[i]);
         return static_cast<std::uint16_t>(sum);
     }
 

@@ -15,6 +15,7 @@
 // are computed when a row's column is first read.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -27,6 +28,7 @@
 #include "ranking.h"
 #include "search.h"
 #include "segment_index_cache.h"
+#include "shape_bounds.h"
 #include "sketch.h"
 #include "sqlite_api.h"
 #include "statement.h"
@@ -278,10 +280,20 @@ void score_row(SearchTableState& table, const Sketch& sketch, ResultRow& row) {
     SearchResult& r = row.result;
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
+    const SegmentIndex& index = table.index().index();
     std::vector<BoneFrame> buffer;
-    const ShapeFit fit = best_shape_fit(sketch, frames, r.clip_id, r.start_frame, r.end_frame, buffer);
-    r.score = fit.score;
-    r.best_frame = fit.best_frame;
+    // Where the index holds the frames' direction cells, only the frames that
+    // can be the closest are read.
+    const auto clip = index.clip_number(r.clip_id);
+    std::optional<ShapeFit> fit;
+    if (clip && index.has_directions(*clip))
+        fit = bounded_shape_fit(sketch, DrawingBounds(sketch), frames, r.clip_id, r.start_frame, r.end_frame,
+                                index.directions(*clip, static_cast<std::int32_t>(r.start_frame)),
+                                std::numeric_limits<double>::infinity(), buffer);
+    else
+        fit = best_shape_fit(sketch, frames, r.clip_id, r.start_frame, r.end_frame, buffer);
+    r.score = fit->score;
+    r.best_frame = fit->best_frame;
     row.scored = true;
 }
 
