@@ -96,10 +96,40 @@ std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBou
     // Frames closest bound first; on equal bounds the earlier first.
     std::vector<std::pair<unsigned, long>> order;
     order.reserve(static_cast<std::size_t>(end_frame - start_frame + 1));
-    for (long f = start_frame; f <= end_frame; ++f, cells += kBoneCount) order.push_back({bounds.frame(cells), f});
+    bool exact = true;  // every frame's score within the slack of its bound
+    for (long f = start_frame; f <= end_frame; ++f, cells += kBoneCount) {
+        order.push_back({bounds.frame(cells), f});
+        exact = exact && bounds.frame_is_exact(cells);
+    }
     std::sort(order.begin(), order.end());
     const UpAxis up = frames.up_axis(clip_id);
+    if (bounds.degrees(order.front().first) - 1e-9 > enough) return std::nullopt;
     std::optional<ShapeFit> best;
+    if (exact) {
+        // The lowest-bound frame scores at most its bound plus the slack, and
+        // every frame scores at least its bound: the closest frame is among
+        // those within the slack of the lowest. One read of their range.
+        const unsigned within = order.front().first + bounds.slack();
+        long first = order.front().second, last = first;
+        for (const auto& [cells_apart, f] : order) {
+            if (cells_apart > within) break;
+            first = std::min(first, f);
+            last = std::max(last, f);
+        }
+        buffer.clear();
+        frames.frames(clip_id, first, last, buffer);
+        if (buffer.size() != static_cast<std::size_t>(last - first + 1))
+            throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " frames " +
+                                     std::to_string(first) + ".." + std::to_string(last) +
+                                     " are missing; rebuild the index");
+        // Frames of the range beyond the slack cannot tie the best: scoring them changes nothing.
+        for (long f = first; f <= last; ++f) {
+            const double s = shape_distance(sketch, buffer[static_cast<std::size_t>(f - first)], up);
+            if (!best || s < best->score) best = ShapeFit{f, s};
+        }
+        if (best->score > enough) return std::nullopt;
+        return best;
+    }
     for (const auto& [cells_apart, f] : order) {
         // A frame tied with the best at its bound may still be earlier: read it.
         const double reach = best ? std::min(best->score, enough) : enough;

@@ -55,7 +55,8 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
 // reach the best score seen or `enough`, closest bound first. Returns what
 // the form above returns, or nullopt when the run's best score is above
 // `enough` (it cannot make the cut), reading as few frames as it can either
-// way. Throws like the form above when a frame is missing.
+// way: usually one range, the frames whose bound lies within the bounds'
+// slack of the lowest. Throws like the form above when a frame is missing.
 std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
                                           std::int64_t clip_id, long start_frame, long end_frame,
                                           const DirectionCell* cells, double enough, std::vector<BoneFrame>& buffer);

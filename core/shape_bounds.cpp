@@ -50,6 +50,7 @@ DrawingBounds::DrawingBounds(const Sketch& sketch) {
         arc_cell_[count_] = static_cast<std::uint8_t>(cell_[count_] / kCellsPerArcCell);
         ++count_;
     }
+    drawn_ = drawn;
     degrees_per_cell_ = drawn ? kDegreesPerCell / drawn : 0.0;
 }
 

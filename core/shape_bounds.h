@@ -108,11 +108,23 @@ public:
     }
     double degrees(unsigned cells) const { return cells * degrees_per_cell_; }
 
+    // How far a frame's score can lie above its bound, in the same cells: two
+    // cells a bone (one for each side's cell width), when every drawn bone
+    // has a length and none of the frame's cells is 0 (see frame_is_exact).
+    unsigned slack() const { return 2u * static_cast<unsigned>(count_); }
+    bool frame_is_exact(const DirectionCell* cells) const {
+        if (count_ != drawn_) return false;
+        for (int i = 0; i < count_; ++i)
+            if (cells[bone_[i]] == 0) return false;
+        return true;
+    }
+
 private:
     std::array<int, kBoneCount> bone_{};            // the drawn bones of some length
     std::array<DirectionCell, kBoneCount> cell_{};  // their cells
     std::array<std::uint8_t, kBoneCount> arc_cell_{};  // their arc cells
     int count_ = 0;
+    int drawn_ = 0;                  // drawn bones, of any length
     double degrees_per_cell_ = 0.0;  // a cell over the number of drawn bones
 };
 

@@ -10,6 +10,6 @@ FROM sketch_search('{"head":[12,170], "neck":[8,148], "pelvis":[0,100],
     "left_shoulder":[20,140], "left_elbow":[29,115], "left_wrist":[32,134],
     "right_shoulder":[-5,145], "right_elbow":[-14,120], "right_wrist":[-17,139],
     "left_hip":[10,95], "left_knee":[11,52], "left_ankle":[12,8],
-    "right_hip":[-10,95], "right_knee":[-52,98], "right_ankle":[-92,104]}', '{"limit": 5, "rank": "shape"}') AS s
+    "right_hip":[-10,95], "right_knee":[-52,98], "right_ankle":[-92,104]}', '{"limit": 5}') AS s
 JOIN clips AS c USING (clip_id)
 ORDER BY s.rank;

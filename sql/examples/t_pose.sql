@@ -10,6 +10,6 @@ FROM sketch_search('{"head":[0,175], "neck":[0,150], "pelvis":[0,100],
     "left_shoulder":[15,145], "left_elbow":[45,145], "left_wrist":[75,145],
     "right_shoulder":[-15,145], "right_elbow":[-45,145], "right_wrist":[-75,145],
     "left_hip":[10,95], "left_knee":[11,52], "left_ankle":[12,8],
-    "right_hip":[-10,95], "right_knee":[-11,52], "right_ankle":[-12,8]}', '{"limit": 5, "rank": "shape"}') AS s
+    "right_hip":[-10,95], "right_knee":[-11,52], "right_ankle":[-12,8]}', '{"limit": 5}') AS s
 JOIN clips AS c USING (clip_id)
 ORDER BY s.rank;
