@@ -120,7 +120,9 @@ TEST(CombinationIndex, RunsOfEveryPartSetMatchAFrameByFrameScan) {
             std::vector<KeyRun> got;
             for (const Combination* c : found) {
                 for (int p = 0; p < kPartCount; ++p)
-                    if (!(mask >> p & 1)) EXPECT_EQ(c->keys[p], 0);
+                    if (!(mask >> p & 1)) {
+                        EXPECT_EQ(c->keys[p], 0);
+                    }
                 const CombinationRun* prev = nullptr;
                 for (auto* r = combos.runs_begin(*c); r != combos.runs_end(*c); ++r) {
                     got.push_back({index.clip_id(r->clip), r->start_frame, r->end_frame, c->keys});
