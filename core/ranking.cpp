@@ -102,9 +102,7 @@ std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBou
         exact = exact && bounds.frame_is_exact(cells);
     }
     std::sort(order.begin(), order.end());
-    const UpAxis up = frames.up_axis(clip_id);
     if (bounds.degrees(order.front().first) - 1e-9 > enough) return std::nullopt;
-    std::optional<ShapeFit> best;
     if (exact) {
         // The lowest-bound frame scores at most its bound plus the slack, and
         // every frame scores at least its bound: the closest frame is among
@@ -116,31 +114,18 @@ std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBou
             first = std::min(first, f);
             last = std::max(last, f);
         }
-        buffer.clear();
-        frames.frames(clip_id, first, last, buffer);
-        if (buffer.size() != static_cast<std::size_t>(last - first + 1))
-            throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " frames " +
-                                     std::to_string(first) + ".." + std::to_string(last) +
-                                     " are missing; rebuild the index");
         // Frames of the range beyond the slack cannot tie the best: scoring them changes nothing.
-        for (long f = first; f <= last; ++f) {
-            const double s = shape_distance(sketch, buffer[static_cast<std::size_t>(f - first)], up);
-            if (!best || s < best->score) best = ShapeFit{f, s};
-        }
-        if (best->score > enough) return std::nullopt;
-        return best;
+        const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, first, last, buffer);
+        if (fit.score > enough) return std::nullopt;
+        return fit;
     }
+    std::optional<ShapeFit> best;
     for (const auto& [cells_apart, f] : order) {
         // A frame tied with the best at its bound may still be earlier: read it.
         const double reach = best ? std::min(best->score, enough) : enough;
         if (bounds.degrees(cells_apart) - 1e-9 > reach) break;
-        buffer.clear();
-        frames.frames(clip_id, f, f, buffer);
-        if (buffer.size() != 1)
-            throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " frame " +
-                                     std::to_string(f) + " are missing; rebuild the index");
-        const double s = shape_distance(sketch, buffer[0], up);
-        if (!best || s < best->score || (s == best->score && f < best->best_frame)) best = ShapeFit{f, s};
+        const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, f, f, buffer);
+        if (!best || fit.score < best->score || (fit.score == best->score && f < best->best_frame)) best = fit;
     }
     if (best && best->score > enough) return std::nullopt;
     return best;

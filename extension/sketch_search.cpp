@@ -154,6 +154,7 @@ struct CursorState {
     std::size_t at = 0;
     std::optional<std::string> joints, options;  // the arguments, for the hidden columns
     Sketch sketch;  // for scoring rows on demand
+    std::optional<DrawingBounds> bounds;  // the sketch's, made once per search
 };
 
 // SQLite sees only the leading C structs; the C++ state hangs off them.
@@ -276,7 +277,7 @@ std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch,
     return rows;
 }
 
-void score_row(SearchTableState& table, const Sketch& sketch, ResultRow& row) {
+void score_row(SearchTableState& table, const Sketch& sketch, const DrawingBounds& bounds, ResultRow& row) {
     SearchResult& r = row.result;
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
@@ -287,7 +288,7 @@ void score_row(SearchTableState& table, const Sketch& sketch, ResultRow& row) {
     const auto clip = index.clip_number(r.clip_id);
     std::optional<ShapeFit> fit;
     if (clip && index.has_directions(*clip))
-        fit = bounded_shape_fit(sketch, DrawingBounds(sketch), frames, r.clip_id, r.start_frame, r.end_frame,
+        fit = bounded_shape_fit(sketch, bounds, frames, r.clip_id, r.start_frame, r.end_frame,
                                 index.directions(*clip, static_cast<std::int32_t>(r.start_frame)),
                                 std::numeric_limits<double>::infinity(), buffer);
     else
@@ -304,6 +305,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     state.at = 0;
     state.joints.reset();
     state.options.reset();
+    state.bounds.reset();
     int next = 0;
     if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
     if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
@@ -318,6 +320,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     try {
         const SearchOptions options = parse_search_options(state.options.value_or(""));
         state.sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
+        state.bounds.emplace(state.sketch);
         state.rows = run_search(*table->state, state.sketch, options);
     } catch (const SqliteError& e) {
         set_error(base->pVtab, e.what());
@@ -359,7 +362,7 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
     ResultRow& row = state.rows[state.at];
     if ((column == kScore || column == kBestFrame) && !row.scored) {
         try {
-            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, state.sketch, row);
+            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, state.sketch, *state.bounds, row);
         } catch (const std::bad_alloc&) {
             sqlite3_result_error_nomem(ctx);
             return SQLITE_NOMEM;
