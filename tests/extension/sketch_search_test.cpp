@@ -335,7 +335,7 @@ protected:
 
 TEST_F(SketchSearchSql, ReturnsWhatTheCoreSearchReturns) {
     Db db(path_);
-    const char* options[] = {"", "{\"limit\": 7}", "{\"rank\": \"shape\"}", "{\"tolerance_deg\": 0, \"limit\": 500}",
+    const char* options[] = {"", "{\"limit\": 7}", "{\"rank\": \"paper\"}", "{\"tolerance_deg\": 0, \"limit\": 500}",
                              "{\"min_frames\": 4, \"rank\": \"shape\", \"limit\": 30}"};
     long full = 0, rows_seen = 0;
     int i = 0;
@@ -533,15 +533,17 @@ TEST_F(SketchSearchSql, SeesEveryChangeToTheSegments) {
 TEST_F(SketchSearchSql, ScoresReadOnDemandAreTheCoreSearchs) {
     Db db(path_);
     for (const std::string& joints : sketches(12, 21)) {
-        const Rows want = expected_rows(joints, "", config_, *index_);
-        const Rows got = query(db.db, "SELECT best_frame, score, rank FROM sketch_search(?)", {joints});
+        const std::string paper = "{\"rank\": \"paper\"}";
+        const Rows want = expected_rows(joints, paper, config_, *index_);
+        const Rows got = query(db.db, "SELECT best_frame, score, rank FROM sketch_search(?, ?)", {joints, paper});
         ASSERT_EQ(got.size(), want.size());
         for (std::size_t i = 0; i < got.size(); ++i) {
             EXPECT_EQ(got[i][0], want[i][11]) << joints << " row " << i;
             EXPECT_EQ(got[i][1], want[i][10]) << joints << " row " << i;
             EXPECT_EQ(got[i][2], want[i][0]);
         }
-        const Rows plain = query(db.db, "SELECT rank, clip_id, start_frame, end_frame FROM sketch_search(?)", {joints});
+        const Rows plain =
+            query(db.db, "SELECT rank, clip_id, start_frame, end_frame FROM sketch_search(?, ?)", {joints, paper});
         ASSERT_EQ(plain.size(), want.size());
         for (std::size_t i = 0; i < plain.size(); ++i)
             EXPECT_EQ(plain[i], (std::vector<Value>{want[i][0], want[i][1], want[i][2], want[i][3]}));
