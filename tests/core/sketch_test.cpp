@@ -421,7 +421,10 @@ TEST(CandidateKeys, CoverEveryPoseWithinTheToleranceUnderPerPartCaps) {
     std::uniform_real_distribution<double> angle(-180.0, 180.0);
     for (std::size_t c = 0; c < configs.size(); ++c) {
         const IndexConfig& config = configs[c];
-        for (double tol : {0.0, 5.0, 20.0}) {
+        // Not 0: float rounding puts every sample of a zero-width wedge just outside it
+        // (EachPartUsesItsOwnPolarCap checks zero tolerance by hand).
+        for (double tol : {1.0, 5.0, 20.0}) {
+            long used = 0;
             for (int figure = 0; figure < 6; ++figure) {
                 for (int p = 0; p < kPartCount; ++p) {
                     const Part part = Part(p);
@@ -456,6 +459,7 @@ TEST(CandidateKeys, CoverEveryPoseWithinTheToleranceUnderPerPartCaps) {
                             frame.bones[int(bones[b])] = v;
                         }
                         if (!usable) continue;
+                        ++used;
                         const PartKey key = part_key(part, compute_angles(frame, UpAxis::y), config);
                         ASSERT_TRUE(candidates.count(key))
                             << "config " << c << " tol " << tol << " " << part_name(part) << " drawn " << drawn[0]
@@ -465,6 +469,7 @@ TEST(CandidateKeys, CoverEveryPoseWithinTheToleranceUnderPerPartCaps) {
                     }
                 }
             }
+            EXPECT_GT(used, 1000) << "config " << c << " tol " << tol << ": too few samples inside the wedge";
         }
     }
 }
