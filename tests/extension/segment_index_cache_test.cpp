@@ -94,14 +94,18 @@ TEST_F(SegmentIndexCacheTest, ReadsAgainOnlyWhenTheMainDatabaseChanged) {
 TEST_F(SegmentIndexCacheTest, ASearchReadsOneSnapshot) {
     Connection reader(path_), writer(path_);
     SegmentIndexCache cache(reader.db);
-    AcquiredIndex acquired(cache);
-    // A commit while the read transaction is open is not part of it...
-    add_segment(writer.db, 1, 9, 2, 0, 3);
-    Statement count(reader.db, "SELECT count(*) FROM segments");
-    ASSERT_TRUE(count.step());
-    EXPECT_EQ(count.column_int64(0), 2);
-    count.reset();
-    EXPECT_EQ(cache.index().segment_count(), 2u);
+    {
+        AcquiredIndex acquired(cache);
+        // A commit while the read transaction is open is not part of it...
+        add_segment(writer.db, 1, 9, 2, 0, 3);
+        Statement count(reader.db, "SELECT count(*) FROM segments");
+        ASSERT_TRUE(count.step());
+        EXPECT_EQ(count.column_int64(0), 2);
+        count.reset();
+        EXPECT_EQ(cache.index().segment_count(), 2u);
+    }
+    // ...though it did commit: the next search sees it.
+    EXPECT_EQ(segments_seen(cache), 3u);
 }
 
 TEST_F(SegmentIndexCacheTest, SettingsComeWithTheIndex) {
