@@ -293,13 +293,9 @@ TEST(IndexConfigPartCaps, ErrorsNameThePartAndTheSetting) {
     EXPECT_ERROR_MENTIONS(R"({"all": {"polar_cap_deg": "15"}})", "all.polar_cap_deg", "expected a number", "string");
     EXPECT_ERROR_MENTIONS(R"({"torso": {"polar_cap_deg": [15, 15]}})", "torso.polar_cap_deg", "expected a number");
     EXPECT_ERROR_MENTIONS(R"({"torso": {"polar_cap": 15}})", "unknown setting", "torso.polar_cap", "polar_cap_deg");
-    // A failed change leaves the base alone.
-    IndexConfig base = apply_index_config_json(IndexConfig{}, R"({"torso": {"polar_cap_deg": 15}})");
-    IndexConfig copy = base;
-    EXPECT_THROW(apply_index_config_json(base, R"({"polar_cap_deg": 0, "torso": {"polar_cap_deg": 50}})"),
-                 std::invalid_argument);
-    EXPECT_EQ(base, copy);
-    EXPECT_EQ(base.part_polar_cap_deg, copy.part_polar_cap_deg);
+    // A valid global cap does not excuse a bad part cap in the same change
+    // (that a failed change leaves its base alone: AFailedChangeLeavesTheBaseUntouched).
+    EXPECT_ERROR_MENTIONS(R"({"polar_cap_deg": 0, "torso": {"polar_cap_deg": 50}})", "torso.polar_cap_deg");
 }
 
 TEST(IndexConfigJsonErrors, NotJson) {
