@@ -66,19 +66,23 @@ std::array<double, kBoneCount> directions_of(const Clip& clip, long f) {
     return projected_bone_angles(SyntheticFrames::frame(clip.id, f, clip.up), clip.up);
 }
 
+// A clip's segments with their frames' direction cells, handed to `sink`.
+void cut_segments(const Clip& clip, long min_frames, const SegmentBuilder::Sink& sink) {
+    SegmentBuilder builder(min_frames, sink);
+    for (std::size_t f = 0; f < clip.keys.size(); ++f) {
+        const auto directions = directions_of(clip, static_cast<long>(f));
+        builder.add_frame(clip.keys[f], &directions);
+    }
+    builder.finish();
+}
+
 class MemorySegments : public SegmentSource {
 public:
     MemorySegments(const std::vector<Clip>& clips, long min_frames) {
-        for (const Clip& clip : clips) {  // in increasing clip order
-            SegmentBuilder builder(min_frames, [&](const Segment& s) {
+        for (const Clip& clip : clips)  // in increasing clip order
+            cut_segments(clip, min_frames, [&](const Segment& s) {
                 by_key_[{s.part, s.key}].push_back({clip.id, s.start_frame, s.end_frame, s.key, s.directions});
             });
-            for (std::size_t f = 0; f < clip.keys.size(); ++f) {
-                const auto directions = directions_of(clip, static_cast<long>(f));
-                builder.add_frame(clip.keys[f], &directions);
-            }
-            builder.finish();
-        }
         for (auto& [k, v] : by_key_)
             std::sort(v.begin(), v.end(), [](const ClipInterval& a, const ClipInterval& b) {
                 return std::tie(a.clip_id, a.start_frame) < std::tie(b.clip_id, b.start_frame);
@@ -366,16 +370,10 @@ TEST(Search, MatchesABruteForceScanOfPerFrameKeys) {
 
 // Every segment of the clips, candidate or not, as the SQL glue holds them.
 void index_every_segment(const std::vector<Clip>& clips, long min_frames, SegmentIndex& index) {
-    for (const Clip& clip : clips) {
-        SegmentBuilder builder(min_frames, [&](const Segment& s) {
+    for (const Clip& clip : clips)
+        cut_segments(clip, min_frames, [&](const Segment& s) {
             index.add(s.part, s.key, clip.id, s.start_frame, s.end_frame, s.directions.data());
         });
-        for (std::size_t f = 0; f < clip.keys.size(); ++f) {
-            const auto directions = directions_of(clip, static_cast<long>(f));
-            builder.add_frame(clip.keys[f], &directions);
-        }
-        builder.finish();
-    }
     index.finish();
 }
 
