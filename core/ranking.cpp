@@ -131,4 +131,16 @@ std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBou
     return best;
 }
 
+std::optional<ShapeFit> closest_frame(const Sketch& sketch, const DrawingBounds& bounds, const SegmentIndex& index,
+                                      FrameSource& frames, std::int64_t clip_id, long start_frame, long end_frame,
+                                      double enough, std::vector<BoneFrame>& buffer) {
+    const auto clip = index.clip_number(clip_id);
+    if (clip && index.has_directions(*clip))
+        return bounded_shape_fit(sketch, bounds, frames, clip_id, start_frame, end_frame,
+                                 index.directions(*clip, static_cast<std::int32_t>(start_frame)), enough, buffer);
+    const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, start_frame, end_frame, buffer);
+    if (fit.score > enough) return std::nullopt;
+    return fit;
+}
+
 }  // namespace posesketch

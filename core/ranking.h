@@ -61,4 +61,11 @@ std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBou
                                           std::int64_t clip_id, long start_frame, long end_frame,
                                           const DirectionCell* cells, double enough, std::vector<BoneFrame>& buffer);
 
+// The closest frame of frames [start_frame, end_frame] of a clip:
+// bounded_shape_fit where `index` holds the clip's direction cells,
+// best_shape_fit otherwise; nullopt when its score is above `enough`.
+std::optional<ShapeFit> closest_frame(const Sketch& sketch, const DrawingBounds& bounds, const SegmentIndex& index,
+                                      FrameSource& frames, std::int64_t clip_id, long start_frame, long end_frame,
+                                      double enough, std::vector<BoneFrame>& buffer);
+
 }  // namespace posesketch

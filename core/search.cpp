@@ -84,14 +84,10 @@ public:
         : sketch_(sketch), bounds_(bounds), index_(index), frames_(frames) {}
 
     // False, leaving r unscored, when its score would be above `enough`.
-    bool score(SearchResult& r, std::uint32_t clip, double enough = std::numeric_limits<double>::infinity()) {
-        std::optional<ShapeFit> fit;
-        if (index_.has_directions(clip))
-            fit = bounded_shape_fit(sketch_, bounds_, frames_, r.clip_id, r.start_frame, r.end_frame,
-                                    index_.directions(clip, static_cast<std::int32_t>(r.start_frame)), enough, buffer_);
-        else
-            fit = best_shape_fit(sketch_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
-        if (!fit || fit->score > enough) return false;
+    bool score(SearchResult& r, double enough = std::numeric_limits<double>::infinity()) {
+        const auto fit = closest_frame(sketch_, bounds_, index_, frames_, r.clip_id, r.start_frame, r.end_frame,
+                                       enough, buffer_);
+        if (!fit) return false;
         r.score = fit->score;
         r.best_frame = fit->best_frame;
         return true;
@@ -371,7 +367,7 @@ private:
                 ++search_.scored_;
                 const double enough =
                     best_.size() == keep_ ? best_.front().result.score : std::numeric_limits<double>::infinity();
-                if (!search_.scorer_->score(k.result, piece.clip, enough)) continue;
+                if (!search_.scorer_->score(k.result, enough)) continue;
                 if (best_.size() < keep_) {
                     best_.push_back(std::move(k));
                     std::push_heap(best_.begin(), best_.end(), before);
@@ -488,7 +484,7 @@ private:
             r.rank = static_cast<long>(i) + 1;
             r.parts = part_names(out_masks_[i]);
             r.unconstrained = unconstrained;
-            if (options_.rank == RankMode::paper && scorer_) scorer_->score(r, *index_.clip_number(r.clip_id));
+            if (options_.rank == RankMode::paper && scorer_) scorer_->score(r);
         }
         return std::move(out_);
     }

@@ -109,7 +109,6 @@ class SearchTableState {
 public:
     explicit SearchTableState(sqlite3* db) : db_(db), index_(db) {}
 
-    sqlite3* db() const { return db_; }
     SegmentIndexCache& index() { return index_; }
 
     // Prepared on the first search rather than at connect time: the schema
@@ -281,18 +280,9 @@ void score_row(SearchTableState& table, const Sketch& sketch, const DrawingBound
     SearchResult& r = row.result;
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
-    const SegmentIndex& index = table.index().index();
     std::vector<BoneFrame> buffer;
-    // Where the index holds the frames' direction cells, only the frames that
-    // can be the closest are read.
-    const auto clip = index.clip_number(r.clip_id);
-    std::optional<ShapeFit> fit;
-    if (clip && index.has_directions(*clip))
-        fit = bounded_shape_fit(sketch, bounds, frames, r.clip_id, r.start_frame, r.end_frame,
-                                index.directions(*clip, static_cast<std::int32_t>(r.start_frame)),
-                                std::numeric_limits<double>::infinity(), buffer);
-    else
-        fit = best_shape_fit(sketch, frames, r.clip_id, r.start_frame, r.end_frame, buffer);
+    const auto fit = closest_frame(sketch, bounds, table.index().index(), frames, r.clip_id, r.start_frame,
+                                   r.end_frame, std::numeric_limits<double>::infinity(), buffer);
     r.score = fit->score;
     r.best_frame = fit->best_frame;
     row.scored = true;
