@@ -224,8 +224,8 @@ std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frame
 }
 
 std::size_t CombinationIndex::memory_bytes() const {
-    std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun) +
-                        2 * kBoneCount * runs_.capacity();
+    std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
+    for (int b = 0; b < kBoneCount; ++b) bytes += arc_starts_[b].capacity() + arc_extents_[b].capacity();
     for (int p = 0; p < kPartCount; ++p)
         bytes += part_keys_[p].capacity() * sizeof(PartKey) + key_numbers_[p].capacity() * sizeof(std::uint32_t);
     return bytes;
