@@ -21,8 +21,7 @@ void SegmentBuilder::emit(int part, long end_frame) {
 
 void SegmentBuilder::add_frame(const std::array<PartKey, kPartCount>& keys,
                                const std::array<double, kBoneCount>* directions) {
-    if (frame_ == 0) directed_ = directions != nullptr;
-    directed_ = directed_ && directions != nullptr;
+    directed_ = (frame_ == 0 || directed_) && directions != nullptr;
     for (int p = 0; p < kPartCount; ++p) {
         if (frame_ == 0 || keys[p] != key_[p]) {
             if (frame_ > 0) emit(p, frame_ - 1);

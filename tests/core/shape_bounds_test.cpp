@@ -171,7 +171,9 @@ TEST(DrawingBounds, NeverAboveTheShapeDistance) {
                 const auto d = sketch.bone(Bone(b));
                 if (d) pointless |= glm::length(*d) == 0 || glm::length(plane.project(frame.bones[b])) == 0;
             }
-            if (!pointless) EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
+            if (!pointless) {
+                EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
+            }
         }
         std::array<AngleArc, kBoneCount> arcs;
         for (int b = 0; b < kBoneCount; ++b) arcs[b] = arc_of_cells(cells.data() + b, 6, kBoneCount);
