@@ -54,6 +54,10 @@ bench/search/build_databases.sh "$BUILD_DIR/posesketch-load" "$CORPUS" "$TMP" "$
 mapfile -t DATABASES <"$TMP/databases.txt"
 say "bench: databases ready ($(($(date +%s) - start)) s)"
 
+pragmas=()
+IFS=';' read -ra settings <<<"${PRAGMAS:-}"
+for p in "${settings[@]}"; do [[ -n ${p// /} ]] && pragmas+=(--pragma "$p"); done
+
 results=$TMP/results.txt
 : >"$results"
 for i in "${!COPIES[@]}"; do
@@ -62,9 +66,6 @@ for i in "${!COPIES[@]}"; do
   every=1
   ((copies >= 100)) && every=5
   say "bench: timing ${db##*/}"
-  pragmas=()
-  IFS=';' read -ra settings <<<"${PRAGMAS:-}"
-  for p in "${settings[@]}"; do [[ -n ${p// /} ]] && pragmas+=(--pragma "$p"); done
   "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" "${pragmas[@]}" \
     --label "${copies}×" --per-sketch >>"$results"
 done

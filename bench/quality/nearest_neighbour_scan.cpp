@@ -41,20 +41,6 @@ NearestNeighbourScan::NearestNeighbourScan(const Corpus& corpus) {
     }
 }
 
-double NearestNeighbourScan::distance(const Sketch& sketch, int clip, long frame) const {
-    const long row = clip_offset_.at(clip) + frame;
-    double total = 0.0;
-    int drawn = 0;
-    for (int b = 0; b < kBoneCount; ++b) {
-        const auto d = sketch.bone(static_cast<Bone>(b));
-        if (!d) continue;
-        const double a = angle_[row * kBoneCount + b];
-        total += std::isnan(a) ? 90.0 : between(angle_deg(*d), a);
-        ++drawn;
-    }
-    return drawn ? total / drawn : 0.0;
-}
-
 std::vector<RankedResult> NearestNeighbourScan::nearest(const Sketch& sketch, int count) const {
     std::vector<int> bones;
     std::vector<double> drawn_angle;

@@ -26,9 +26,6 @@ public:
     // order.
     std::vector<RankedResult> nearest(const Sketch& sketch, int count) const;
 
-    // The shape distance of one corpus frame, from the same table.
-    double distance(const Sketch& sketch, int clip, long frame) const;
-
 private:
     struct FrameRef {
         int clip;

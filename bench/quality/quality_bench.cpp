@@ -248,7 +248,8 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const Query& q, 
     };
     const Sketch& sketch = q.drawn.sketch;
     const IndexConfig& config = backend.index_config();
-    const double default_tolerance = SearchOptions{}.tolerance_deg;
+    // Key recall is the paper ranking's, at its default tolerance.
+    const double recall_tolerance = default_tolerance_deg(RankMode::paper);
     const int parts = drawn_part_count(sketch);
     QueryOutcome o;
 
@@ -266,9 +267,9 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const Query& q, 
 
     o.no_result = results[kPaper].empty();
     o.partial_only = !o.no_result && results[kPaper].front().matched_parts < parts;
-    o.reached = keys_reach_frame(q, s.corpus, config, default_tolerance);
+    o.reached = keys_reach_frame(q, s.corpus, config, recall_tolerance);
     if (!o.reached) {
-        o.missed_bones = missed_bones(q, s.corpus, config, default_tolerance);
+        o.missed_bones = missed_bones(q, s.corpus, config, recall_tolerance);
         const auto& clip = s.corpus.clips[q.target.clip];
         const BoneFrame& frame = clip.poses[q.target.frame].frame;
         const auto seen = frontal_projection(frame, clip.up, turn_deg);

@@ -9,8 +9,8 @@
 # Copies beyond LOADER_MAX are not parsed again: the rows of the first
 # LOADER_MAX copies are duplicated in SQL under new clip ids, names and
 # hashes, which gives the same frames, vectors, keys and segments the loader
-# would write, in a fraction of its time (it imports about 82k frames in 30 to
-# 100 s on two shared cores). Prints one database path per COPIES value. A
+# would write, in a fraction of its time (a copy takes the loader 15 to 80 s on
+# two shared cores, into a database that grows with every copy). Prints one database path per COPIES value. A
 # database is kept in WORK_DIR as db-<COPIES>x.db with a .done marker and
 # reused by later runs while its schema version is the one sql/schema.sql
 # writes; a larger one starts as a copy of the largest smaller one already
@@ -20,8 +20,11 @@ LOADER=$1 CORPUS=$2 WORK=$3 LOADER_MAX=$4
 shift 4
 mkdir -p "$WORK"
 mapfile -t FILES < <(cd "$CORPUS" && find . -name '*.bvh' | LC_ALL=C sort)
+# The process substitution hides a failure: an empty list is one.
+((${#FILES[@]})) || { echo "build_databases.sh: no .bvh files under $CORPUS" >&2; exit 1; }
 SCHEMA_VERSION=$(sed -n "s/^INSERT INTO posesketch_meta VALUES ('schema_version', \([0-9]*\));/\1/p" \
   "$(dirname "$0")/../../sql/schema.sql")
+[[ -n $SCHEMA_VERSION ]] || { echo "build_databases.sh: no schema_version in sql/schema.sql" >&2; exit 1; }
 
 # Markers of databases written by an older schema go: those are built again.
 for done in "$WORK"/db-*x.db.done; do

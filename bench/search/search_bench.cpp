@@ -74,7 +74,7 @@ Args parse_args(int argc, char** argv) {
     if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
         throw std::invalid_argument(
             "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING] [--label TEXT] "
-            "[--per-sketch] [--dump-sketches FILE]");
+            "[--per-sketch] [--dump-sketches FILE] [--profile NAME]");
     return a;
 }
 
@@ -145,21 +145,24 @@ int run(const Args& args) {
     const auto index = load_segment_index(db);
     const double load_ms = ms_since(t);
     if (!args.profile.empty()) {
+        // The paper ranking, in the core and through SQL alike.
+        const SearchOptions paper = parse_search_options(R"({"rank": "paper"})");
         for (const auto& s : sketches) {
             if (s.name != args.profile) continue;
             const Sketch sketch = parse_sketch_json(s.joints_json);
             t = Clock::now();
-            search(sketch, SearchOptions{}, config, *index, nullptr);
+            search(sketch, paper, config, *index, nullptr);
             std::printf("%s: first search %.1f ms (builds the combination indexes it needs)\n", s.name.c_str(),
                         ms_since(t));
             t = Clock::now();
-            for (int i = 0; i < 20000; ++i) search(sketch, SearchOptions{}, config, *index, nullptr);
+            for (int i = 0; i < 20000; ++i) search(sketch, paper, config, *index, nullptr);
             std::printf("%s: %.3f ms a search; %zu combinations of the drawn parts\n", s.name.c_str(),
                         ms_since(t) / 20000, index->combinations(0b11111).combination_count());
             for (int p = 0; p < kPartCount; ++p)
                 std::printf("  %s: %zu candidate keys\n", part_name(Part(p)),
-                            candidate_keys(sketch, Part(p), config, 10.0).size());
-            Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
+                            candidate_keys(sketch, Part(p), config, paper.tolerance_deg).size());
+            Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency "
+                                "FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
             plain.bind_text(1, s.joints_json);
             run_to_end(plain);
             t = Clock::now();
@@ -168,7 +171,7 @@ int run(const Args& args) {
                 run_to_end(plain);
             }
             std::printf("  through SQL: %.3f ms a search\n", ms_since(t) / 20000);
-            Statement all(db, "SELECT * FROM sketch_search(?1)");
+            Statement all(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
             t = Clock::now();
             for (int i = 0; i < 200; ++i) {
                 all.bind_text(1, s.joints_json);
