@@ -16,7 +16,7 @@
 #include "part_keys.h"
 #include "roles.h"
 #include "segment_index.h"
-#include "shape_bounds.h"
+#include "shape_score.h"
 
 namespace posesketch {
 
@@ -50,7 +50,7 @@ public:
     // order among results of equal frequency.
     const CombinationRun* runs_begin(const Combination& c) const { return runs_.data() + c.first_run; }
     const CombinationRun* runs_end(const Combination& c) const { return runs_begin(c) + c.run_count; }
-    // The arc of direction cells over the frames of each run (shape_bounds.h)
+    // The arc of direction cells over the frames of each run (shape_score.h)
     // of each bone of the set's parts (has_arcs); whole circles in clips
     // without directions. The arc of the run at runs_begin(c) + i starts at
     // arc_starts(c, bone)[i] and extends arc_extents(c, bone)[i]: one array

@@ -66,19 +66,19 @@ double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up) {
     return total / drawn;
 }
 
-ShapeFit best_shape_fit(const Sketch& sketch, const std::vector<BoneFrame>& frames,
-                        long first_frame, UpAxis up) {
-    if (frames.empty()) throw std::invalid_argument("best_shape_fit: no frames");
-    ShapeFit best{first_frame, shape_distance(sketch, frames[0], up)};
-    for (std::size_t i = 1; i < frames.size(); ++i) {
-        const double s = shape_distance(sketch, frames[i], up);
-        if (s < best.score) best = {first_frame + static_cast<long>(i), s};
+ShapeFit closest_frame(const DrawingCells& drawing, const DirectionCell* cells, long start_frame, long end_frame) {
+    ShapeFit best{start_frame, drawing.frame_score(cells), 0.0};
+    for (long f = start_frame + 1; f <= end_frame; ++f) {
+        cells += kBoneCount;
+        const ScoreUnits units = drawing.frame_score(cells);
+        if (units < best.units) best = {f, units, 0.0};
     }
+    best.score = drawing.degrees(best.units);
     return best;
 }
 
-ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t clip_id,
-                        long start_frame, long end_frame, std::vector<BoneFrame>& buffer) {
+ShapeFit closest_frame(const DrawingCells& drawing, FrameSource& frames, std::int64_t clip_id, long start_frame,
+                       long end_frame, std::vector<BoneFrame>& buffer) {
     buffer.clear();
     frames.frames(clip_id, start_frame, end_frame, buffer);
     const auto expected = static_cast<std::size_t>(end_frame - start_frame + 1);
@@ -87,60 +87,23 @@ ShapeFit best_shape_fit(const Sketch& sketch, FrameSource& frames, std::int64_t 
                                  std::to_string(start_frame) + ".." + std::to_string(end_frame) +
                                  " are missing (got " + std::to_string(buffer.size()) + " of " +
                                  std::to_string(expected) + "); rebuild the index");
-    return best_shape_fit(sketch, buffer, start_frame, frames.up_axis(clip_id));
+    const UpAxis up = frames.up_axis(clip_id);
+    std::vector<DirectionCell> cells;
+    cells.reserve(expected * kBoneCount);
+    for (const BoneFrame& frame : buffer) {
+        const auto row = frame_direction_cells(frame, up);
+        cells.insert(cells.end(), row.begin(), row.end());
+    }
+    return closest_frame(drawing, cells.data(), start_frame, end_frame);
 }
 
-std::optional<ShapeFit> bounded_shape_fit(const Sketch& sketch, const DrawingBounds& bounds, FrameSource& frames,
-                                          std::int64_t clip_id, long start_frame, long end_frame,
-                                          const DirectionCell* cells, double enough, std::vector<BoneFrame>& buffer) {
-    // Frames closest bound first; on equal bounds the earlier first.
-    std::vector<std::pair<unsigned, long>> order;
-    order.reserve(static_cast<std::size_t>(end_frame - start_frame + 1));
-    bool exact = true;  // every frame's score within the slack of its bound
-    for (long f = start_frame; f <= end_frame; ++f, cells += kBoneCount) {
-        order.push_back({bounds.frame(cells), f});
-        exact = exact && bounds.frame_is_exact(cells);
-    }
-    std::sort(order.begin(), order.end());
-    if (bounds.degrees(order.front().first) - 1e-9 > enough) return std::nullopt;
-    if (exact) {
-        // The lowest-bound frame scores at most its bound plus the slack, and
-        // every frame scores at least its bound: the closest frame is among
-        // those within the slack of the lowest. One read of their range.
-        const unsigned within = order.front().first + bounds.slack();
-        long first = order.front().second, last = first;
-        for (const auto& [cells_apart, f] : order) {
-            if (cells_apart > within) break;
-            first = std::min(first, f);
-            last = std::max(last, f);
-        }
-        // Frames of the range beyond the slack cannot tie the best: scoring them changes nothing.
-        const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, first, last, buffer);
-        if (fit.score > enough) return std::nullopt;
-        return fit;
-    }
-    std::optional<ShapeFit> best;
-    for (const auto& [cells_apart, f] : order) {
-        // A frame tied with the best at its bound may still be earlier: read it.
-        const double reach = best ? std::min(best->score, enough) : enough;
-        if (bounds.degrees(cells_apart) - 1e-9 > reach) break;
-        const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, f, f, buffer);
-        if (!best || fit.score < best->score || (fit.score == best->score && f < best->best_frame)) best = fit;
-    }
-    if (best && best->score > enough) return std::nullopt;
-    return best;
-}
-
-std::optional<ShapeFit> closest_frame(const Sketch& sketch, const DrawingBounds& bounds, const SegmentIndex& index,
-                                      FrameSource& frames, std::int64_t clip_id, long start_frame, long end_frame,
-                                      double enough, std::vector<BoneFrame>& buffer) {
+ShapeFit closest_frame(const DrawingCells& drawing, const SegmentIndex& index, FrameSource& frames,
+                       std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& buffer) {
     const auto clip = index.clip_number(clip_id);
     if (clip && index.has_directions(*clip))
-        return bounded_shape_fit(sketch, bounds, frames, clip_id, start_frame, end_frame,
-                                 index.directions(*clip, static_cast<std::int32_t>(start_frame)), enough, buffer);
-    const ShapeFit fit = best_shape_fit(sketch, frames, clip_id, start_frame, end_frame, buffer);
-    if (fit.score > enough) return std::nullopt;
-    return fit;
+        return closest_frame(drawing, index.directions(*clip, static_cast<std::int32_t>(start_frame)), start_frame,
+                             end_frame);
+    return closest_frame(drawing, frames, clip_id, start_frame, end_frame, buffer);
 }
 
 }  // namespace posesketch

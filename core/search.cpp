@@ -16,7 +16,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <queue>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -76,26 +75,22 @@ Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, double
     return c;
 }
 
-// Scores results against the drawing from their frames, reading only the
-// frames that can matter where the index holds their direction cells.
+// Scores results against the drawing: from the direction cells the index
+// holds, and from their frames for a clip it holds none of.
 class ShapeScorer {
 public:
-    ShapeScorer(const Sketch& sketch, const DrawingBounds& bounds, const SegmentIndex& index, FrameSource& frames)
-        : sketch_(sketch), bounds_(bounds), index_(index), frames_(frames) {}
+    ShapeScorer(const DrawingCells& drawing, const SegmentIndex& index, FrameSource& frames)
+        : drawing_(drawing), index_(index), frames_(frames) {}
 
-    // False, leaving r unscored, when its score would be above `enough`.
-    bool score(SearchResult& r, double enough = std::numeric_limits<double>::infinity()) {
-        const auto fit = closest_frame(sketch_, bounds_, index_, frames_, r.clip_id, r.start_frame, r.end_frame,
-                                       enough, buffer_);
-        if (!fit) return false;
-        r.score = fit->score;
-        r.best_frame = fit->best_frame;
-        return true;
+    ScoreUnits score(SearchResult& r) {
+        const ShapeFit fit = closest_frame(drawing_, index_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
+        r.score = fit.score;
+        r.best_frame = fit.best_frame;
+        return fit.units;
     }
 
 private:
-    const Sketch& sketch_;
-    const DrawingBounds& bounds_;
+    const DrawingCells& drawing_;
     const SegmentIndex& index_;
     FrameSource& frames_;
     std::vector<BoneFrame> buffer_;
@@ -105,8 +100,8 @@ class IndexSearch {
 public:
     IndexSearch(const Sketch& sketch, const SearchOptions& options, const Candidates& candidates,
                 const SegmentIndex& index, FrameSource* frames)
-        : options_(options), candidates_(candidates), index_(index), bound_(sketch) {
-        if (frames) scorer_.emplace(sketch, bound_, index, *frames);
+        : options_(options), candidates_(candidates), index_(index), drawing_(sketch) {
+        if (frames) scorer_.emplace(drawing_, index, *frames);
         limit_ = static_cast<std::size_t>(options.limit);
     }
 
@@ -177,10 +172,11 @@ private:
         std::size_t at = 0;
         for (const Group& g : groups) {
             const auto n = static_cast<std::size_t>(g.frequency);
-            for (int i = 0; i < bound_.count(); ++i)
-                if (combos.has_arcs(bound_.bone(i)))  // a drawn bone of a part not wholly drawn has none
-                    bound_.add_arc_distances(i, combos.arc_starts(*g.combination, bound_.bone(i)),
-                                         combos.arc_extents(*g.combination, bound_.bone(i)), n, bounds.data() + at);
+            for (int i = 0; i < drawing_.count(); ++i)
+                if (combos.has_arcs(drawing_.bone(i)))  // a drawn bone of a part not wholly drawn has none
+                    drawing_.add_arc_distances(i, combos.arc_starts(*g.combination, drawing_.bone(i)),
+                                               combos.arc_extents(*g.combination, drawing_.bone(i)), n,
+                                               bounds.data() + at);
             at += n;
             frequency.push_back(g.frequency);
         }
@@ -195,7 +191,8 @@ private:
         std::size_t seen = 0;
         unsigned high = 0;
         while (seen + count[high] < keep) seen += count[high++];
-        high = std::min(most, high + static_cast<unsigned>(std::ceil(3.0 / bound_.degrees(kCellsPerArcCell))));
+        const double arc_cell_deg = drawing_.degrees(ScoreUnits(1) << kUnitsPerArcCellShift);
+        high = std::min(most, high + static_cast<unsigned>(std::ceil(3.0 / arc_cell_deg)));
         ClosestSelection selection(*this, keep, frequency, masks);
         std::vector<Piece> pieces;
         for (unsigned low = 0;;) {
@@ -207,10 +204,9 @@ private:
                     if (bounds[i] >= low && bounds[i] <= high)
                         pieces.push_back({r->clip, r->start_frame, r->end_frame, number, bounds[i]});
             }
-            const bool last = high >= most;
-            selection.offer(pieces, last ? ~0u : (high + 1) * kCellsPerArcCell);
+            selection.offer(pieces);
             const unsigned reach = selection.reach();
-            if (last || reach <= high) break;
+            if (high >= most || reach <= high) break;
             low = high + 1;
             high = std::min(reach, most);
         }
@@ -263,13 +259,13 @@ private:
         return total;
     }
 
-    // The drawing's bound on run i of a combination, in arc cells.
-    std::uint16_t run_bound(const CombinationIndex& combos, const Combination& c, std::size_t i) const {
+    // The sum of the drawing's arc distances to run i of a combination, in arc cells.
+    std::uint16_t run_arc_cells(const CombinationIndex& combos, const Combination& c, std::size_t i) const {
         unsigned sum = 0;
-        for (int b = 0; b < bound_.count(); ++b)
-            if (combos.has_arcs(bound_.bone(b)))
-                sum += arc_distance(bound_.arc_cell(b), combos.arc_starts(c, bound_.bone(b))[i],
-                                    combos.arc_extents(c, bound_.bone(b))[i]);
+        for (int b = 0; b < drawing_.count(); ++b)
+            if (combos.has_arcs(drawing_.bone(b)))
+                sum += arc_distance(drawing_.arc_cell(b), combos.arc_starts(c, drawing_.bone(b))[i],
+                                    combos.arc_extents(c, drawing_.bone(b))[i]);
         return static_cast<std::uint16_t>(sum);
     }
 
@@ -279,45 +275,39 @@ private:
         std::uint32_t clip;
         std::int32_t start_frame, end_frame;
         std::uint32_t combination;  // into the level's frequencies and masks
-        std::uint16_t bound;        // of its run, in arc cells (shape ranking only)
+        std::uint16_t bound;        // its run's arc distances, in arc cells (shape ranking only)
     };
 
     // The shape ranking's top `keep` of the pieces offered to it: what scoring
     // every piece and sorting would keep. Pieces come in rounds of increasing
-    // bounds, each round sorted by its runs' bounds; each piece's bound is
-    // sharpened from its frames' cells, and pieces are scored from their
-    // frames in order of that sharper bound, as soon as no piece not yet
-    // sharpened can undercut it, and until none left can beat the last kept.
+    // bounds; each is scored in the order of its run's bound, until the bound
+    // cannot reach the last kept.
     class ClosestSelection {
     public:
         ClosestSelection(IndexSearch& search, std::size_t keep, const std::vector<long>& frequency,
                          const std::vector<PartMask>& mask_of)
             : search_(search), keep_(keep), frequency_(frequency), mask_of_(mask_of) {}
 
-        // next: the least bound, in direction cells, of any piece of a later
-        // round (~0u when none will come).
-        void offer(std::vector<Piece>& pieces, unsigned next) {
+        void offer(std::vector<Piece>& pieces) {
             if (keep_ == 0) return;
             std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
             for (const Piece& piece : pieces) {
-                const unsigned at = piece.bound * kCellsPerArcCell;
-                score_up_to(at);
-                if (beyond(at)) return;
-                sharpen(piece);
+                // A bound equal to the last kept's score may still win its tie on clip order.
+                if (full() && search_.drawing_.run_bound(piece.bound) > best_.front().units) return;
+                score(piece);
             }
-            score_up_to(next);
         }
 
-        // The highest run bound, in arc cells, that can still beat the last kept.
+        // The highest run bound, in arc cells, that can still reach the last kept.
         unsigned reach() const {
-            if (best_.size() < keep_) return ~0u;
-            const double arc_cell = search_.bound_.degrees(kCellsPerArcCell);
-            return arc_cell > 0 ? static_cast<unsigned>(std::floor((best_.front().result.score + 1e-9) / arc_cell)) : ~0u;
+            if (!full()) return ~0u;
+            // Every score includes the run bound of no arc distance.
+            const ScoreUnits above = best_.front().units - search_.drawing_.run_bound(0);
+            return static_cast<unsigned>(std::min<ScoreUnits>(above >> kUnitsPerArcCellShift, ~0u));
         }
 
-        // Scores what is left to score and hands the kept results out, in rank order.
+        // Hands the kept results out, in rank order.
         void finish() {
-            score_up_to(~0u);
             std::sort(best_.begin(), best_.end(), before);
             for (Kept& k : best_) {
                 search_.out_.push_back(std::move(k.result));
@@ -329,68 +319,38 @@ private:
     private:
         struct Kept {
             SearchResult result;
+            ScoreUnits units;  // its score, exact
             PartMask mask;
         };
-        static bool before(const Kept& a, const Kept& b) { return ranks_before(a.result, b.result, RankMode::shape); }
-
-        // Bounds are exact in cells; the margin covers the scores' rounding.
-        bool beyond(unsigned cells) const {
-            return best_.size() == keep_ && search_.bound_.degrees(cells) - 1e-9 > best_.front().result.score;
+        // ranks_before's shape order, on the exact scores.
+        static bool before(const Kept& a, const Kept& b) {
+            if (a.units != b.units) return a.units < b.units;
+            return ranks_before(a.result, b.result, RankMode::shape);
         }
+        bool full() const { return best_.size() == keep_; }
 
-        void sharpen(const Piece& piece) {
-            unsigned cells = piece.bound * kCellsPerArcCell;
-            if (search_.index_.has_directions(piece.clip)) {
-                // The frames' own cells: the run's arcs are each bone at its closest, on any frame.
-                unsigned least = ~0u;
-                for (std::int32_t f = piece.start_frame; f <= piece.end_frame && least > cells; ++f)
-                    least = std::min(least, search_.bound_.frame(search_.index_.directions(piece.clip, f)));
-                cells = std::max(cells, least);
-            }
-            sharpened_.push({cells, piece});
-        }
-
-        // Scores the sharpened pieces whose bound is at most `limit`.
-        void score_up_to(unsigned limit) {
-            while (!sharpened_.empty() && sharpened_.top().cells <= limit) {
-                const Sharpened top = sharpened_.top();
-                if (beyond(top.cells)) {
-                    sharpened_ = {};  // nothing queued can make the cut any more
-                    return;
-                }
-                sharpened_.pop();
-                const Piece& piece = top.piece;
-                const PartMask mask = mask_of_[piece.combination];
-                Kept k{search_.make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
-                                    frequency_[piece.combination]),
-                       mask};
-                ++search_.scored_;
-                const double enough =
-                    best_.size() == keep_ ? best_.front().result.score : std::numeric_limits<double>::infinity();
-                if (!search_.scorer_->score(k.result, enough)) continue;
-                if (best_.size() < keep_) {
-                    best_.push_back(std::move(k));
-                    std::push_heap(best_.begin(), best_.end(), before);
-                } else if (before(k, best_.front())) {
-                    std::pop_heap(best_.begin(), best_.end(), before);
-                    best_.back() = std::move(k);
-                    std::push_heap(best_.begin(), best_.end(), before);
-                }
+        void score(const Piece& piece) {
+            const PartMask mask = mask_of_[piece.combination];
+            Kept k{search_.make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                                frequency_[piece.combination]),
+                   0, mask};
+            ++search_.scored_;
+            k.units = search_.scorer_->score(k.result);
+            if (!full()) {
+                best_.push_back(std::move(k));
+                std::push_heap(best_.begin(), best_.end(), before);
+            } else if (before(k, best_.front())) {
+                std::pop_heap(best_.begin(), best_.end(), before);
+                best_.back() = std::move(k);
+                std::push_heap(best_.begin(), best_.end(), before);
             }
         }
-
-        struct Sharpened {
-            unsigned cells;  // the piece's bound from its frames, in direction cells
-            Piece piece;
-            bool operator>(const Sharpened& o) const { return cells > o.cells; }
-        };
 
         IndexSearch& search_;
         std::size_t keep_;
         const std::vector<long>& frequency_;
         const std::vector<PartMask>& mask_of_;
         std::vector<Kept> best_;  // a heap, the worst kept on top
-        std::priority_queue<Sharpened, std::vector<Sharpened>, std::greater<Sharpened>> sharpened_;
     };
 
     // Enumerates every result with exactly `level` matched parts; returns how many.
@@ -412,7 +372,7 @@ private:
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
                 for (std::size_t i = 0; i < usable; ++i)
                     // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? run_bound(combos, *c, i) : std::uint16_t(0),
+                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? run_arc_cells(combos, *c, i) : std::uint16_t(0),
                                    pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
@@ -422,7 +382,7 @@ private:
         const long n = static_cast<long>(pieces.size());
         if (options_.rank == RankMode::shape) {
             ClosestSelection selection(*this, std::min(room(), pieces.size()), frequency, mask_of);
-            selection.offer(pieces, ~0u);
+            selection.offer(pieces);
             selection.finish();
             return n;
         }
@@ -498,8 +458,8 @@ private:
     std::vector<PartMask> out_masks_;
     std::vector<const Combination*> found_;
     std::vector<std::pair<std::int32_t, std::int32_t>> covered_;
-    DrawingBounds bound_;
-    long scored_ = 0;  // results the shape ranking scored from their frames
+    DrawingCells drawing_;
+    long scored_ = 0;  // results the shape ranking scored
 };
 
 void check_frames(const SearchOptions& options, const FrameSource* frames) {

@@ -62,7 +62,7 @@ struct SearchOptions {
 
 // The default ranking is the shape ranking: it finds drawn frames several
 // times as often as the paper's (bench/quality: hit@10 66.5% against 11.8% at
-// 10° of drawing jitter), and its bounds (shape_bounds.h) let it read only
+// 10° of drawing jitter), and its bounds (shape_score.h) let it read only
 // about `limit` frames: about a millisecond at 1M frames (bench/search).
 // {"rank": "paper"} asks for the paper's. Without tolerance_deg the tolerance follows the rank: 10° for the
 // paper's (it only gets worse wider), 20° for the shape ranking (drawings with

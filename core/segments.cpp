@@ -5,7 +5,7 @@
 #include <string>
 #include <utility>
 
-#include "shape_bounds.h"
+#include "shape_score.h"
 
 namespace posesketch {
 

@@ -1,6 +1,6 @@
 // Segments (METHOD §3): maximal runs of consecutive frames of one clip in which
 // one part keeps one key, each with the cells of its bones' projected
-// directions frame by frame (shape_bounds.h). Built as frames stream in; runs
+// directions frame by frame (shape_score.h). Built as frames stream in; runs
 // shorter than the configured minimum duration are dropped.
 #pragma once
 
@@ -20,7 +20,7 @@ struct Segment {
     long start_frame;  // 0-based
     long end_frame;    // inclusive
     // Per frame, the direction cells of the part's two bones (part_bones
-    // order, shape_bounds.h); empty when the frames' directions were not given.
+    // order, shape_score.h); empty when the frames' directions were not given.
     std::vector<std::uint16_t> directions;
 };
 

@@ -28,7 +28,7 @@
 #include "ranking.h"
 #include "search.h"
 #include "segment_index_cache.h"
-#include "shape_bounds.h"
+#include "shape_score.h"
 #include "sketch.h"
 #include "sqlite_api.h"
 #include "statement.h"
@@ -152,8 +152,7 @@ struct CursorState {
     std::vector<ResultRow> rows;
     std::size_t at = 0;
     std::optional<std::string> joints, options;  // the arguments, for the hidden columns
-    Sketch sketch;  // for scoring rows on demand
-    std::optional<DrawingBounds> bounds;  // the sketch's, made once per search
+    std::optional<DrawingCells> drawing;  // the sketch's, for scoring rows on demand
 };
 
 // SQLite sees only the leading C structs; the C++ state hangs off them.
@@ -262,8 +261,9 @@ int search_close(sqlite3_vtab_cursor* base) {
 }
 
 // The paper ranking does not need the shape score, so a row is scored only
-// when its score or best_frame column is read: a query that does not ask for
-// them reads no frame vectors.
+// when its score or best_frame column is read; from the index's direction
+// cells, so that it reads frame vectors only for a clip the index holds no
+// cells of.
 std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options) {
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
@@ -276,15 +276,15 @@ std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch,
     return rows;
 }
 
-void score_row(SearchTableState& table, const Sketch& sketch, const DrawingBounds& bounds, ResultRow& row) {
+void score_row(SearchTableState& table, const DrawingCells& drawing, ResultRow& row) {
     SearchResult& r = row.result;
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
     std::vector<BoneFrame> buffer;
-    const auto fit = closest_frame(sketch, bounds, table.index().index(), frames, r.clip_id, r.start_frame,
-                                   r.end_frame, std::numeric_limits<double>::infinity(), buffer);
-    r.score = fit->score;
-    r.best_frame = fit->best_frame;
+    const ShapeFit fit =
+        closest_frame(drawing, table.index().index(), frames, r.clip_id, r.start_frame, r.end_frame, buffer);
+    r.score = fit.score;
+    r.best_frame = fit.best_frame;
     row.scored = true;
 }
 
@@ -295,7 +295,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     state.at = 0;
     state.joints.reset();
     state.options.reset();
-    state.bounds.reset();
+    state.drawing.reset();
     int next = 0;
     if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
     if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
@@ -309,9 +309,9 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
     try {
         const SearchOptions options = parse_search_options(state.options.value_or(""));
-        state.sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
-        state.bounds.emplace(state.sketch);
-        state.rows = run_search(*table->state, state.sketch, options);
+        const Sketch sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
+        state.drawing.emplace(sketch);
+        state.rows = run_search(*table->state, sketch, options);
     } catch (const SqliteError& e) {
         set_error(base->pVtab, e.what());
         return e.code() == SQLITE_OK ? SQLITE_ERROR : e.code();
@@ -352,7 +352,7 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
     ResultRow& row = state.rows[state.at];
     if ((column == kScore || column == kBestFrame) && !row.scored) {
         try {
-            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, state.sketch, *state.bounds, row);
+            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, *state.drawing, row);
         } catch (const std::bad_alloc&) {
             sqlite3_result_error_nomem(ctx);
             return SQLITE_NOMEM;

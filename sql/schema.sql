@@ -1,4 +1,5 @@
--- posesketch database schema, version 2 (2 added segments.directions).
+-- posesketch database schema, version 3 (2 added segments.directions; 3 keeps
+-- their cell 0 for a bone without a direction, which the shape score reads).
 --
 -- Storage (what came from the BVH files), features (derived vectors, checkable
 -- against forward kinematics) and index (keys and segments, rebuilt by
@@ -10,9 +11,9 @@ CREATE TABLE posesketch_meta(
   key   TEXT PRIMARY KEY,
   value ANY
 ) WITHOUT ROWID;
--- Rows: ('schema_version', 2), inserted below; ('index_config', canonical JSON of the settings
+-- Rows: ('schema_version', 3), inserted below; ('index_config', canonical JSON of the settings
 -- the current index was built with: cell sizes, min segment duration, polar cap).
-INSERT INTO posesketch_meta VALUES ('schema_version', 2);
+INSERT INTO posesketch_meta VALUES ('schema_version', 3);
 
 -- Fixed vocabularies, so that SQL can name what the index stores as numbers.
 CREATE TABLE parts(
@@ -128,8 +129,8 @@ CREATE TABLE frame_keys(
 -- key is the lookup order of sketch_search: (part, key), then time.
 -- directions holds, frame by frame, the cell of each of the part's two bones'
 -- direction projected on the body's frontal plane, the circle cut into 65536
--- cells (core/shape_bounds.h; view segment_directions): what the shape
--- ranking bounds its scores with before it reads frame vectors.
+-- cells (core/shape_score.h; view segment_directions): what the shape
+-- ranking scores frames with, without reading their vectors.
 CREATE TABLE segments(
   part        INTEGER NOT NULL,             -- parts.part
   key         INTEGER NOT NULL,             -- packed as in frame_keys
@@ -161,9 +162,12 @@ CREATE VIEW part_segments(part, key, clip_id, start_frame, end_frame, frame_coun
 
 -- Each frame's direction cell per bone, from the segments, with the range
 -- of angles it stands for: the bone's projection on the frontal plane,
--- counter-clockwise from the body's left, lies in [low_deg, high_deg). A bone
--- seen end-on has cell 0. Plain SQL: the blob's bytes are read through hex().
-CREATE VIEW segment_directions(clip_id, frame, part, bone, cell, low_deg, high_deg) AS
+-- counter-clockwise from the body's left, lies in [low_deg, high_deg), and the
+-- shape score measures the drawn bone against middle_deg. A bone seen end-on
+-- has cell 0 and NULL angles (it scores 90° against any drawing); the
+-- directions of cell 0 are kept in cell 1. Plain SQL: the blob's bytes are
+-- read through hex().
+CREATE VIEW segment_directions(clip_id, frame, part, bone, cell, low_deg, high_deg, middle_deg) AS
   WITH cells AS (
     SELECT s.clip_id, k.frame, s.part, b.name AS bone,
            hex(substr(s.directions, 4 * (k.frame - s.start_frame) + 2 * (b.bone % 2) + 1, 2)) AS h
@@ -174,7 +178,10 @@ CREATE VIEW segment_directions(clip_id, frame, part, bone, cell, low_deg, high_d
     SELECT *, ((instr('0123456789ABCDEF', substr(h, 3, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 4, 1)) - 1) * 256
               + (instr('0123456789ABCDEF', substr(h, 1, 1)) - 1) * 16 + instr('0123456789ABCDEF', substr(h, 2, 1)) - 1 AS cell
     FROM cells)
-  SELECT n.clip_id, n.frame, p.name, n.bone, n.cell, n.cell * (360.0 / 65536), (n.cell + 1) * (360.0 / 65536)
+  SELECT n.clip_id, n.frame, p.name, n.bone, n.cell,
+         CASE WHEN n.cell = 0 THEN NULL WHEN n.cell = 1 THEN 0.0 ELSE n.cell * (360.0 / 65536) END,
+         CASE WHEN n.cell = 0 THEN NULL ELSE (n.cell + 1) * (360.0 / 65536) END,
+         CASE WHEN n.cell = 0 THEN NULL ELSE (n.cell + 0.5) * (360.0 / 65536) END
   FROM numbered AS n JOIN parts AS p USING (part);
 
 -- The views below decode frame_vectors and need the extension loaded

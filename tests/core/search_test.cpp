@@ -101,18 +101,25 @@ private:
 
 // The shape distance written out independently: acos of normalized dot
 // products, frontal plane from r and up.
+// The shape score written out: each drawn bone against the middle of the
+// 65536th of the circle that the frame's bone, projected on the frontal
+// plane, points into (the index keeps no finer direction; the directions of
+// cell 0, which marks "no direction", are kept in cell 1).
 double brute_shape(const Sketch& s, const BoneFrame& f, UpAxis up_axis) {
     const glm::dvec3 up = up_axis == UpAxis::y ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
     const glm::dvec3 left = glm::normalize(glm::cross(up, glm::dvec3(f.root_vector)));
+    const double cell_deg = 360.0 / 65536.0;
     double sum = 0.0;
     int n = 0;
     for (int b = 0; b < kBoneCount; ++b) {
         const auto d = s.bone(Bone(b));
         if (!d) continue;
         const glm::dvec3 v(f.bones[b]);
-        const glm::dvec2 p(glm::dot(v, left), glm::dot(v, up));
-        const double c = glm::dot(glm::normalize(*d), glm::normalize(p));
-        sum += std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi;
+        double frame_deg = std::atan2(glm::dot(v, up), glm::dot(v, left)) * 180.0 / kPi;
+        if (frame_deg < 0) frame_deg += 360.0;
+        const double cell = std::max(1.0, std::floor(frame_deg / cell_deg));
+        const double drawn_deg = std::atan2(d->y, d->x) * 180.0 / kPi;
+        sum += std::fabs(std::remainder(drawn_deg - (cell + 0.5) * cell_deg, 360.0));
         ++n;
     }
     return sum / n;

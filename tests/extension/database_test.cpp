@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -69,21 +70,25 @@ TEST_F(DatabaseTest, OtherSchemaVersionIsRefusedWithTheVersions) {
         ensure_schema(db_);
         FAIL() << "no error";
     } catch (const SchemaError& e) {
-        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 2");
+        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 3");
     }
     EXPECT_THROW(check_schema(db_), SchemaError);
 }
 
+// Version 1 had no direction cells; version 2's cell 0 did not tell a bone
+// without a direction from one pointing just above the left.
 TEST_F(DatabaseTest, OlderSchemaVersionSaysHowToMoveOn) {
     ensure_schema(db_);
-    exec_sql(db_, "UPDATE posesketch_meta SET value = 1 WHERE key = 'schema_version'");
-    try {
-        check_schema(db_);
-        FAIL() << "no error";
-    } catch (const SchemaError& e) {
-        EXPECT_STREQ(e.what(),
-                     "database schema version 1, this posesketch reads version 2 "
-                     "(import the clips again into a new database)");
+    for (int version : {1, 2}) {
+        exec_sql(db_, ("UPDATE posesketch_meta SET value = " + std::to_string(version) + " WHERE key = 'schema_version'").c_str());
+        try {
+            check_schema(db_);
+            ADD_FAILURE() << "no error for version " << version;
+        } catch (const SchemaError& e) {
+            EXPECT_EQ(std::string(e.what()), "database schema version " + std::to_string(version) +
+                                                 ", this posesketch reads version 3 "
+                                                 "(import the clips again into a new database)");
+        }
     }
 }
 

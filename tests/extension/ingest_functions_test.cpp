@@ -130,10 +130,10 @@ TEST_F(IngestFunctionsTest, ManyFilesFromOneSelectAndNoneFromAWritingStatement) 
 
 TEST_F(IngestFunctionsTest, SchemaOfAnotherVersionIsRefusedClearly) {
     EXPECT_EQ(query(db_, import_sql(clip("a.bvh", {}))), "1");
-    query(db_, "UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'");
+    query(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");
     const Shell shell = sqlite(db_, {import_sql(clip("b.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 2}))});
     EXPECT_NE(shell.status, 0);
-    EXPECT_NE(shell.output.find("database schema version 3, this posesketch reads version 2"), std::string::npos)
+    EXPECT_NE(shell.output.find("database schema version 9, this posesketch reads version 3"), std::string::npos)
         << shell.output;
     EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
 }

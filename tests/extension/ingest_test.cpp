@@ -217,9 +217,9 @@ TEST_F(IngestTest, RestPoseHasTheHandWorkedDirectionCells) {
     EXPECT_EQ(db_->rows("SELECT bone, cell FROM segment_directions WHERE frame = 1 AND bone IN "
                         "('right_upper_arm', 'left_forearm', 'torso', 'head') ORDER BY bone"),
               "head|17423\nleft_forearm|51707\nright_upper_arm|44315\ntorso|16175\n");
-    EXPECT_EQ(db_->rows("SELECT printf('%.4f %.4f', low_deg, high_deg) FROM segment_directions "
+    EXPECT_EQ(db_->rows("SELECT printf('%.4f %.4f %.4f', low_deg, high_deg, middle_deg) FROM segment_directions "
                         "WHERE frame = 1 AND bone = 'torso'"),
-              "88.8519 88.8574\n");
+              "88.8519 88.8574 88.8547\n");
     EXPECT_EQ(db_->number("SELECT count(*) FROM segment_directions"), 3 * 10);
 }
 

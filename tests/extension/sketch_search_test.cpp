@@ -25,6 +25,7 @@
 #include "part_keys.h"
 #include "search.h"
 #include "segments.h"
+#include "shape_score.h"
 #include "sketch.h"
 #include "statement.h"
 #include "test_data.h"
@@ -618,7 +619,8 @@ TEST(SketchSearchCorpus, FindsTheFrameADrawingWasMadeFrom) {
                                         {sketch_json(*joints), *clip[0], std::to_string(frame), std::to_string(frame)});
                 ASSERT_EQ(hits.size(), 1u) << "clip " << *clip[0] << " frame " << frame;
                 EXPECT_EQ(hits[0][0], Value("5"));
-                EXPECT_LT(std::stod(*hits[0][1]), 1e-3) << "the frame itself fits its own drawing";
+                // Scores come from the stored direction cells: within half a cell.
+                EXPECT_LE(std::stod(*hits[0][1]), kDegreesPerCell / 2 + 1e-9) << "the frame itself fits its own drawing";
                 ++checked;
             }
         }

@@ -171,10 +171,10 @@ TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
 TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
     const fs::path path = clip("a.bvh", {});
     ASSERT_EQ(load(q(db_) + " " + q(path), dir_).status, 0);
-    sql(db_, "UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'");
+    sql(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");
     const LoadRun run = load(q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 1);
-    EXPECT_EQ(run.err, "posesketch-load: database schema version 3, this posesketch reads version 2\n");
+    EXPECT_EQ(run.err, "posesketch-load: database schema version 9, this posesketch reads version 3\n");
 }
 
 // The tables depend on the files and their order only: any number of parser

@@ -1,7 +1,8 @@
-// Direction cells, the arcs they make over frames and the bounds they give
-// (shape_bounds.h), against hand-worked cells, a brute force over directions
-// and the shape distance itself.
-#include "shape_bounds.h"
+// Direction cells, the shape score from them, the arcs they make over frames
+// and the bounds those give (shape_score.h), against hand-worked cells and
+// scores, a brute force over directions and the shape distance computed from
+// the unrounded vectors.
+#include "shape_score.h"
 
 #include <cmath>
 #include <random>
@@ -32,29 +33,29 @@ bool inside(const AngleArc& arc, double angle_deg) {
 double angle_between(double a, double b) { return std::fabs(std::remainder(a - b, 360.0)); }
 
 TEST(DirectionCell, FloorOfTheAngleInCellsAroundTheCircle) {
-    EXPECT_EQ(direction_cell(0.0), 0);
+    EXPECT_EQ(direction_cell(0.0), 1);  // cell 0 is kept for no direction
+    EXPECT_EQ(direction_cell(0.5 * kDegreesPerCell), 1);
+    EXPECT_EQ(direction_cell(1.5 * kDegreesPerCell), 1);
     EXPECT_EQ(direction_cell(45.0), 8192);
     EXPECT_EQ(direction_cell(90.0 + 0.5 * kDegreesPerCell), 16384);
     EXPECT_EQ(direction_cell(-90.0), 49152);
     EXPECT_EQ(direction_cell(-1e-6), 65535);
     EXPECT_EQ(direction_cell(360.0 + 45.0), 8192);
-    EXPECT_EQ(direction_cell(std::nan("")), 0);
+    EXPECT_EQ(direction_cell(std::nan("")), kNoDirection);
+    EXPECT_EQ(kNoDirection, 0);
 }
 
-TEST(CellDistance, TheShorterWayRoundLessACell) {
-    EXPECT_EQ(cell_distance(5, 5), 0u);
-    EXPECT_EQ(cell_distance(8192, 1), 8190u);
-    EXPECT_EQ(cell_distance(1, 8192), 8190u);
-    EXPECT_EQ(cell_distance(1, 65535), 1u);
-    EXPECT_EQ(cell_distance(65535, 1), 1u);
-    EXPECT_EQ(cell_distance(65000, 1000), 1535u);
-    EXPECT_EQ(cell_distance(0, 32768), 32767u);  // opposite directions: 180° less a cell
-}
-
-TEST(CellDistance, AFramesCellZeroBoundsAtMostARightAngle) {
-    EXPECT_EQ(cell_distance(32768, 0), kRightAngleCells);  // the bone may have had no direction: 90°
-    EXPECT_EQ(cell_distance(1000, 0), 999u);
-    EXPECT_EQ(cell_distance(0, 0), 0u);
+TEST(BoneUnits, FromTheMiddleOfTheCellTheShorterWayRound) {
+    constexpr std::uint32_t half_cell = 1u << 15, cell = 1u << 16;
+    EXPECT_EQ(bone_units(8192u << 16, 8192), half_cell);               // 45°, in its own cell
+    EXPECT_EQ(bone_units((8192u << 16) + half_cell, 8192), 0u);        // at the middle
+    EXPECT_EQ(bone_units(8192u << 16, 8193), half_cell + cell);        // the next cell up
+    EXPECT_EQ(bone_units(8194u << 16, 8192), cell + half_cell);        // and down
+    EXPECT_EQ(bone_units(0, 32768), (1u << 31) - half_cell);           // nearly opposite, the short way round
+    EXPECT_EQ(bone_units(half_cell, 32768), 1u << 31);                 // exactly opposite: 180°
+    EXPECT_EQ(bone_units(0xFFFF0000u, 1), 2 * cell + half_cell);       // across 0°
+    EXPECT_EQ(bone_units(0xFFFF0000u, kNoDirection), kRightAngleUnits);  // no direction: 90° from anything
+    EXPECT_EQ(bone_units(1u << 31, kNoDirection), kRightAngleUnits);
 }
 
 TEST(ArcOfCells, OneCellLiesInOneArcCell) {
@@ -77,10 +78,10 @@ TEST(ArcOfCells, ReadsEveryStrideCells) {
 
 TEST(ArcOfCells, WholeCircleWhenEmptySweptAroundOrThroughCellZero) {
     EXPECT_TRUE(arc_of({}).whole());
-    EXPECT_TRUE(arc_of({100, 0, 101}).whole());  // a frame that may have had no direction
-    EXPECT_TRUE(arc_of({0}).whole());
+    EXPECT_TRUE(arc_of({100, kNoDirection, 101}).whole());  // a frame where the bone had no direction
+    EXPECT_TRUE(arc_of({kNoDirection}).whole());
     std::vector<DirectionCell> sweep;
-    for (long c = 1; c <= 70001; c += 5000) sweep.push_back(DirectionCell(c & 0xFFFF));  // once round
+    for (long c = 1; c <= 70001; c += 5000) sweep.push_back(DirectionCell(c & 0xFFFF));  // once round, never 0
     EXPECT_TRUE(arc_of(sweep).whole());
     EXPECT_FALSE(arc_of({1, 20000, 40000}).whole());  // 220°: not yet round
 }
@@ -131,13 +132,39 @@ TEST(ArcDistance, NeverAboveTheTrueDistance) {
     }
 }
 
-// What the search relies on: on random frames and drawings, the frame bound
-// is at most the shape distance, and within a hundredth of a degree of it
-// unless a bone has no length (drawn or on the frame); the bound of a run's
-// arcs is at most its frames' bounds.
-TEST(DrawingBounds, NeverAboveTheShapeDistance) {
+TEST(DrawingCells, HandWorkedScore) {
+    Sketch s;  // the right arm: the upper arm out at 180°, the forearm straight down (270°)
+    s.joints[int(Role::right_shoulder)] = glm::dvec2(0.0, 0.0);
+    s.joints[int(Role::right_elbow)] = glm::dvec2(-1.0, 0.0);
+    s.joints[int(Role::right_wrist)] = glm::dvec2(-1.0, -1.0);
+    const DrawingCells drawing(s);
+    ASSERT_EQ(drawing.count(), 2);
+    std::array<DirectionCell, kBoneCount> cells{};
+    cells[int(Bone::right_upper_arm)] = 32768 + 8192;  // 225°: 45° off, less half a cell
+    cells[int(Bone::right_forearm)] = 49152;           // 270°: half a cell off
+    EXPECT_EQ(drawing.frame_score(cells.data()), (1u << 29) + (1u << 15) + (1u << 15));
+    EXPECT_NEAR(drawing.degrees(drawing.frame_score(cells.data())), (45.0 + kDegreesPerCell) / 2, 1e-9);
+    cells[int(Bone::right_forearm)] = kNoDirection;  // the forearm seen end-on: 90°
+    EXPECT_NEAR(drawing.degrees(drawing.frame_score(cells.data())), (45.0 + kDegreesPerCell / 2 + 90.0) / 2, 1e-9);
+    // An undrawn bone's cell does not count.
+    cells[int(Bone::left_shin)] = 12345;
+    EXPECT_NEAR(drawing.degrees(drawing.frame_score(cells.data())), (45.0 + kDegreesPerCell / 2 + 90.0) / 2, 1e-9);
+    // A drawn bone of no length is 90° on every frame, and in every run's bound.
+    s.joints[int(Role::right_wrist)] = s.joints[int(Role::right_elbow)];
+    const DrawingCells pointless(s);
+    EXPECT_EQ(pointless.count(), 1);
+    EXPECT_NEAR(pointless.degrees(pointless.frame_score(cells.data())), (45.0 + kDegreesPerCell / 2 + 90.0) / 2, 1e-9);
+    EXPECT_EQ(pointless.run_bound(0), kRightAngleUnits);
+    EXPECT_EQ(pointless.run_bound(3), kRightAngleUnits + (3ull << kUnitsPerArcCellShift));
+}
+
+// What the search relies on, on random frames and drawings: the score from the
+// cells lies within half a cell of the shape distance from the vectors, and
+// the bound of a run's arcs is at most its frames' scores.
+TEST(DrawingCells, ScoreWithinHalfACellOfTheShapeDistanceAndRunBoundsBelowIt) {
     std::mt19937 rng(3);
     std::normal_distribution<double> g;
+    int checked = 0;
     for (int trial = 0; trial < 500; ++trial) {
         Sketch sketch;
         for (auto& j : sketch.joints)
@@ -146,10 +173,10 @@ TEST(DrawingBounds, NeverAboveTheShapeDistance) {
         bool any = false;
         for (int b = 0; b < kBoneCount; ++b) any |= sketch.bone(Bone(b)).has_value();
         if (!any) continue;
-        const DrawingBounds bounds(sketch);
+        const DrawingCells drawing(sketch);
         const UpAxis up = trial % 2 ? UpAxis::y : UpAxis::z;
         std::vector<DirectionCell> cells;
-        unsigned least = ~0u;
+        ScoreUnits least = ~ScoreUnits(0);
         for (int f = 0; f < 6; ++f) {
             BoneFrame frame{};
             for (auto& v : frame.bones) v = glm::vec3(g(rng), g(rng), g(rng));
@@ -157,35 +184,26 @@ TEST(DrawingBounds, NeverAboveTheShapeDistance) {
             const glm::vec3 u = up == UpAxis::y ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
             glm::vec3 r(g(rng), g(rng), g(rng));
             frame.root_vector = glm::normalize(r - u * glm::dot(r, u));
-            const auto angles = projected_bone_angles(frame, up);
-            std::array<DirectionCell, kBoneCount> row;
-            for (int b = 0; b < kBoneCount; ++b) row[b] = direction_cell(angles[b]);
+            const auto row = frame_direction_cells(frame, up);
             cells.insert(cells.end(), row.begin(), row.end());
-            const unsigned bound = bounds.frame(row.data());
-            least = std::min(least, bound);
-            const double score = shape_distance(sketch, frame, up);
-            ASSERT_LE(bounds.degrees(bound), score + 1e-9) << "trial " << trial << " frame " << f;
-            const FrontalPlane plane(frame.root_vector, up);
-            bool pointless = false;
-            for (int b = 0; b < kBoneCount; ++b) {
-                const auto d = sketch.bone(Bone(b));
-                if (d) pointless |= glm::length(*d) == 0 || glm::length(plane.project(frame.bones[b])) == 0;
-            }
-            if (!pointless) {
-                EXPECT_GE(bounds.degrees(bound), score - 0.012) << "trial " << trial << " frame " << f;
-            }
+            const ScoreUnits score = drawing.frame_score(row.data());
+            least = std::min(least, score);
+            ASSERT_NEAR(drawing.degrees(score), shape_distance(sketch, frame, up), kDegreesPerCell / 2 + 1e-9)
+                << "trial " << trial << " frame " << f;
+            ++checked;
         }
         std::array<AngleArc, kBoneCount> arcs;
         for (int b = 0; b < kBoneCount; ++b) arcs[b] = arc_of_cells(cells.data() + b, 6, kBoneCount);
         unsigned run = 0;
-        for (int i = 0; i < bounds.count(); ++i) run += arc_distance(arcs[bounds.bone(i)], bounds.arc_cell(i));
-        EXPECT_LE(run * kCellsPerArcCell, least) << "trial " << trial;
+        for (int i = 0; i < drawing.count(); ++i) run += arc_distance(arcs[drawing.bone(i)], drawing.arc_cell(i));
+        EXPECT_LE(drawing.run_bound(run), least) << "trial " << trial;
         // The loop form adds the same distances.
         std::vector<std::uint16_t> sums(1, 0);
-        for (int i = 0; i < bounds.count(); ++i)
-            bounds.add_arc_distances(i, &arcs[bounds.bone(i)].start, &arcs[bounds.bone(i)].extent, 1, sums.data());
+        for (int i = 0; i < drawing.count(); ++i)
+            drawing.add_arc_distances(i, &arcs[drawing.bone(i)].start, &arcs[drawing.bone(i)].extent, 1, sums.data());
         EXPECT_EQ(sums[0], run);
     }
+    EXPECT_GT(checked, 2000);
 }
 
 }  // namespace
