@@ -7,7 +7,8 @@
 # docs/quality-bench.md. Same tables on every run.
 #
 # Settings (environment): BUILD_DIR (build), QUALITY_DB
-# (/tmp/posesketch-quality/corpus.db; delete it to rebuild), QUERIES (400 per
+# (/tmp/posesketch-quality/corpus.db; delete it to rebuild; one of another
+# schema version is rebuilt), QUERIES (400 per
 # level), SEED (20240601), TOLERANCES (10,15,20,30: tolerance_deg values also
 # tried; empty for none), SWEEP_QUERIES (200: queries per level they are tried
 # on), VERIFY_RECALL (10: queries per level whose key recall is checked against
@@ -32,6 +33,18 @@ die() { say "bench/quality/run.sh: $*"; exit 1; }
 
 BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-quality >/dev/null
 
+# A database of another schema version (an older build's) is built again.
+SCHEMA_VERSION=$(sed -n "s/^INSERT INTO posesketch_meta VALUES ('schema_version', \([0-9]*\));/\1/p" sql/schema.sql)
+[[ -n $SCHEMA_VERSION ]] || die "no schema_version in sql/schema.sql"
+if [[ -s $DB ]]; then
+    version=$(/usr/bin/python3 - "$DB" <<'PY' || true
+import sqlite3, sys
+db = sqlite3.connect(f"file:{sys.argv[1]}?mode=ro", uri=True)
+print(db.execute("SELECT value FROM posesketch_meta WHERE key = 'schema_version'").fetchone()[0])
+PY
+)
+    [[ $version == "$SCHEMA_VERSION" ]] || { say "rebuilding $DB: schema version ${version:-unknown}, not $SCHEMA_VERSION"; rm -f "$DB"; }
+fi
 if [[ ! -s $DB ]]; then
     say "building $DB from $CORPUS"
     mkdir -p "$(dirname "$DB")"
