@@ -1,7 +1,7 @@
 // The body's frontal plane of one frame (METHOD §4), where a drawing lives:
 // x along left = up × r, y along up. The shape distance (ranking.h) and its
-// bounds (shape_score.h) both project through here, so that a bound and the
-// score it bounds see the same 2D bones.
+// direction cells the shape score reads (shape_score.h) both project through
+// here, so that the two see the same 2D bones.
 #pragma once
 
 #include <array>

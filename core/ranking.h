@@ -1,5 +1,5 @@
 // Ordering search results (METHOD §5), and the shape distance between a drawing
-// and a frame. Pure functions, but for the one that reads a run's frames.
+// and a frame. Pure functions, but for those that read a run's frames.
 //
 // RankMode::paper, the paper's ranking: more matched parts first (full matches
 // before partial ones); within the same number of parts, frequency descending

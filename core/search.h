@@ -35,7 +35,8 @@ public:
     virtual void lookup(Part part, PartKey key, std::vector<ClipInterval>& out) = 0;
 };
 
-// Per-frame data for ranking by the drawing's shape; optional.
+// Per-frame data for ranking by the drawing's shape, read only for clips the
+// index holds no direction cells of (SegmentIndex::has_directions); optional.
 class FrameSource {
 public:
     virtual ~FrameSource() = default;
@@ -61,9 +62,10 @@ struct SearchOptions {
 };
 
 // The default ranking is the shape ranking: it finds drawn frames several
-// times as often as the paper's (bench/quality: hit@10 66.5% against 11.8% at
-// 10° of drawing jitter), and its bounds (shape_score.h) let it read only
-// about `limit` frames: about a millisecond at 1M frames (bench/search).
+// times as often as the paper's (bench/quality: hit@10 64.8% against 11.8% at
+// 10° of drawing jitter). It scores from the direction cells held in memory,
+// and its run bounds (shape_score.h) leave it about `limit` runs to score:
+// about half a millisecond at 1M frames (bench/search).
 // {"rank": "paper"} asks for the paper's. Without tolerance_deg the tolerance follows the rank: 10° for the
 // paper's (it only gets worse wider), 20° for the shape ranking (drawings with
 // more jitter keep their key, at 1.7 points of hit@10 on the least jittered
@@ -86,9 +88,9 @@ struct SearchResult {
     std::string parts;   // matched part names, comma-separated, in Part order
     std::string unconstrained;  // parts the sketch did not draw
     long frequency = 0;  // results sharing this matched key combination
-    // Shape distance of best_frame to the drawing: mean angle in degrees
-    // between drawn and projected bones (ranking.h), lower is closer; NaN when
-    // no FrameSource was given.
+    // Shape score of best_frame: mean angle in degrees between the drawn
+    // bones and the frame's projected ones, as its direction cells keep them
+    // (shape_score.h), lower is closer; NaN when no FrameSource was given.
     double score = 0.0;
     long best_frame = 0;  // closest frame to the drawing; the middle one without a FrameSource
 };
@@ -126,7 +128,7 @@ struct SearchCounts {
     long full_matches = 0;     // over the whole database, after min_frames
     long partial_matches = 0;  // of the partial levels enumerated (0 when none was needed)
     int lowest_level = 0;      // fewest matched parts enumerated
-    long shape_scored = 0;     // results the shape ranking scored from their frames
+    long shape_scored = 0;     // results the shape ranking scored (the rest its run bounds ruled out)
 };
 
 // The same search over every segment of a database held in memory

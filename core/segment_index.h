@@ -69,7 +69,7 @@ public:
     const IndexedSegment* begin(Part part, std::uint32_t clip) const;
     const IndexedSegment* end(Part part, std::uint32_t clip) const;
     // Per frame of a clip, the direction cells of the ten bones (Bone order),
-    // for the shape ranking's bounds (shape_score.h). Only for clips whose
+    // for the shape score and its bounds (shape_score.h). Only for clips whose
     // every frame has a segment of every part (no minimum duration cut any
     // out) that came with its directions.
     bool has_directions(std::uint32_t clip) const { return directed_[clip] != 0; }
