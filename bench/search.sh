@@ -86,7 +86,7 @@ grep '^BUCKET|' "$results" | sed 's/^BUCKET|/|/'
 echo
 echo "### Per drawing (ms)"
 echo
-echo "| corpus copies | drawing | shape: full matches | shape | its scan | paper: full matches | partial results | core | paper | SELECT * | its scan |"
+echo "| corpus copies | drawing | shape: full matches | scored | shape | its scan | paper: full matches | partial results | core | paper | SELECT * | its scan |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 grep '^SKETCH|' "$results" | sed 's/^SKETCH|/|/'
 

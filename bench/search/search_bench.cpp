@@ -86,6 +86,18 @@ std::int64_t single_int(sqlite3* db, const char* sql) {
     return v;
 }
 
+// The core's shape ranking scores from the index's direction cells; it reads
+// frames only for a clip without them, which a database of default settings
+// does not have.
+class NoFrames : public FrameSource {
+public:
+    void frames(std::int64_t clip_id, long, long, std::vector<BoneFrame>&) override {
+        throw std::logic_error("clip " + std::to_string(clip_id) + " has no direction cells in the index");
+    }
+    double frame_time(std::int64_t) override { return 0.0; }
+    UpAxis up_axis(std::int64_t) override { return UpAxis::y; }
+};
+
 // Runs a query to the end; returns the rows it gave.
 long run_to_end(Statement& q) {
     long rows = 0;
@@ -145,7 +157,7 @@ int run(const Args& args) {
     const auto index = load_segment_index(db);
     const double load_ms = ms_since(t);
     if (!args.profile.empty()) {
-        // The paper ranking, in the core and through SQL alike.
+        // The paper ranking, in the core and through SQL alike; then the shape ranking through SQL.
         const SearchOptions paper = parse_search_options(R"({"rank": "paper"})");
         for (const auto& s : sketches) {
             if (s.name != args.profile) continue;
@@ -178,6 +190,23 @@ int run(const Args& args) {
                 run_to_end(all);
             }
             std::printf("  SELECT *: %.3f ms a search\n", ms_since(t) / 200);
+            const SearchOptions shape_options = default_search_options();
+            NoFrames no_frames;
+            SearchCounts shape_counts;
+            search(sketch, shape_options, config, *index, &no_frames, &shape_counts);
+            t = Clock::now();
+            for (int i = 0; i < 2000; ++i) search(sketch, shape_options, config, *index, &no_frames);
+            std::printf("  shape ranking in the core: %.3f ms a search; %ld full matches, %ld scored\n",
+                        ms_since(t) / 2000, shape_counts.full_matches, shape_counts.shape_scored);
+            Statement shape(db, "SELECT rank, clip_id, start_frame, end_frame, score FROM sketch_search(?1)");
+            shape.bind_text(1, s.joints_json);
+            run_to_end(shape);
+            t = Clock::now();
+            for (int i = 0; i < 2000; ++i) {
+                shape.bind_text(1, s.joints_json);
+                run_to_end(shape);
+            }
+            std::printf("  shape ranking through SQL: %.3f ms a search\n", ms_since(t) / 2000);
         }
         sqlite3_close_v2(db);
         return 0;
@@ -198,11 +227,9 @@ int run(const Args& args) {
                 core_by_sketch[i].push_back(core_ms.back());
             }
         }
-    for (std::size_t i = 0; i < sketches.size(); ++i) {
-        SearchOptions o = paper_options;  // the same matches, without frames to score
-        o.tolerance_deg = shape_options.tolerance_deg;
-        search(parse_sketch_json(sketches[i].joints_json), o, config, *index, nullptr, &shape_counts[i]);
-    }
+    NoFrames no_frames;
+    for (std::size_t i = 0; i < sketches.size(); ++i)
+        search(parse_sketch_json(sketches[i].joints_json), shape_options, config, *index, &no_frames, &shape_counts[i]);
 
     Statement shape(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)");
     Statement plain(db,
@@ -329,8 +356,9 @@ int run(const Args& args) {
     by_answer_size("paper", counts, plain_by_sketch);
     if (args.per_sketch)
         for (std::size_t i = 0; i < sketches.size(); ++i)
-            std::printf("SKETCH| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", label.c_str(),
+            std::printf("SKETCH| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", label.c_str(),
                         sketches[i].name.c_str(), grouped(shape_counts[i].full_matches).c_str(),
+                        grouped(shape_counts[i].shape_scored).c_str(),
                         fmt(percentile(shape_by_sketch[i], 0.5), 3).c_str(),
                         shape_scan.by_sketch[i] < 0 ? "" : fmt(shape_scan.by_sketch[i], 0).c_str(),
                         grouped(counts[i].full_matches).c_str(), grouped(counts[i].partial_matches).c_str(),
