@@ -112,8 +112,9 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     for (Part part : members)
         for (Bone b : part_bones(part)) bones.push_back(static_cast<int>(b));
     for (int b : bones) {
-        arc_starts_[b].reserve(runs.size());
-        arc_extents_[b].reserve(runs.size());
+        arc_starts_[b].reserve(runs.size() + kRunBlock);
+        arc_extents_[b].reserve(runs.size() + kRunBlock);
+        has_arcs_[b] = true;
     }
     for (std::uint32_t r : placed) {
         runs_.push_back(runs[r]);
@@ -121,6 +122,10 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
             arc_starts_[b].push_back(shapes[r][b].start);
             arc_extents_[b].push_back(shapes[r][b].extent);
         }
+    }
+    for (int b : bones) {
+        arc_starts_[b].resize(runs.size() + kRunBlock, 0);
+        arc_extents_[b].resize(runs.size() + kRunBlock, 0);
     }
     for (Combination& c : combinations_)
         c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());

@@ -54,8 +54,9 @@ public:
     // of each bone of the set's parts (has_arcs); whole circles in clips
     // without directions. The arc of the run at runs_begin(c) + i starts at
     // arc_starts(c, bone)[i] and extends arc_extents(c, bone)[i]: one array
-    // per bone, so that bounding many runs reads them in order.
-    bool has_arcs(int bone) const { return !arc_starts_[bone].empty() || runs_.empty(); }
+    // per bone, so that bounding many runs reads them in order, each padded by
+    // kRunBlock runs (DrawingCells::run_bounds reads whole blocks).
+    bool has_arcs(int bone) const { return has_arcs_[bone]; }
     const std::uint8_t* arc_starts(const Combination& c, int bone) const { return arc_starts_[bone].data() + c.first_run; }
     const std::uint8_t* arc_extents(const Combination& c, int bone) const {
         return arc_extents_[bone].data() + c.first_run;
@@ -77,7 +78,8 @@ private:
     PartMask parts_;
     std::vector<Combination> combinations_;  // sorted by keys, in Part order
     std::vector<CombinationRun> runs_;
-    std::array<std::vector<std::uint8_t>, kBoneCount> arc_starts_, arc_extents_;  // parallel to runs_
+    std::array<std::vector<std::uint8_t>, kBoneCount> arc_starts_, arc_extents_;  // parallel to runs_, padded
+    std::array<bool, kBoneCount> has_arcs_{};
     // Per part of the set: its distinct keys (sorted), and each combination's
     // key as a number into them, one array per part so that a scan over the
     // combinations reads 4 bytes of each.

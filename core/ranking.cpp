@@ -67,13 +67,20 @@ double shape_distance(const Sketch& sketch, const BoneFrame& frame, UpAxis up) {
 }
 
 ShapeFit closest_frame(const DrawingCells& drawing, const DirectionCell* cells, long start_frame, long end_frame) {
-    ShapeFit best{start_frame, drawing.frame_score(cells), 0.0};
-    for (long f = start_frame + 1; f <= end_frame; ++f) {
-        cells += kBoneCount;
-        const ScoreUnits units = drawing.frame_score(cells);
-        if (units < best.units) best = {f, units, 0.0};
+    return *closest_frame_within(drawing, cells, start_frame, end_frame, kAnyScore);
+}
+
+std::optional<ShapeFit> closest_frame_within(const DrawingCells& drawing, const DirectionCell* cells,
+                                             long start_frame, long end_frame, ScoreUnits enough) {
+    std::optional<ShapeFit> best;
+    for (long f = start_frame; f <= end_frame; ++f, cells += kBoneCount) {
+        // Only a strictly lower score moves the best: the earliest frame wins ties.
+        const ScoreUnits reach = best ? best->units - 1 : enough;
+        if (best && best->units == 0) break;
+        const ScoreUnits units = drawing.frame_score_within(cells, reach);
+        if (units <= reach) best = ShapeFit{f, units, 0.0};
     }
-    best.score = drawing.degrees(best.units);
+    if (best) best->score = drawing.degrees(best->units);
     return best;
 }
 
@@ -97,13 +104,22 @@ ShapeFit closest_frame(const DrawingCells& drawing, FrameSource& frames, std::in
     return closest_frame(drawing, cells.data(), start_frame, end_frame);
 }
 
+std::optional<ShapeFit> closest_indexed_frame(const DrawingCells& drawing, const SegmentIndex& index,
+                                              FrameSource& frames, std::uint32_t clip, long start_frame,
+                                              long end_frame, std::vector<BoneFrame>& buffer, ScoreUnits enough) {
+    if (index.has_directions(clip))
+        return closest_frame_within(drawing, index.directions(clip, static_cast<std::int32_t>(start_frame)),
+                                    start_frame, end_frame, enough);
+    const ShapeFit fit = closest_frame(drawing, frames, index.clip_id(clip), start_frame, end_frame, buffer);
+    if (fit.units > enough) return std::nullopt;
+    return fit;
+}
+
 ShapeFit closest_frame(const DrawingCells& drawing, const SegmentIndex& index, FrameSource& frames,
                        std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& buffer) {
     const auto clip = index.clip_number(clip_id);
-    if (clip && index.has_directions(*clip))
-        return closest_frame(drawing, index.directions(*clip, static_cast<std::int32_t>(start_frame)), start_frame,
-                             end_frame);
-    return closest_frame(drawing, frames, clip_id, start_frame, end_frame, buffer);
+    if (!clip) throw std::runtime_error("clip " + std::to_string(clip_id) + " has no segments in the index");
+    return *closest_indexed_frame(drawing, index, frames, *clip, start_frame, end_frame, buffer, kAnyScore);
 }
 
 }  // namespace posesketch

@@ -47,6 +47,11 @@ struct ShapeFit {
 // on ties. end_frame must not be before start_frame.
 ShapeFit closest_frame(const DrawingCells& drawing, const DirectionCell* cells, long start_frame, long end_frame);
 
+// The same, when only a score of at most `enough` matters: nullopt when every
+// frame scores above it, found without finishing those frames' sums.
+std::optional<ShapeFit> closest_frame_within(const DrawingCells& drawing, const DirectionCell* cells,
+                                             long start_frame, long end_frame, ScoreUnits enough);
+
 // The same over frames of a clip read through a FrameSource into `buffer`
 // (reused between calls), their cells made as an import makes them
 // (frame_direction_cells). Throws std::runtime_error naming the clip and
@@ -55,8 +60,15 @@ ShapeFit closest_frame(const DrawingCells& drawing, const DirectionCell* cells, 
 ShapeFit closest_frame(const DrawingCells& drawing, FrameSource& frames, std::int64_t clip_id, long start_frame,
                        long end_frame, std::vector<BoneFrame>& buffer);
 
-// The same from the cells `index` holds for the clip, and through the frames
-// only for a clip it holds none of (SegmentIndex::has_directions).
+// The same for a clip of `index` (dense number): from the cells it holds for
+// the clip, and through the frames only for a clip it holds none of
+// (SegmentIndex::has_directions); nullopt as closest_frame_within.
+std::optional<ShapeFit> closest_indexed_frame(const DrawingCells& drawing, const SegmentIndex& index,
+                                              FrameSource& frames, std::uint32_t clip, long start_frame,
+                                              long end_frame, std::vector<BoneFrame>& buffer, ScoreUnits enough);
+
+// The same by clip_id, with no limit. Throws std::runtime_error for a clip
+// the index holds no segment of.
 ShapeFit closest_frame(const DrawingCells& drawing, const SegmentIndex& index, FrameSource& frames,
                        std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& buffer);
 

@@ -82,11 +82,14 @@ public:
     ShapeScorer(const DrawingCells& drawing, const SegmentIndex& index, FrameSource& frames)
         : drawing_(drawing), index_(index), frames_(frames) {}
 
-    ScoreUnits score(SearchResult& r) {
+    // A run of a clip (dense number); nullopt when it scores above `enough`.
+    std::optional<ShapeFit> fit(std::uint32_t clip, long start_frame, long end_frame, ScoreUnits enough) {
+        return closest_indexed_frame(drawing_, index_, frames_, clip, start_frame, end_frame, buffer_, enough);
+    }
+    void score(SearchResult& r) {
         const ShapeFit fit = closest_frame(drawing_, index_, frames_, r.clip_id, r.start_frame, r.end_frame, buffer_);
         r.score = fit.score;
         r.best_frame = fit.best_frame;
-        return fit.units;
     }
 
 private:
@@ -166,25 +169,37 @@ private:
     void closest_full_matches(const CombinationIndex& combos, const std::vector<Group>& groups, long total) {
         const std::size_t keep = std::min<std::size_t>(room(), static_cast<std::size_t>(total));
         if (keep == 0) return;
-        // Bone by bone over each combination's runs: the arcs lie in order.
-        std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total), 0);
+        // Each combination's runs a block at a time, over the drawn bones
+        // with arcs (a drawn bone of a part not wholly drawn has none).
+        std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total) + kRunBlock);
+        std::array<int, kBoneCount> drawn{};
+        int bones = 0;
+        for (int i = 0; i < drawing_.count(); ++i)
+            if (combos.has_arcs(drawing_.bone(i))) drawn[bones++] = i;
+        std::array<const std::uint8_t*, kBoneCount> starts{}, extents{};
         std::vector<long> frequency;
+        // Runs per bound, counted four ways interleaved: runs in a row often
+        // share a bound, and with one counter each increment waits for the last.
+        const std::size_t most_bound = 255u * static_cast<unsigned>(bones);
+        std::vector<std::uint32_t> counts(4 * (most_bound + 1), 0);
         std::size_t at = 0;
         for (const Group& g : groups) {
             const auto n = static_cast<std::size_t>(g.frequency);
-            for (int i = 0; i < drawing_.count(); ++i)
-                if (combos.has_arcs(drawing_.bone(i)))  // a drawn bone of a part not wholly drawn has none
-                    drawing_.add_arc_distances(i, combos.arc_starts(*g.combination, drawing_.bone(i)),
-                                               combos.arc_extents(*g.combination, drawing_.bone(i)), n,
-                                               bounds.data() + at);
+            for (int j = 0; j < bones; ++j) {
+                starts[j] = combos.arc_starts(*g.combination, drawing_.bone(drawn[j]));
+                extents[j] = combos.arc_extents(*g.combination, drawing_.bone(drawn[j]));
+            }
+            // Blocks past this group's runs are overwritten by the next group's.
+            drawing_.run_bounds(drawn.data(), starts.data(), extents.data(), bones, n, bounds.data() + at);
+            for (std::size_t r = at; r < at + n; ++r) ++counts[4 * bounds[r] + (r & 3)];
             at += n;
             frequency.push_back(g.frequency);
         }
-        std::vector<std::uint32_t> count;  // runs per bound
-        for (std::uint16_t b : bounds) {
-            if (b >= count.size()) count.resize(std::size_t(b) + 1, 0);
-            ++count[b];
-        }
+        bounds.resize(static_cast<std::size_t>(total));
+        std::vector<std::uint32_t> count(most_bound + 1);
+        for (std::size_t b = 0; b <= most_bound; ++b)
+            count[b] = counts[4 * b] + counts[4 * b + 1] + counts[4 * b + 2] + counts[4 * b + 3];
+        while (count.size() > 1 && count.back() == 0) count.pop_back();
         const std::vector<PartMask> masks(frequency.size(), candidates_.drawn);
         // The first round: up to the keep-th lowest bound, and 3° further.
         const unsigned most = static_cast<unsigned>(count.size()) - 1;
@@ -195,14 +210,18 @@ private:
         high = std::min(most, high + static_cast<unsigned>(std::ceil(3.0 / arc_cell_deg)));
         ClosestSelection selection(*this, keep, frequency, masks);
         std::vector<Piece> pieces;
+        std::vector<std::size_t> next;  // per bound of the round, where its next piece goes
         for (unsigned low = 0;;) {
-            pieces.clear();
+            // In order of bound without sorting: each bound's runs go to their own stretch.
+            next.assign(high - low + 2, 0);
+            for (unsigned b = low; b <= high; ++b) next[b - low + 1] = next[b - low] + count[b];
+            pieces.resize(next.back());
             std::size_t i = 0;
             for (std::uint32_t number = 0; number < groups.size(); ++number) {
                 const CombinationRun* r = combos.runs_begin(*groups[number].combination);
                 for (const CombinationRun* e = r + groups[number].frequency; r != e; ++r, ++i)
                     if (bounds[i] >= low && bounds[i] <= high)
-                        pieces.push_back({r->clip, r->start_frame, r->end_frame, number, bounds[i]});
+                        pieces[next[bounds[i] - low]++] = {r->clip, r->start_frame, r->end_frame, number, bounds[i]};
             }
             selection.offer(pieces);
             const unsigned reach = selection.reach();
@@ -280,17 +299,17 @@ private:
 
     // The shape ranking's top `keep` of the pieces offered to it: what scoring
     // every piece and sorting would keep. Pieces come in rounds of increasing
-    // bounds; each is scored in the order of its run's bound, until the bound
-    // cannot reach the last kept.
+    // bounds, each in order of bound; each is scored in that order, until the
+    // bound cannot reach the last kept.
     class ClosestSelection {
     public:
         ClosestSelection(IndexSearch& search, std::size_t keep, const std::vector<long>& frequency,
                          const std::vector<PartMask>& mask_of)
             : search_(search), keep_(keep), frequency_(frequency), mask_of_(mask_of) {}
 
-        void offer(std::vector<Piece>& pieces) {
+        // pieces: in increasing order of bound.
+        void offer(const std::vector<Piece>& pieces) {
             if (keep_ == 0) return;
-            std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
             for (const Piece& piece : pieces) {
                 // A bound equal to the last kept's score may still win its tie on clip order.
                 if (full() && search_.drawing_.run_bound(piece.bound) > best_.front().units) return;
@@ -309,39 +328,45 @@ private:
         // Hands the kept results out, in rank order.
         void finish() {
             std::sort(best_.begin(), best_.end(), before);
-            for (Kept& k : best_) {
-                search_.out_.push_back(std::move(k.result));
-                search_.out_masks_.push_back(k.mask);
+            for (const Kept& k : best_) {
+                const PartMask mask = mask_of_[k.piece.combination];
+                SearchResult r = search_.make(mask, CombinationRun{k.piece.clip, k.piece.start_frame, k.piece.end_frame},
+                                              frequency_[k.piece.combination]);
+                r.score = search_.drawing_.degrees(k.units);
+                r.best_frame = k.best_frame;
+                search_.out_.push_back(std::move(r));
+                search_.out_masks_.push_back(mask);
             }
             best_.clear();
         }
 
     private:
         struct Kept {
-            SearchResult result;
             ScoreUnits units;  // its score, exact
-            PartMask mask;
+            Piece piece;
+            long best_frame;
         };
-        // ranks_before's shape order, on the exact scores.
+        // The shape ranking's order within a level (ranks_before): score, then
+        // clip (dense numbers keep the clip_id order), then start.
         static bool before(const Kept& a, const Kept& b) {
             if (a.units != b.units) return a.units < b.units;
-            return ranks_before(a.result, b.result, RankMode::shape);
+            if (a.piece.clip != b.piece.clip) return a.piece.clip < b.piece.clip;
+            return a.piece.start_frame < b.piece.start_frame;
         }
         bool full() const { return best_.size() == keep_; }
 
         void score(const Piece& piece) {
-            const PartMask mask = mask_of_[piece.combination];
-            Kept k{search_.make(mask, CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
-                                frequency_[piece.combination]),
-                   0, mask};
             ++search_.scored_;
-            k.units = search_.scorer_->score(k.result);
+            const ScoreUnits enough = full() ? best_.front().units : kAnyScore;
+            const auto fit = search_.scorer_->fit(piece.clip, piece.start_frame, piece.end_frame, enough);
+            if (!fit) return;
+            const Kept k{fit->units, piece, fit->best_frame};
             if (!full()) {
-                best_.push_back(std::move(k));
+                best_.push_back(k);
                 std::push_heap(best_.begin(), best_.end(), before);
             } else if (before(k, best_.front())) {
                 std::pop_heap(best_.begin(), best_.end(), before);
-                best_.back() = std::move(k);
+                best_.back() = k;
                 std::push_heap(best_.begin(), best_.end(), before);
             }
         }
@@ -381,6 +406,8 @@ private:
         }
         const long n = static_cast<long>(pieces.size());
         if (options_.rank == RankMode::shape) {
+            std::stable_sort(pieces.begin(), pieces.end(),
+                             [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
             ClosestSelection selection(*this, std::min(room(), pieces.size()), frequency, mask_of);
             selection.offer(pieces);
             selection.finish();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "frontal_projection.h"
 
@@ -45,6 +46,22 @@ AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t
     arc.start = static_cast<std::uint8_t>(first & (kArcCells - 1));
     arc.extent = static_cast<std::uint8_t>(final - first + 1);
     return arc;
+}
+
+void DrawingCells::run_bounds(const int* drawn, const std::uint8_t* const* starts,
+                              const std::uint8_t* const* extents, int bones, std::size_t n,
+                              std::uint16_t* sums) const {
+    for (std::size_t r = 0; r < n; r += kRunBlock) {
+        std::uint16_t block[kRunBlock] = {};
+        for (int j = 0; j < bones; ++j) {
+            const std::uint8_t cell = arc_cell(drawn[j]);
+            const std::uint8_t* s = starts[j] + r;
+            const std::uint8_t* e = extents[j] + r;
+            for (std::size_t k = 0; k < kRunBlock; ++k)
+                block[k] = static_cast<std::uint16_t>(block[k] + arc_distance(cell, s[k], e[k]));
+        }
+        std::memcpy(sums + r, block, sizeof block);
+    }
 }
 
 DrawingCells::DrawingCells(const Sketch& sketch) {

@@ -46,6 +46,7 @@ std::array<DirectionCell, kBoneCount> frame_direction_cells(const BoneFrame& fra
 
 // Angles in units of 2^-32 of a turn, and sums of them over bones.
 using ScoreUnits = std::uint64_t;
+constexpr ScoreUnits kAnyScore = ~ScoreUnits(0);  // no limit on a score
 constexpr double kDegreesPerUnit = 360.0 / 4294967296.0;
 constexpr std::uint32_t kRightAngleUnits = 1u << 30;
 
@@ -57,6 +58,10 @@ inline std::uint32_t bone_units(std::uint32_t drawn, DirectionCell frame) {
     const std::uint32_t apart = drawn - middle;                   // counter-clockwise, mod a turn
     return apart <= 0x80000000u ? apart : 0u - apart;             // the shorter way round
 }
+
+// Runs are bounded a block at a time (DrawingCells::run_bounds); arrays of
+// arcs keep a block of padding past their last run.
+constexpr std::size_t kRunBlock = 16;
 
 // Coarse cells for arcs: 256 to the circle, a direction cell's top byte.
 constexpr int kArcCells = 256;
@@ -107,14 +112,14 @@ public:
     int bone(int i) const { return bone_[i]; }  // as a Bone
     std::uint8_t arc_cell(int i) const { return static_cast<std::uint8_t>(units_[i] >> kUnitsPerArcCellShift); }
 
-    // Adds, for n runs, drawn bone i's distance to each run's arc of that
-    // bone (given as starts and extents) to sums[r], in arc cells.
-    // (Distinct arrays: restrict lets the compiler run the loop side by side.)
-    void add_arc_distances(int i, const std::uint8_t* __restrict starts, const std::uint8_t* __restrict extents,
-                           std::size_t n, std::uint16_t* __restrict sums) const {
-        const std::uint8_t cell = arc_cell(i);
-        for (std::size_t r = 0; r < n; ++r) sums[r] = static_cast<std::uint16_t>(sums[r] + arc_distance(cell, starts[r], extents[r]));
-    }
+    // The arc distances of n runs, summed over `bones` of the drawn bones
+    // (drawn[j] < count(), whose arcs are starts[j] and extents[j], one byte a
+    // run): sums[r] for every r < n, in arc cells. Works in whole blocks of
+    // kRunBlock runs, so that the loop runs a block side by side with no tail:
+    // starts and extents must stay readable, and sums writable, up to n
+    // rounded up to a block; what it writes past n is not a bound.
+    void run_bounds(const int* drawn, const std::uint8_t* const* starts, const std::uint8_t* const* extents,
+                    int bones, std::size_t n, std::uint16_t* sums) const;
     // The bound of a run whose arc distances sum to `arc_cells`.
     ScoreUnits run_bound(unsigned arc_cells) const {
         return (ScoreUnits(arc_cells) << kUnitsPerArcCellShift) + no_length_;
@@ -124,6 +129,13 @@ public:
     ScoreUnits frame_score(const DirectionCell* cells) const {
         ScoreUnits sum = no_length_;
         for (int i = 0; i < count_; ++i) sum += bone_units(units_[i], cells[bone_[i]]);
+        return sum;
+    }
+    // The same, given up (returning something above `enough`) as soon as its
+    // sum passes `enough`.
+    ScoreUnits frame_score_within(const DirectionCell* cells, ScoreUnits enough) const {
+        ScoreUnits sum = no_length_;
+        for (int i = 0; i < count_ && sum <= enough; ++i) sum += bone_units(units_[i], cells[bone_[i]]);
         return sum;
     }
     // A sum of units as the mean angle over the drawn bones, in degrees.

@@ -197,13 +197,46 @@ TEST(DrawingCells, ScoreWithinHalfACellOfTheShapeDistanceAndRunBoundsBelowIt) {
         unsigned run = 0;
         for (int i = 0; i < drawing.count(); ++i) run += arc_distance(arcs[drawing.bone(i)], drawing.arc_cell(i));
         EXPECT_LE(drawing.run_bound(run), least) << "trial " << trial;
-        // The loop form adds the same distances.
-        std::vector<std::uint16_t> sums(1, 0);
-        for (int i = 0; i < drawing.count(); ++i)
-            drawing.add_arc_distances(i, &arcs[drawing.bone(i)].start, &arcs[drawing.bone(i)].extent, 1, sums.data());
-        EXPECT_EQ(sums[0], run);
     }
     EXPECT_GT(checked, 2000);
+}
+
+// The block form against arc_distance run by run, for counts of runs around
+// a block, over all the drawn bones and over some of them.
+TEST(DrawingCells, RunBoundsSumEachRunsArcDistances) {
+    std::mt19937 rng(17);
+    std::normal_distribution<double> g;
+    Sketch sketch;
+    for (auto& j : sketch.joints) j = glm::dvec2(g(rng), g(rng));
+    const DrawingCells drawing(sketch);
+    ASSERT_EQ(drawing.count(), kBoneCount);
+    for (std::size_t n : {1u, 15u, 16u, 17u, 40u}) {
+        std::vector<std::vector<std::uint8_t>> starts(kBoneCount), extents(kBoneCount);
+        for (int b = 0; b < kBoneCount; ++b)
+            for (std::size_t r = 0; r < n + kRunBlock; ++r) {  // a block of padding, as CombinationIndex keeps
+                starts[b].push_back(std::uint8_t(rng()));
+                extents[b].push_back(std::uint8_t(rng() % 4 == 0 ? AngleArc::kWholeCircle : rng() % 100));
+            }
+        for (int bones : {kBoneCount, 3}) {
+            std::array<int, kBoneCount> drawn{};
+            std::array<const std::uint8_t*, kBoneCount> s{}, e{};
+            for (int j = 0; j < bones; ++j) {
+                drawn[j] = (j * 3) % kBoneCount;  // every third drawn bone, in another order
+                s[j] = starts[drawing.bone(drawn[j])].data();
+                e[j] = extents[drawing.bone(drawn[j])].data();
+            }
+            std::vector<std::uint16_t> sums(n + kRunBlock, 0xBEEF);
+            drawing.run_bounds(drawn.data(), s.data(), e.data(), bones, n, sums.data());
+            for (std::size_t r = 0; r < n; ++r) {
+                unsigned want = 0;
+                for (int j = 0; j < bones; ++j) want += arc_distance(drawing.arc_cell(drawn[j]), s[j][r], e[j][r]);
+                ASSERT_EQ(sums[r], want) << n << " runs, " << bones << " bones, run " << r;
+            }
+            // Whole blocks only: nothing past the last block of n.
+            const std::size_t blocks_end = (n + kRunBlock - 1) / kRunBlock * kRunBlock;
+            for (std::size_t r = blocks_end; r < sums.size(); ++r) EXPECT_EQ(sums[r], 0xBEEF) << r;
+        }
+    }
 }
 
 }  // namespace
