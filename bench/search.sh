@@ -87,7 +87,7 @@ echo
 echo "### Per drawing (ms)"
 echo
 echo "| corpus copies | drawing | shape: full matches | scored | shape | its scan | paper: full matches | partial results | core | paper | SELECT * | its scan |"
-echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 grep '^SKETCH|' "$results" | sed 's/^SKETCH|/|/'
 
 if [[ -n ${COMPARE_EXTENSION:-} ]]; then
