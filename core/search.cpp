@@ -169,28 +169,18 @@ private:
     void closest_full_matches(const CombinationIndex& combos, const std::vector<Group>& groups, long total) {
         const std::size_t keep = std::min<std::size_t>(room(), static_cast<std::size_t>(total));
         if (keep == 0) return;
-        // Each combination's runs a block at a time, over the drawn bones
-        // with arcs (a drawn bone of a part not wholly drawn has none).
         std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total) + kRunBlock);
-        std::array<int, kBoneCount> drawn{};
-        int bones = 0;
-        for (int i = 0; i < drawing_.count(); ++i)
-            if (combos.has_arcs(drawing_.bone(i))) drawn[bones++] = i;
-        std::array<const std::uint8_t*, kBoneCount> starts{}, extents{};
+        const ArcBones bones = arc_bones(combos);
         std::vector<long> frequency;
         // Runs per bound, counted four ways interleaved: runs in a row often
         // share a bound, and with one counter each increment waits for the last.
-        const std::size_t most_bound = 255u * static_cast<unsigned>(bones);
+        const std::size_t most_bound = 255u * static_cast<unsigned>(bones.count);
         std::vector<std::uint32_t> counts(4 * (most_bound + 1), 0);
         std::size_t at = 0;
         for (const Group& g : groups) {
             const auto n = static_cast<std::size_t>(g.frequency);
-            for (int j = 0; j < bones; ++j) {
-                starts[j] = combos.arc_starts(*g.combination, drawing_.bone(drawn[j]));
-                extents[j] = combos.arc_extents(*g.combination, drawing_.bone(drawn[j]));
-            }
             // Blocks past this group's runs are overwritten by the next group's.
-            drawing_.run_bounds(drawn.data(), starts.data(), extents.data(), bones, n, bounds.data() + at);
+            run_bounds(combos, bones, *g.combination, n, bounds.data() + at);
             for (std::size_t r = at; r < at + n; ++r) ++counts[4 * bounds[r] + (r & 3)];
             at += n;
             frequency.push_back(g.frequency);
@@ -278,14 +268,29 @@ private:
         return total;
     }
 
-    // The sum of the drawing's arc distances to run i of a combination, in arc cells.
-    std::uint16_t run_arc_cells(const CombinationIndex& combos, const Combination& c, std::size_t i) const {
-        unsigned sum = 0;
-        for (int b = 0; b < drawing_.count(); ++b)
-            if (combos.has_arcs(drawing_.bone(b)))
-                sum += arc_distance(drawing_.arc_cell(b), combos.arc_starts(c, drawing_.bone(b))[i],
-                                    combos.arc_extents(c, drawing_.bone(b))[i]);
-        return static_cast<std::uint16_t>(sum);
+    // The drawn bones with arcs in a combination index (a drawn bone of a
+    // part not wholly drawn has none), as DrawingCells numbers them.
+    struct ArcBones {
+        std::array<int, kBoneCount> drawn{};
+        int count = 0;
+    };
+    ArcBones arc_bones(const CombinationIndex& combos) const {
+        ArcBones bones;
+        for (int i = 0; i < drawing_.count(); ++i)
+            if (combos.has_arcs(drawing_.bone(i))) bones.drawn[bones.count++] = i;
+        return bones;
+    }
+
+    // The bounds of a combination's first n runs, in arc cells, into
+    // out[0, n); out must have room for a block more (DrawingCells::run_bounds).
+    void run_bounds(const CombinationIndex& combos, const ArcBones& bones, const Combination& c, std::size_t n,
+                    std::uint16_t* out) const {
+        std::array<const std::uint8_t*, kBoneCount> starts{}, extents{};
+        for (int j = 0; j < bones.count; ++j) {
+            starts[j] = combos.arc_starts(c, drawing_.bone(bones.drawn[j]));
+            extents[j] = combos.arc_extents(c, drawing_.bone(bones.drawn[j]));
+        }
+        drawing_.run_bounds(bones.drawn.data(), starts.data(), extents.data(), bones.count, n, out);
     }
 
     // A result of a partial level, or a full match when ranking by shape,
@@ -384,6 +389,7 @@ private:
         std::vector<Piece> pieces;
         std::vector<long> frequency;
         std::vector<PartMask> mask_of;
+        std::vector<std::uint16_t> bounds;  // of one combination's runs (shape ranking only)
         for (PartMask subset = drawn; subset; subset = (subset - 1) & drawn) {
             if (part_count(subset) != level) continue;
             const CombinationIndex& combos = index_.combinations(subset);
@@ -391,14 +397,16 @@ private:
             combos.matching(candidates_.pointers(), found_);
             const PartMask others = drawn & ~subset;
             const bool shape = options_.rank == RankMode::shape;
+            const ArcBones bones = arc_bones(combos);
             for (const Combination* c : found_) {
                 const std::size_t first = pieces.size();
                 const auto number = static_cast<std::uint32_t>(frequency.size());
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
+                bounds.assign(usable + kRunBlock, 0);
+                if (shape) run_bounds(combos, bones, *c, usable, bounds.data());
                 for (std::size_t i = 0; i < usable; ++i)
                     // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? run_arc_cells(combos, *c, i) : std::uint16_t(0),
-                                   pieces);
+                    pieces_outside(combos.runs_begin(*c)[i], others, number, bounds[i], pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
