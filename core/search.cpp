@@ -402,11 +402,14 @@ private:
                 const std::size_t first = pieces.size();
                 const auto number = static_cast<std::uint32_t>(frequency.size());
                 const std::size_t usable = combos.runs_at_least(*c, options_.min_frames);
-                bounds.assign(usable + kRunBlock, 0);
-                if (shape) run_bounds(combos, bones, *c, usable, bounds.data());
+                if (shape) {
+                    bounds.resize(usable + kRunBlock);
+                    run_bounds(combos, bones, *c, usable, bounds.data());
+                }
                 for (std::size_t i = 0; i < usable; ++i)
                     // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(combos.runs_begin(*c)[i], others, number, bounds[i], pieces);
+                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? bounds[i] : std::uint16_t(0),
+                                   pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
