@@ -551,6 +551,40 @@ TEST_F(SketchSearchSql, ScoresReadOnDemandAreTheCoreSearchs) {
     }
 }
 
+// A score can be checked in plain SQL: it is the mean, over the drawn bones,
+// of the angle between the drawn bone and the middle of its cell on
+// best_frame, as the view segment_directions shows them (90° for no direction).
+TEST_F(SketchSearchSql, ScoresAreTheMeanAngleToTheCellMiddlesTheViewShows) {
+    Db db(path_);
+    constexpr double kPi = 3.14159265358979323846;
+    long checked = 0;
+    for (const std::string& joints : sketches(16, 33)) {
+        const Sketch sketch = parse_sketch_json(joints);
+        const Rows got = query(db.db, "SELECT clip_id, best_frame, score FROM sketch_search(?, '{\"limit\": 10}')",
+                               {joints});
+        for (const auto& row : got) {
+            const Rows cells = query(db.db,
+                                     "SELECT b.bone, d.middle_deg FROM segment_directions AS d "
+                                     "JOIN bones AS b ON b.name = d.bone WHERE d.clip_id = ? AND d.frame = ?",
+                                     {*row[0], *row[1]});
+            ASSERT_EQ(cells.size(), std::size_t(kBoneCount)) << "clip " << *row[0] << " frame " << *row[1];
+            double sum = 0.0;
+            int drawn = 0;
+            for (const auto& cell : cells) {
+                const auto d = sketch.bone(Bone(std::stoi(*cell[0])));
+                if (!d) continue;
+                const double drawn_deg = std::atan2(d->y, d->x) * 180.0 / kPi;
+                sum += cell[1] ? std::fabs(std::remainder(drawn_deg - std::stod(*cell[1]), 360.0)) : 90.0;
+                ++drawn;
+            }
+            ASSERT_GT(drawn, 0);
+            EXPECT_NEAR(std::stod(*row[2]), sum / drawn, 1e-6) << joints << " clip " << *row[0] << " frame " << *row[1];
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 80);
+}
+
 TEST_F(SketchSearchSql, MissingTableIsAnErrorUntilItIsBack) {
     Db db(path_);
     const std::string joints = sketches(1, 7)[0];
