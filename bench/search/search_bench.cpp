@@ -105,6 +105,19 @@ long run_to_end(Statement& q) {
     return rows;
 }
 
+// Milliseconds a run of a query on one drawing, over `times` runs after one
+// untimed.
+double ms_per_query(Statement& query, const std::string& joints_json, int times) {
+    query.bind_text(1, joints_json);
+    run_to_end(query);
+    const auto t = Clock::now();
+    for (int i = 0; i < times; ++i) {
+        query.bind_text(1, joints_json);
+        run_to_end(query);
+    }
+    return ms_since(t) / times;
+}
+
 // Answer sizes bucketed by powers of ten of full matches.
 std::string answer_bucket(long full) {
     if (full == 0) return "0";
@@ -157,7 +170,7 @@ int run(const Args& args) {
     const auto index = load_segment_index(db);
     const double load_ms = ms_since(t);
     if (!args.profile.empty()) {
-        // The paper ranking, in the core and through SQL alike; then the shape ranking through SQL.
+        // The paper ranking, in the core and through SQL alike; then the shape ranking the same way.
         const SearchOptions paper = parse_search_options(R"({"rank": "paper"})");
         for (const auto& s : sketches) {
             if (s.name != args.profile) continue;
@@ -175,21 +188,9 @@ int run(const Args& args) {
                             candidate_keys(sketch, Part(p), config, paper.tolerance_deg).size());
             Statement plain(db, "SELECT rank, clip_id, start_frame, end_frame, parts, frequency "
                                 "FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
-            plain.bind_text(1, s.joints_json);
-            run_to_end(plain);
-            t = Clock::now();
-            for (int i = 0; i < 20000; ++i) {
-                plain.bind_text(1, s.joints_json);
-                run_to_end(plain);
-            }
-            std::printf("  through SQL: %.3f ms a search\n", ms_since(t) / 20000);
+            std::printf("  through SQL: %.3f ms a search\n", ms_per_query(plain, s.joints_json, 20000));
             Statement all(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
-            t = Clock::now();
-            for (int i = 0; i < 200; ++i) {
-                all.bind_text(1, s.joints_json);
-                run_to_end(all);
-            }
-            std::printf("  SELECT *: %.3f ms a search\n", ms_since(t) / 200);
+            std::printf("  SELECT *: %.3f ms a search\n", ms_per_query(all, s.joints_json, 200));
             const SearchOptions shape_options = default_search_options();
             NoFrames no_frames;
             SearchCounts shape_counts;
@@ -199,14 +200,7 @@ int run(const Args& args) {
             std::printf("  shape ranking in the core: %.3f ms a search; %ld full matches, %ld scored\n",
                         ms_since(t) / 2000, shape_counts.full_matches, shape_counts.shape_scored);
             Statement shape(db, "SELECT rank, clip_id, start_frame, end_frame, score FROM sketch_search(?1)");
-            shape.bind_text(1, s.joints_json);
-            run_to_end(shape);
-            t = Clock::now();
-            for (int i = 0; i < 2000; ++i) {
-                shape.bind_text(1, s.joints_json);
-                run_to_end(shape);
-            }
-            std::printf("  shape ranking through SQL: %.3f ms a search\n", ms_since(t) / 2000);
+            std::printf("  shape ranking through SQL: %.3f ms a search\n", ms_per_query(shape, s.joints_json, 2000));
         }
         sqlite3_close_v2(db);
         return 0;
