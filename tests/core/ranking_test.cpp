@@ -147,6 +147,27 @@ TEST(ClosestFrame, FromTheCellsEarliestOnTies) {
     EXPECT_EQ(closest_frame(drawing, cells.data() + kBoneCount, 11, 11).best_frame, 11);
 }
 
+// Within a limit: nothing above it, a score equal to it kept (it may still
+// win a tie on clip order), and the same frame as without a limit.
+TEST(ClosestFrame, WithinALimit) {
+    const DrawingCells drawing(right_arm_sketch());
+    const std::vector<BoneFrame> frames = {frame_with({-1, 1, 0}), frame_with({0, 0, 1}), frame_with({-2, 0, 0}),
+                                           frame_with({-1, 0, 3})};
+    const auto cells = cells_of(frames, UpAxis::y);
+    const ShapeFit best = closest_frame(drawing, cells.data(), 0, 3);
+    EXPECT_EQ(best.best_frame, 2);
+    EXPECT_FALSE(closest_frame_within(drawing, cells.data(), 0, 3, best.units - 1));
+    const auto at_limit = closest_frame_within(drawing, cells.data(), 0, 3, best.units);
+    ASSERT_TRUE(at_limit);
+    EXPECT_EQ(at_limit->best_frame, 2);  // frame 3 ties it: the earlier wins
+    EXPECT_EQ(at_limit->units, best.units);
+    // Only frame 0 (45°) and frame 1 (90°): the limit between them keeps frame 0.
+    const auto first_two = closest_frame_within(drawing, cells.data(), 0, 1, kRightAngleUnits);
+    ASSERT_TRUE(first_two);
+    EXPECT_EQ(first_two->best_frame, 0);
+    EXPECT_NEAR(first_two->score, 45.0, kHalfCell + 1e-12);
+}
+
 // Clip 4 holds frames 20.. of `stored`, Z up; asked for more, it returns what it has.
 class StoredFrames : public FrameSource {
 public:
