@@ -60,8 +60,8 @@ public:
     void add_frame(const BoneFrame& features, OnKeys&& on_keys) {
         const std::array<PartKey, kPartCount> keys = frame_keys(compute_angles(features, up_), config_);
         on_keys(keys);
-        const std::array<double, kBoneCount> directions = projected_bone_angles(features, up_);
-        segments_.add_frame(keys, &directions);
+        const std::array<DirectionCell, kBoneCount> cells = frame_direction_cells(features, up_);
+        segments_.add_frame(keys, &cells);
     }
     // Emits the open runs. Call once after the last frame.
     void finish() { segments_.finish(); }

@@ -5,7 +5,6 @@
 #include <string>
 #include <utility>
 
-#include "shape_score.h"
 
 namespace posesketch {
 
@@ -20,8 +19,8 @@ void SegmentBuilder::emit(int part, long end_frame) {
 }
 
 void SegmentBuilder::add_frame(const std::array<PartKey, kPartCount>& keys,
-                               const std::array<double, kBoneCount>* directions) {
-    directed_ = (frame_ == 0 || directed_) && directions != nullptr;
+                               const std::array<DirectionCell, kBoneCount>* cells) {
+    directed_ = (frame_ == 0 || directed_) && cells != nullptr;
     for (int p = 0; p < kPartCount; ++p) {
         if (frame_ == 0 || keys[p] != key_[p]) {
             if (frame_ > 0) emit(p, frame_ - 1);
@@ -31,7 +30,7 @@ void SegmentBuilder::add_frame(const std::array<PartKey, kPartCount>& keys,
         }
         if (directed_)
             for (Bone b : part_bones(static_cast<Part>(p)))
-                directions_[p].push_back(direction_cell((*directions)[static_cast<int>(b)]));
+                directions_[p].push_back((*cells)[static_cast<int>(b)]);
     }
     ++frame_;
 }

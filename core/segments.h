@@ -11,6 +11,7 @@
 
 #include "part_keys.h"
 #include "roles.h"
+#include "shape_score.h"
 
 namespace posesketch {
 
@@ -21,7 +22,7 @@ struct Segment {
     long end_frame;    // inclusive
     // Per frame, the direction cells of the part's two bones (part_bones
     // order, shape_score.h); empty when the frames' directions were not given.
-    std::vector<std::uint16_t> directions;
+    std::vector<DirectionCell> directions;
 };
 
 class SegmentBuilder {
@@ -29,10 +30,10 @@ public:
     using Sink = std::function<void(const Segment&)>;
     // min_frames: runs with fewer frames are dropped (1 keeps everything).
     SegmentBuilder(long min_frames, Sink sink);
-    // directions: each bone's projected angle on this frame
-    // (projected_bone_angles); without them the segments' arcs are whole circles.
+    // cells: each bone's direction cell on this frame (frame_direction_cells);
+    // without them the segments carry none.
     void add_frame(const std::array<PartKey, kPartCount>& keys,
-                   const std::array<double, kBoneCount>* directions = nullptr);
+                   const std::array<DirectionCell, kBoneCount>* cells = nullptr);
     // Emits the open runs. Call once after the last frame.
     void finish();
 
@@ -42,7 +43,7 @@ private:
     long frame_ = 0;
     std::array<PartKey, kPartCount> key_{};
     std::array<long, kPartCount> start_{};
-    std::array<std::vector<std::uint16_t>, kPartCount> directions_;
+    std::array<std::vector<DirectionCell>, kPartCount> directions_;
     bool directed_ = false;  // every frame so far came with directions
     void emit(int part, long end_frame);
 };

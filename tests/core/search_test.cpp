@@ -61,9 +61,9 @@ private:
     std::map<std::int64_t, UpAxis> up_;
 };
 
-// Each bone's projected direction on frame f of a clip, for the segments' arcs.
-std::array<double, kBoneCount> directions_of(const Clip& clip, long f) {
-    return projected_bone_angles(SyntheticFrames::frame(clip.id, f, clip.up), clip.up);
+// Each bone's direction cell on frame f of a clip, for the segments.
+std::array<DirectionCell, kBoneCount> directions_of(const Clip& clip, long f) {
+    return frame_direction_cells(SyntheticFrames::frame(clip.id, f, clip.up), clip.up);
 }
 
 // A clip's segments with their frames' direction cells, handed to `sink`.
@@ -514,7 +514,7 @@ TEST(Search, ShapeRankingSkipsRunsItsBoundsRuleOutAndKeepsTheSameTop) {
                 index.add(s.part, s.key, std::int64_t(c), s.start_frame, s.end_frame, s.directions.data());
             });
             for (const BoneFrame& f : take.frames) {
-                const auto directions = projected_bone_angles(f, take.up);
+                const auto directions = frame_direction_cells(f, take.up);
                 builder.add_frame(frame_keys(compute_angles(f, take.up), config), &directions);
             }
             builder.finish();

@@ -229,20 +229,20 @@ TEST(MinSegmentFrames, BadFrameTimeIsAnErrorOnlyWhenItMatters) {
 // part_bones order, and none when no directions are given.
 TEST(SegmentBuilder, SegmentsCarryTheirOwnFramesDirectionCells) {
     const std::vector<FrameKeys> frames = uniform_frames({7, 7, 7, 3, 3});
-    std::vector<std::array<double, kBoneCount>> directions(frames.size());
+    std::vector<std::array<DirectionCell, kBoneCount>> cells(frames.size());
     for (std::size_t f = 0; f < frames.size(); ++f) {
-        directions[f].fill(10.0 * double(f));  // cells 1 (0° is kept off cell 0), 1820, 3640, 5461, 7281
-        directions[f][9] = -1.0;                // the head: just below left, cell 65353
+        cells[f].fill(DirectionCell(100 * f + 1));  // 1, 101, 201, 301, 401 on every bone
+        cells[f][9] = 65353;                        // but the head
     }
-    directions[4][9] = std::nan("");  // seen end-on on the last frame: cell 0, no direction
+    cells[4][9] = kNoDirection;  // seen end-on on the last frame
     std::vector<Segment> out;
     SegmentBuilder builder(1, [&](const Segment& s) { out.push_back(s); });
-    for (std::size_t f = 0; f < frames.size(); ++f) builder.add_frame(frames[f], &directions[f]);
+    for (std::size_t f = 0; f < frames.size(); ++f) builder.add_frame(frames[f], &cells[f]);
     builder.finish();
     const auto torso = of_part(out, Part::torso);
     ASSERT_EQ(torso.size(), 2u);
-    EXPECT_EQ(torso[0].directions, (std::vector<std::uint16_t>{1, 65353, 1820, 65353, 3640, 65353}));
-    EXPECT_EQ(torso[1].directions, (std::vector<std::uint16_t>{5461, 65353, 7281, 0}));
+    EXPECT_EQ(torso[0].directions, (std::vector<DirectionCell>{1, 65353, 101, 65353, 201, 65353}));
+    EXPECT_EQ(torso[1].directions, (std::vector<DirectionCell>{301, 65353, 401, kNoDirection}));
 
     for (const Segment& s : build(frames, 1)) EXPECT_TRUE(s.directions.empty());
 }

@@ -118,7 +118,7 @@ void write_clips(sqlite3* db, const std::vector<SyntheticClip>& clips, const Ind
             key_row.bind(1, c.id).bind(2, std::int64_t(f));
             for (int p = 0; p < kPartCount; ++p) key_row.bind(3 + p, c.keys[f][p]);
             key_row.run();
-            const auto directions = projected_bone_angles(c.frames[f], c.up);
+            const auto directions = frame_direction_cells(c.frames[f], c.up);
             builder.add_frame(c.keys[f], &directions);
         }
         builder.finish();
@@ -138,7 +138,7 @@ public:
                                            {c.id, s.start_frame, s.end_frame, s.key, s.directions});
                                    });
             for (std::size_t f = 0; f < c.keys.size(); ++f) {
-                const auto directions = projected_bone_angles(c.frames[f], c.up);
+                const auto directions = frame_direction_cells(c.frames[f], c.up);
                 builder.add_frame(c.keys[f], &directions);
             }
             builder.finish();
