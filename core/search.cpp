@@ -105,6 +105,17 @@ public:
                 const SegmentIndex& index, FrameSource* frames)
         : options_(options), candidates_(candidates), index_(index), drawing_(sketch) {
         if (frames) scorer_.emplace(drawing_, index, *frames);
+        for (int i = 0; i < drawing_.count(); ++i)
+            for (int p = 0; p < kPartCount; ++p) {
+                const auto bones = part_bones(static_cast<Part>(p));
+                for (int place = 0; place < 2; ++place)
+                    if (static_cast<int>(bones[place]) == drawing_.bone(i)) {
+                        PartBones& b = drawn_bones_[p];
+                        b.drawn[b.count] = i;
+                        b.place[b.count] = place;
+                        ++b.count;
+                    }
+            }
         limit_ = static_cast<std::size_t>(options.limit);
     }
 
@@ -302,6 +313,20 @@ private:
         std::uint16_t bound;        // its run's arc distances, in arc cells (shape ranking only)
     };
 
+    // Pieces in increasing order of bound, the order among equal bounds
+    // kept: by counting, as bounds are small numbers.
+    static void sort_by_bound(std::vector<Piece>& pieces) {
+        std::vector<std::size_t> next;
+        for (const Piece& p : pieces) {
+            if (p.bound + 1u >= next.size()) next.resize(p.bound + 2u, 0);
+            ++next[p.bound + 1u];
+        }
+        for (std::size_t b = 1; b < next.size(); ++b) next[b] += next[b - 1];
+        std::vector<Piece> sorted(pieces.size());
+        for (const Piece& p : pieces) sorted[next[p.bound]++] = p;
+        pieces.swap(sorted);
+    }
+
     // The shape ranking's top `keep` of the pieces offered to it: what scoring
     // every piece and sorting would keep. Pieces come in rounds of increasing
     // bounds, each in order of bound; each is scored in that order, until the
@@ -409,7 +434,7 @@ private:
                 for (std::size_t i = 0; i < usable; ++i)
                     // A piece lies inside its run, so the run's bound holds for it.
                     pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? bounds[i] : std::uint16_t(0),
-                                   pieces);
+                                   shape ? ~subset & kAllParts : 0, pieces);
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
@@ -417,8 +442,7 @@ private:
         }
         const long n = static_cast<long>(pieces.size());
         if (options_.rank == RankMode::shape) {
-            std::stable_sort(pieces.begin(), pieces.end(),
-                             [](const Piece& a, const Piece& b) { return a.bound < b.bound; });
+            sort_by_bound(pieces);
             ClosestSelection selection(*this, std::min(room(), pieces.size()), frequency, mask_of);
             selection.offer(pieces);
             selection.finish();
@@ -446,9 +470,34 @@ private:
         return n;
     }
 
-    // The frames of a run where no part of `others` has a candidate key.
+    // The least arc distance, in arc cells, of the drawn bones of part q to
+    // the arcs of its segments over frames [lo, hi] of a clip: a bound on
+    // those bones' share of any of those frames' scores. 0 where a frame has
+    // no segment of q.
+    unsigned segments_bound(int q, std::uint32_t clip, std::int32_t lo, std::int32_t hi) const {
+        const PartBones& bones = drawn_bones_[q];
+        const auto* first = index_.begin(static_cast<Part>(q), clip);
+        const auto* last = index_.end(static_cast<Part>(q), clip);
+        first = std::lower_bound(first, last, lo, [](const IndexedSegment& s, std::int32_t f) { return s.end_frame < f; });
+        unsigned least = ~0u;
+        std::int32_t next = lo;  // the first frame not yet seen in a segment
+        for (; first != last && next <= hi; ++first) {
+            if (first->start_frame > next) return 0;
+            unsigned sum = 0;
+            for (int j = 0; j < bones.count; ++j)
+                sum += arc_distance(first->arcs[bones.place[j]], drawing_.arc_cell(bones.drawn[j]));
+            least = std::min(least, sum);
+            next = first->end_frame + 1;
+        }
+        return next > hi ? least : 0;
+    }
+
+    // The frames of a run where no part of `others` has a candidate key. With
+    // `tighten` (the shape ranking), each piece's bound adds, for each part
+    // in it, its drawn bones' bound from their segments (the run's bound
+    // counts only the bones of the run's own parts).
     void pieces_outside(const CombinationRun& run, PartMask others, std::uint32_t combination,
-                        std::uint16_t bound, std::vector<Piece>& out) {
+                        std::uint16_t bound, PartMask tighten, std::vector<Piece>& out) {
         covered_.clear();
         for (int q = 0; q < kPartCount; ++q) {
             if (!(others & (1u << q))) continue;
@@ -466,7 +515,10 @@ private:
         std::int32_t from = run.start_frame;
         const auto emit = [&](std::int32_t lo, std::int32_t hi) {
             if (long(hi) - lo + 1 < options_.min_frames) return;
-            out.push_back({run.clip, lo, hi, combination, bound});
+            unsigned piece_bound = bound;
+            for (int q = 0; q < kPartCount; ++q)
+                if ((tighten & (1u << q)) && drawn_bones_[q].count > 0) piece_bound += segments_bound(q, run.clip, lo, hi);
+            out.push_back({run.clip, lo, hi, combination, static_cast<std::uint16_t>(piece_bound)});
         };
         for (const auto& [lo, hi] : covered_) {
             if (lo > from) emit(from, lo - 1);
@@ -476,7 +528,7 @@ private:
     }
 
     std::vector<SearchResult> finish() {
-        const std::string unconstrained = part_names(~candidates_.drawn & ((1u << kPartCount) - 1));
+        const std::string unconstrained = part_names(~candidates_.drawn & kAllParts);
         for (std::size_t i = 0; i < out_.size(); ++i) {
             SearchResult& r = out_[i];
             r.rank = static_cast<long>(i) + 1;
@@ -497,6 +549,13 @@ private:
     std::vector<const Combination*> found_;
     std::vector<std::pair<std::int32_t, std::int32_t>> covered_;
     DrawingCells drawing_;
+    // Per part, its drawn bones of some length (as DrawingCells numbers them)
+    // and their places in part_bones: what the part's segments' arcs bound.
+    struct PartBones {
+        int count = 0;
+        std::array<int, 2> drawn{}, place{};
+    };
+    std::array<PartBones, kPartCount> drawn_bones_{};
     long scored_ = 0;  // results the shape ranking scored
 };
 

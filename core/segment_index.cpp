@@ -67,7 +67,12 @@ void SegmentIndex::finish() {
                                          std::to_string(std::min(s.end_frame, list[i - 1].end_frame)) +
                                          "; rebuild the index");
             while (clip_ids_[clip] != s.clip_id) starts[++clip] = static_cast<std::uint32_t>(out.size());
-            out.push_back({s.start_frame, s.end_frame, s.key});
+            std::array<AngleArc, 2> arcs{};  // whole circles
+            if (s.directions != kNone)
+                for (int b = 0; b < 2; ++b)
+                    arcs[b] = arc_of_cells(pending_directions_.data() + s.directions + b,
+                                           static_cast<std::size_t>(s.end_frame - s.start_frame + 1), 2);
+            out.push_back({s.start_frame, s.end_frame, s.key, arcs});
         }
         while (clip < clip_ids_.size()) starts[++clip] = static_cast<std::uint32_t>(out.size());
     }

@@ -27,6 +27,7 @@ namespace posesketch {
 
 class CombinationIndex;
 using PartMask = unsigned;  // bit p set = Part p
+constexpr PartMask kAllParts = (1u << kPartCount) - 1;
 constexpr PartMask part_bit(Part p) { return 1u << static_cast<int>(p); }
 constexpr int part_count(PartMask mask) {
     int n = 0;
@@ -38,6 +39,9 @@ struct IndexedSegment {
     std::int32_t start_frame;
     std::int32_t end_frame;  // inclusive
     PartKey key;
+    // The arcs of the part's two bones' direction cells over the segment's
+    // frames (part_bones order, shape_score.h); whole circles without cells.
+    std::array<AngleArc, 2> arcs;
 };
 
 class SegmentIndex {

@@ -501,32 +501,42 @@ Sketch drawing_of(const BoneFrame& frame, UpAxis up, double jitter_deg, std::mt1
     return s;
 }
 
-TEST(Search, ShapeRankingSkipsRunsItsBoundsRuleOutAndKeepsTheSameTop) {
-    std::mt19937 rng(2024);
-    long scored = 0, results = 0;
+// The segments of every take, keyed and given direction cells as an import does.
+void index_takes(const WanderingFrames& frames, const IndexConfig& config, SegmentIndex& index) {
+    for (std::size_t c = 0; c < frames.takes().size(); ++c) {
+        const auto& take = frames.takes()[c];
+        SegmentBuilder builder(1, [&](const Segment& s) {
+            index.add(s.part, s.key, std::int64_t(c), s.start_frame, s.end_frame, s.directions.data());
+        });
+        for (const BoneFrame& f : take.frames) {
+            const auto directions = frame_direction_cells(f, take.up);
+            builder.add_frame(frame_keys(compute_angles(f, take.up), config), &directions);
+        }
+        builder.finish();
+    }
+    index.finish();
+}
+
+struct PruningCounts {
+    long scored = 0, results = 0;  // over the searches with limits up to 10
+    long partial_searches = 0;     // searches that reached a partial level
+};
+
+// Searches drawings of random frames with small limits: each answer must be
+// the head of the answer that scores every result.
+void expect_the_same_top(std::mt19937& rng, double jitter_deg, double tolerance_deg, PruningCounts& seen) {
     for (int database = 0; database < 6; ++database) {
         WanderingFrames frames(rng, 60);
         const IndexConfig config;
         SegmentIndex index;
-        for (std::size_t c = 0; c < frames.takes().size(); ++c) {
-            const auto& take = frames.takes()[c];
-            SegmentBuilder builder(1, [&](const Segment& s) {
-                index.add(s.part, s.key, std::int64_t(c), s.start_frame, s.end_frame, s.directions.data());
-            });
-            for (const BoneFrame& f : take.frames) {
-                const auto directions = frame_direction_cells(f, take.up);
-                builder.add_frame(frame_keys(compute_angles(f, take.up), config), &directions);
-            }
-            builder.finish();
-        }
-        index.finish();
+        index_takes(frames, config, index);
         for (int q = 0; q < 15; ++q) {
             const auto& take = frames.takes()[rng() % frames.takes().size()];
-            Sketch sketch = drawing_of(take.frames[rng() % take.frames.size()], take.up, 10.0, rng);
+            Sketch sketch = drawing_of(take.frames[rng() % take.frames.size()], take.up, jitter_deg, rng);
             if (q % 5 == 4) sketch.joints[int(Role::left_ankle)].reset();  // a leg left undrawn
             SearchOptions options;
             options.rank = RankMode::shape;
-            options.tolerance_deg = 20.0;
+            options.tolerance_deg = tolerance_deg;
             options.limit = 100000;
             const auto everything = search(sketch, options, config, index, &frames);
             for (long limit : {1L, 3L, 10L, 40L}) {
@@ -546,15 +556,33 @@ TEST(Search, ShapeRankingSkipsRunsItsBoundsRuleOutAndKeepsTheSameTop) {
                     EXPECT_EQ(top[i].parts, everything[i].parts) << context << " rank " << i + 1;
                 }
                 if (limit <= 10) {
-                    scored += counts.shape_scored;
-                    results += counts.full_matches + counts.partial_matches;
+                    seen.scored += counts.shape_scored;
+                    seen.results += counts.full_matches + counts.partial_matches;
+                    seen.partial_searches += counts.partial_matches > 0;
                 }
             }
         }
     }
+}
+
+TEST(Search, ShapeRankingSkipsRunsItsBoundsRuleOutAndKeepsTheSameTop) {
+    std::mt19937 rng(2024);
+    PruningCounts seen;
+    expect_the_same_top(rng, 10.0, 20.0, seen);
     // Bounds that never prune would score every result (limits up to 10 here).
-    EXPECT_GT(results, 3000);
-    EXPECT_LT(scored * 2, results) << scored << " scored of " << results;
+    EXPECT_GT(seen.results, 3000);
+    EXPECT_LT(seen.scored * 2, seen.results) << seen.scored << " scored of " << seen.results;
+}
+
+// Drawings far off their frame with no tolerance match few whole bodies, so
+// the searches go down to partial levels, whose pieces are bounded by their
+// runs' arcs and by the other parts' segments.
+TEST(Search, ShapeRankingOfPartialLevelsSkipsPiecesAndKeepsTheSameTop) {
+    std::mt19937 rng(77);
+    PruningCounts seen;
+    expect_the_same_top(rng, 30.0, 0.0, seen);
+    EXPECT_GT(seen.partial_searches, 100);
+    EXPECT_LT(seen.scored * 2, seen.results) << seen.scored << " scored of " << seen.results;
 }
 
 TEST(Search, ShapeRankingAndBestFrameMatchABruteForce) {
