@@ -310,7 +310,9 @@ private:
         std::uint32_t clip;
         std::int32_t start_frame, end_frame;
         std::uint32_t combination;  // into the level's frequencies and masks
-        std::uint16_t bound;        // its run's arc distances, in arc cells (shape ranking only)
+        // Its bound in arc cells (shape ranking only): its run's, and for a
+        // piece of a partial level its other parts' too.
+        std::uint16_t bound;
     };
 
     // Pieces in increasing order of bound, the order among equal bounds
