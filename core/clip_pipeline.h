@@ -11,11 +11,11 @@
 #include "body_frame.h"
 #include "bvh_reader.h"
 #include "byte_source.h"
-#include "frontal_projection.h"
 #include "index_config.h"
 #include "part_keys.h"
 #include "rig_mapping.h"
 #include "segments.h"
+#include "shape_score.h"
 #include "skeleton.h"
 
 namespace posesketch {
