@@ -30,7 +30,8 @@ struct Shell {
 
 // sqlite3 DB ".load posesketch" COMMAND...; the shell stops at the first error.
 Shell sqlite(const fs::path& db, const std::vector<std::string>& commands) {
-    std::string command = "sqlite3 " + shell_quote(db.string()) + " " + shell_quote(".load " + extension().string());
+    std::string command = extension_host_prefix() + "sqlite3 " + shell_quote(db.string()) + " " +
+                          shell_quote(".load " + extension().string());
     for (const auto& c : commands) command += " " + shell_quote(c);
     Shell shell;
     shell.status = run_command(command, &shell.output);
@@ -110,7 +111,9 @@ TEST_F(IngestFunctionsTest, ScriptWithABadFileImportsTheOthers) {
     for (const auto& f : files) script << import_sql(f) << ";\n";
     script.close();
     std::string output;
-    run_command("sqlite3 " + shell_quote(db_.string()) + " < " + shell_quote((dir_ / "import.sql").string()), &output);
+    run_command(extension_host_prefix() + "sqlite3 " + shell_quote(db_.string()) + " < " +
+                    shell_quote((dir_ / "import.sql").string()),
+                &output);
     EXPECT_NE(output.find("two.bvh:"), std::string::npos) << output;
     EXPECT_EQ(query(db_, "SELECT group_concat(name, ',') FROM clips"), "one,three");
 }

@@ -691,18 +691,8 @@ TEST_F(SketchSearchSql, Python3LoadsTheExtension) {
     }
     const fs::path joints_file = dir_ / "joints.json";
     std::ofstream(joints_file) << joints;
-    std::string prefix;
-#ifdef __SANITIZE_ADDRESS__
-    // A sanitized posesketch.so needs the sanitizer runtime loaded first;
-    // python's own allocations are not ours to check for leaks.
-    std::string runtime;
-    testing::run_command("gcc -print-file-name=libasan.so", &runtime);
-    runtime.erase(runtime.find_last_not_of(" \n") + 1);
-    // libstdc++ too, so that the runtime can intercept C++ throws (python is C).
-    prefix = "ASAN_OPTIONS=detect_leaks=0 LD_PRELOAD=\"" + runtime + " libstdc++.so.6\" ";
-#endif
     std::string output;
-    const int status = testing::run_command(prefix + "/usr/bin/python3 " + script.string() + " " + path_.string() + " " +
+    const int status = testing::run_command(testing::extension_host_prefix() + "/usr/bin/python3 " + script.string() + " " + path_.string() + " " +
                                                 extension.string() + " " + joints_file.string(),
                                             &output);
     ASSERT_EQ(status, 0) << output;

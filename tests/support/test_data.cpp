@@ -21,6 +21,18 @@ std::filesystem::path fresh_temp_dir(const std::string& tag) {
     return dir;
 }
 
+std::string extension_host_prefix() {
+#ifdef __SANITIZE_ADDRESS__
+    std::string runtime;
+    run_command("gcc -print-file-name=libasan.so", &runtime);
+    runtime.erase(runtime.find_last_not_of(" \n") + 1);
+    // libstdc++ too, so that the runtime can intercept C++ throws (the hosts are C).
+    return "ASAN_OPTIONS=detect_leaks=0 LD_PRELOAD=\"" + runtime + " libstdc++.so.6\" ";
+#else
+    return "";
+#endif
+}
+
 int run_command(const std::string& command, std::string* output) {
     std::string full = command + " 2>&1";
     FILE* pipe = popen(full.c_str(), "r");

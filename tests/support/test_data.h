@@ -28,6 +28,13 @@ std::filesystem::path fresh_temp_dir(const std::string& tag);
 // Runs a shell command, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command, std::string* output);
 
+// What a command that loads posesketch.so into a program of its own (the
+// sqlite3 shell, python3) needs in front of it: in a sanitizer build
+// (POSESKETCH_SANITIZE) the sanitizer runtime preloaded, so that it comes
+// first, and leak checks off (the program's own allocations are not ours);
+// nothing otherwise.
+std::string extension_host_prefix();
+
 }  // namespace posesketch::testing
 
 // Skips the current test, saying why, when ../shared/data/bvh is absent.
