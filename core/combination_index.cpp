@@ -41,7 +41,6 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     std::unordered_map<Keys, std::uint32_t, KeysHash> numbers;
     std::vector<Keys> keys_of;
     std::vector<CombinationRun> runs;
-    std::vector<std::array<AngleArc, kBoneCount>> shapes;
     std::vector<std::uint32_t> run_combination;
 
     const std::size_t n = members.size();
@@ -66,16 +65,6 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
                 auto [it, added] = numbers.try_emplace(keys, static_cast<std::uint32_t>(keys_of.size()));
                 if (added) keys_of.push_back(keys);
                 runs.push_back({clip, lo, hi});
-                std::array<AngleArc, kBoneCount> shape{};
-                if (segments.has_directions(clip)) {
-                    const DirectionCell* first_frame = segments.directions(clip, lo);
-                    for (std::size_t m = 0; m < n; ++m)
-                        for (Bone bone : part_bones(members[m])) {
-                            const int b = static_cast<int>(bone);
-                            shape[b] = arc_of_cells(first_frame + b, std::size_t(hi - lo + 1), kBoneCount);
-                        }
-                }
-                shapes.push_back(shape);
                 run_combination.push_back(it->second);
             }
             // Segments ending at hi cannot meet anything later; at least one does.
@@ -117,10 +106,16 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
         has_arcs_[b] = true;
     }
     for (std::uint32_t r : placed) {
-        runs_.push_back(runs[r]);
+        const CombinationRun& run = runs[r];
+        runs_.push_back(run);
+        const bool directed = segments.has_directions(run.clip);
         for (int b : bones) {
-            arc_starts_[b].push_back(shapes[r][b].start);
-            arc_extents_[b].push_back(shapes[r][b].extent);
+            // Each bone's cells over the run's frames; the whole circle in a clip without them.
+            const AngleArc arc = directed ? arc_of_cells(segments.directions(run.clip, run.start_frame) + b,
+                                                         static_cast<std::size_t>(run.frame_count()), kBoneCount)
+                                          : AngleArc{};
+            arc_starts_[b].push_back(arc.start);
+            arc_extents_[b].push_back(arc.extent);
         }
     }
     for (int b : bones) {
