@@ -116,7 +116,6 @@ public:
                         ++b.count;
                     }
             }
-        limit_ = static_cast<std::size_t>(options.limit);
     }
 
     std::vector<SearchResult> run(SearchCounts& counts) {
@@ -148,7 +147,10 @@ private:
         return r;
     }
 
-    std::size_t room() const { return limit_ > out_.size() ? limit_ - out_.size() : 0; }
+    std::size_t room() const {
+        const auto limit = static_cast<std::size_t>(options_.limit);  // check_options: at least 1
+        return limit > out_.size() ? limit - out_.size() : 0;
+    }
 
     // Sorts a level's results and keeps what fits.
     void take(std::vector<SearchResult>& level, std::vector<PartMask>& masks) {
@@ -183,23 +185,16 @@ private:
         std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total) + kRunBlock);
         const ArcBones bones = arc_bones(combos);
         std::vector<long> frequency;
-        // Runs per bound, counted four ways interleaved: runs in a row often
-        // share a bound, and with one counter each increment waits for the last.
-        const std::size_t most_bound = 255u * static_cast<unsigned>(bones.count);
-        std::vector<std::uint32_t> counts(4 * (most_bound + 1), 0);
+        std::vector<std::uint32_t> count(255u * static_cast<unsigned>(bones.count) + 1, 0);  // runs per bound
         std::size_t at = 0;
         for (const Group& g : groups) {
             const auto n = static_cast<std::size_t>(g.frequency);
             // Blocks past this group's runs are overwritten by the next group's.
             run_bounds(combos, bones, *g.combination, n, bounds.data() + at);
-            for (std::size_t r = at; r < at + n; ++r) ++counts[4 * bounds[r] + (r & 3)];
+            for (std::size_t r = at; r < at + n; ++r) ++count[bounds[r]];
             at += n;
             frequency.push_back(g.frequency);
         }
-        bounds.resize(static_cast<std::size_t>(total));
-        std::vector<std::uint32_t> count(most_bound + 1);
-        for (std::size_t b = 0; b <= most_bound; ++b)
-            count[b] = counts[4 * b] + counts[4 * b + 1] + counts[4 * b + 2] + counts[4 * b + 3];
         while (count.size() > 1 && count.back() == 0) count.pop_back();
         const std::vector<PartMask> masks(frequency.size(), candidates_.drawn);
         // The first round: up to the keep-th lowest bound, and 3° further.
@@ -545,7 +540,6 @@ private:
     const Candidates& candidates_;
     const SegmentIndex& index_;
     std::optional<ShapeScorer> scorer_;
-    std::size_t limit_ = 0;
     std::vector<SearchResult> out_;
     std::vector<PartMask> out_masks_;
     std::vector<const Combination*> found_;
