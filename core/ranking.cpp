@@ -77,7 +77,7 @@ std::optional<ShapeFit> closest_frame_within(const DrawingCells& drawing, const 
         // Only a strictly lower score moves the best: the earliest frame wins ties.
         const ScoreUnits reach = best ? best->units - 1 : enough;
         if (best && best->units == 0) break;
-        const ScoreUnits units = drawing.frame_score_within(cells, reach);
+        const ScoreUnits units = drawing.frame_score(cells, reach);
         if (units <= reach) best = ShapeFit{f, units, 0.0};
     }
     if (best) best->score = drawing.degrees(best->units);

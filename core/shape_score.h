@@ -125,15 +125,9 @@ public:
         return (ScoreUnits(arc_cells) << kUnitsPerArcCellShift) + no_length_;
     }
 
-    // A frame's score, summed over the drawn bones.
-    ScoreUnits frame_score(const DirectionCell* cells) const {
-        ScoreUnits sum = no_length_;
-        for (int i = 0; i < count_; ++i) sum += bone_units(units_[i], cells[bone_[i]]);
-        return sum;
-    }
-    // The same, given up (returning something above `enough`) as soon as its
-    // sum passes `enough`.
-    ScoreUnits frame_score_within(const DirectionCell* cells, ScoreUnits enough) const {
+    // A frame's score, summed over the drawn bones; given up (returning
+    // something above `enough`) as soon as the sum passes `enough`.
+    ScoreUnits frame_score(const DirectionCell* cells, ScoreUnits enough = kAnyScore) const {
         ScoreUnits sum = no_length_;
         for (int i = 0; i < count_ && sum <= enough; ++i) sum += bone_units(units_[i], cells[bone_[i]]);
         return sum;
