@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_input.h"
+
 namespace posesketch {
 
 namespace {
@@ -41,7 +43,7 @@ ordered_json canonical_number(double x) {
 
 double number_at(const json& value, const std::string& where) {
     if (!value.is_number())
-        fail(where + ": expected a number, got " + std::string(value.type_name()) + " " + value.dump());
+        fail(where + ": expected a number, got " + std::string(value.type_name()) + " " + json_excerpt(value));
     return value.get<double>();
 }
 
@@ -49,7 +51,7 @@ double number_at(const json& value, const std::string& where) {
 void check_range(double x, double low, double high, bool high_inclusive, const std::string& where,
                  const json& written, const char* range_text) {
     bool inside = std::isfinite(x) && x >= low && (high_inclusive ? x <= high : x < high);
-    if (!inside) fail(where + ": " + written.dump() + " is out of range " + range_text);
+    if (!inside) fail(where + ": " + json_excerpt(written) + " is out of range " + range_text);
 }
 
 // One number for both bones, or [first, second].
@@ -70,7 +72,7 @@ std::array<double, 2> cell_pair(const json& value, double max_deg, const std::st
         check_range(sizes[0], kMinCellDeg, max_deg, true, where, value, range_text);
     } else {
         fail(where + ": expected one number or a pair [first, second], got " +
-             std::string(value.type_name()) + " " + value.dump());
+             std::string(value.type_name()) + " " + json_excerpt(value));
     }
     return sizes;
 }
@@ -98,11 +100,11 @@ PartChange part_change(const std::string& name, const json& settings, const std:
     } else if (auto part = part_from_name(name)) {
         change.parts.push_back(*part);
     } else {
-        fail("unknown part '" + name + "' (expected " + known_parts_text() + ")");
+        fail("unknown part " + quoted_excerpt(name) + " (expected " + known_parts_text() + ")");
     }
     if (!settings.is_object())
         fail(where + ": expected an object such as {\"horizontal_deg\": 90, \"vertical_deg\": 90}, got " +
-             std::string(settings.type_name()) + " " + settings.dump());
+             std::string(settings.type_name()) + " " + json_excerpt(settings));
     return change;
 }
 
@@ -131,7 +133,7 @@ void apply_part_change(const PartChange& change, IndexConfig& config) {
         }
         bool horizontal = setting == "horizontal_deg";
         if (!horizontal && setting != "vertical_deg")
-            fail("unknown setting '" + where + "' (expected horizontal_deg, vertical_deg or polar_cap_deg)");
+            fail("unknown setting " + quoted_excerpt(where) + " (expected horizontal_deg, vertical_deg or polar_cap_deg)");
         auto sizes = cell_pair(value, horizontal ? kMaxHorizontalDeg : kMaxVerticalDeg, where);
         for (Part part : change.parts) {
             for (int bone = 0; bone < 2; ++bone) {
@@ -185,12 +187,12 @@ std::string IndexConfig::to_json() const {
 IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& json_text) {
     json doc;
     try {
-        doc = json::parse(json_text);
+        doc = parse_json_input(json_text, "index config");
     } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-        fail(std::string("not JSON: ") + e.what());
+        fail("not JSON: " + json_error_reason(e));
     }
     if (!doc.is_object())
-        fail("expected a JSON object, got " + std::string(doc.type_name()) + " " + doc.dump());
+        fail("expected a JSON object, got " + std::string(doc.type_name()) + " " + json_excerpt(doc));
 
     IndexConfig config = base;
     // "all" is applied before single parts whatever the order in the text, so
@@ -207,7 +209,7 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
         if (name == "cells") {
             if (!value.is_object())
                 fail("cells: expected an object of parts, got " + std::string(value.type_name()) + " " +
-                     value.dump());
+                     json_excerpt(value));
             for (const auto& [part, settings] : value.items()) collect(part, settings, "cells." + part);
         } else if (name == "min_segment_seconds") {
             double seconds = number_at(value, name);
@@ -218,7 +220,7 @@ IndexConfig apply_index_config_json(const IndexConfig& base, const std::string& 
         } else if (name == "all" || part_from_name(name)) {
             collect(name, value, name);
         } else {
-            fail("unknown setting '" + name + "' (expected a part name (" + known_parts_text() +
+            fail("unknown setting " + quoted_excerpt(name) + " (expected a part name (" + known_parts_text() +
                  "), cells, min_segment_seconds or polar_cap_deg)");
         }
     }

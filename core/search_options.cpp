@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_message.h"
+#include "json_input.h"
 #include "search.h"
 
 namespace posesketch {
@@ -72,7 +72,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
 
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(json_text);
+        doc = parse_json_input(json_text, "search options");
     } catch (const nlohmann::json::parse_error& e) {
         throw std::invalid_argument("search options are not valid JSON: " + json_error_reason(e));
     } catch (const nlohmann::json::exception& e) {
@@ -105,7 +105,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
             else
                 throw std::invalid_argument(
                     "search option 'rank' must be \"paper\" or \"shape\", got " +
-                    (value.is_string() ? "\"" + mode + "\"" : describe(value)));
+                    (value.is_string() ? json_excerpt(value) : describe(value)));
         } else if (name == "y_down") {
             y_down = &value;
             options.canvas_coordinates = read_bool(value, "y_down");
@@ -114,8 +114,8 @@ SearchOptions parse_search_options(const std::string& json_text) {
             options.canvas_coordinates = read_bool(value, "canvas");
         } else {
             throw std::invalid_argument(
-                "unknown search option '" + name +
-                "'; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
+                "unknown search option " + quoted_excerpt(name) +
+                "; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
         }
     }
     if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);

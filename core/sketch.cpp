@@ -22,7 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_message.h"
+#include "json_input.h"
 
 namespace posesketch {
 namespace {
@@ -189,7 +189,7 @@ bool Sketch::constrained(Part p) const {
 Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions& options) {
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(json_text);
+        doc = parse_json_input(json_text, "sketch");
     } catch (const nlohmann::json::parse_error& e) {
         throw std::invalid_argument("sketch is not valid JSON: " + json_error_reason(e));
     } catch (const nlohmann::json::exception& e) {
@@ -206,8 +206,8 @@ Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions&
     for (const auto& [name, value] : doc.items()) {
         const auto role = role_from_name(name);
         if (!role)
-            throw std::invalid_argument("unknown joint name '" + name +
-                                        "' in sketch; the joints are " + joint_list());
+            throw std::invalid_argument("unknown joint name " + quoted_excerpt(name) +
+                                        " in sketch; the joints are " + joint_list());
         if (!value.is_array() || value.size() != 2)
             throw std::invalid_argument("sketch joint '" + name + "' must be [x, y], got " +
                                         json_type_description(value));
@@ -225,6 +225,11 @@ Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions&
                                         "' has zero length: " + role_name(bone_from(bone)) +
                                         " and " + role_name(bone_to(bone)) +
                                         " are drawn at the same point");
+        // Finite joints can still be too far apart for their difference to be.
+        if (d && !(std::isfinite(d->x) && std::isfinite(d->y)))
+            throw std::invalid_argument(std::string("sketch bone '") + bone_name(bone) + "' is too long: " +
+                                        role_name(bone_from(bone)) + " and " + role_name(bone_to(bone)) +
+                                        " are drawn so far apart that their distance is not a finite number");
     }
 
     bool any_part = false;

@@ -4,6 +4,7 @@
 #include <system_error>
 
 #include "database.h"
+#include "json_input.h"
 #include "sha256.h"
 #include "transaction.h"
 
@@ -75,6 +76,15 @@ std::string with_path(const std::string& path, const std::string& message) {
 }
 
 }  // namespace
+
+RoleOverrides read_role_overrides(const std::string& json_text) {
+    try {
+        parse_json_input(json_text, "role overrides");
+    } catch (const nlohmann::json::exception&) {
+        // A syntax error: parse_role_overrides words it the same as before.
+    }
+    return parse_role_overrides(json_text);
+}
 
 std::string clip_name_for_path(const std::string& path) {
     std::string name = std::filesystem::path(path).filename().string();

@@ -83,6 +83,11 @@ private:
     Statement next_clip_id_;
 };
 
+// Role overrides as a user gives them ({"left_wrist": "lHand"}), through the
+// bounds every JSON input has (json_input.h) and then parse_role_overrides.
+// Throws std::invalid_argument naming the problem.
+RoleOverrides read_role_overrides(const std::string& json_text);
+
 // The clip name of a file: its name without a ".bvh" extension (any case).
 std::string clip_name_for_path(const std::string& path);
 

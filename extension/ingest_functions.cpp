@@ -8,6 +8,7 @@
 #include "database.h"
 #include "decode_functions.h"
 #include "ingest.h"
+#include "json_input.h"
 #include "reindex.h"
 #include "sqlite_api.h"
 #include "version.h"
@@ -44,29 +45,33 @@ IngestOptions parse_import_options(const std::string& text) {
     IngestOptions options;
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(text);
+        doc = parse_json_input(text, "JSON");
     } catch (const nlohmann::json::exception& e) {
-        throw std::invalid_argument(std::string("not JSON: ") + e.what());
+        throw std::invalid_argument("not JSON: " + json_error_reason(e));
     }
-    if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + doc.dump());
+    if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + json_excerpt(doc));
     for (const auto& [key, value] : doc.items()) {
         if (key == "up") {
             const auto up = value.is_string() ? up_axis_from_name(value.get<std::string>()) : std::nullopt;
-            if (!up) throw std::invalid_argument("up: expected \"y\" or \"z\", got " + value.dump());
+            if (!up) throw std::invalid_argument("up: expected \"y\" or \"z\", got " + json_excerpt(value));
             options.up = *up;
         } else if (key == "replace") {
-            if (!value.is_boolean()) throw std::invalid_argument("replace: expected true or false, got " + value.dump());
+            if (!value.is_boolean())
+                throw std::invalid_argument("replace: expected true or false, got " + json_excerpt(value));
             options.replace = value.get<bool>();
         } else if (key == "roles") {
             if (!value.is_object())
-                throw std::invalid_argument("roles: expected an object {\"role\": \"joint name\"}, got " + value.dump());
-            options.roles = parse_role_overrides(value.dump());
+                throw std::invalid_argument("roles: expected an object {\"role\": \"joint name\"}, got " +
+                                            json_excerpt(value));
+            // Bounded in depth by parse_json_input above, so dump() cannot recurse far.
+            options.roles = read_role_overrides(value.dump());
         } else if (key == "name") {
             if (!value.is_string() || value.get<std::string>().empty())
-                throw std::invalid_argument("name: expected a non-empty string, got " + value.dump());
+                throw std::invalid_argument("name: expected a non-empty string, got " + json_excerpt(value));
             options.name = value.get<std::string>();
         } else {
-            throw std::invalid_argument("unknown option '" + key + "' (expected up, replace, roles or name)");
+            throw std::invalid_argument("unknown option " + quoted_excerpt(key) +
+                                        " (expected up, replace, roles or name)");
         }
     }
     return options;

@@ -70,7 +70,7 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     IngestOptions ingest;
     ingest.up = options.up;
     ingest.replace = options.replace;
-    if (!options.roles_file.empty()) ingest.roles = parse_role_overrides(read_text_file(options.roles_file));
+    if (!options.roles_file.empty()) ingest.roles = read_role_overrides(read_text_file(options.roles_file));
 
     Ingester ingester(db);
     // One writer; readers (a search in the shell, say) may work meanwhile.

@@ -304,6 +304,18 @@ TEST(IndexConfigJsonErrors, NotJson) {
     EXPECT_ERROR_MENTIONS("torso=30", "not JSON");
 }
 
+TEST(IndexConfigJsonErrors, BoundedInputAndShortEchoes) {
+    EXPECT_EQ(error_of("{\"torso\": " + std::string(100000, '[')), "index config: arrays and objects nest deeper than 64 levels");
+    EXPECT_EQ(error_of(R"({"torso": {"vertical_deg": 30, "vertical_deg": 45}})"),
+              "index config: the key 'vertical_deg' is given twice in one object");
+    EXPECT_EQ(error_of(std::string("{}\0x", 4)).rfind("index config: a NUL byte at byte 2", 0), 0u);
+    const std::string m = error_of(R"({"torso": {"vertical_deg": ")" + std::string(1 << 20, 'q') + R"("}})");
+    EXPECT_EQ(m, "index config: torso.vertical_deg: expected one number or a pair [first, second], got string \"" +
+                     std::string(39, 'q') + "...");
+    EXPECT_EQ(error_of(R"({")" + std::string(1 << 20, 'p') + R"(": 1})").rfind("index config: unknown setting 'ppp", 0), 0u);
+    EXPECT_LT(error_of(R"({")" + std::string(1 << 20, 'p') + R"(": 1})").size(), 300u);
+}
+
 TEST(IndexConfigJsonErrors, NotAnObject) {
     EXPECT_ERROR_MENTIONS("[90, 90]", "expected a JSON object", "array");
     EXPECT_ERROR_MENTIONS("90", "expected a JSON object", "number");

@@ -745,6 +745,17 @@ std::string options_error(const std::string& json) {
     return "(no error)";
 }
 
+TEST(SearchOptionsParse, BoundedInputAndShortEchoes) {
+    EXPECT_EQ(options_error(std::string(100000, '[')), "search options: arrays and objects nest deeper than 64 levels");
+    EXPECT_EQ(options_error(R"({"limit": 5, "limit": 6})"), "search options: the key 'limit' is given twice in one object");
+    EXPECT_EQ(options_error(std::string("{\"limit\": 5}\0{\"limit\": 0}", 26)).rfind("search options: a NUL byte at byte 12", 0), 0u);
+    const std::string huge(1 << 20, 'z');
+    std::string m = options_error(R"({")" + huge + R"(": 1})");
+    EXPECT_EQ(m.rfind("unknown search option 'zzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzz...'; the options are", 0), 0u) << m.substr(0, 200);
+    m = options_error(R"({"rank": ")" + huge + R"("})");
+    EXPECT_EQ(m, "search option 'rank' must be \"paper\" or \"shape\", got \"zzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzzz...") << m.substr(0, 200);
+}
+
 TEST(SearchOptionsParse, DefaultsAndEveryOption) {
     for (const char* empty : {"", "  ", "{}", "null"}) {
         const SearchOptions d = parse_search_options(empty);

@@ -135,6 +135,34 @@ TEST(ParseSketchErrors, ZeroLengthBoneIsNamed) {
               std::string::npos);
 }
 
+TEST(ParseSketchErrors, BoneTooLongForADoubleIsNamed) {
+    // Both joints are finite; their difference is not.
+    const std::string m = parse_error(R"({"pelvis": [0, -1.5e308], "neck": [0, 1.5e308], "head": [0, 1.6e308]})");
+    EXPECT_NE(m.find("sketch bone 'torso' is too long: pelvis and neck"), std::string::npos) << m;
+}
+
+TEST(ParseSketchErrors, JointGivenTwiceIsAnError) {
+    // The parser would keep the last one silently.
+    const std::string m = parse_error(R"({"pelvis": [0, 0], "neck": [0, 1], "head": [0, 2], "neck": [5, 1]})");
+    EXPECT_NE(m.find("sketch: the key 'neck' is given twice"), std::string::npos) << m;
+}
+
+TEST(ParseSketchErrors, TextAfterANulIsNotIgnored) {
+    const std::string text = std::string(R"({"pelvis": [0, 0], "neck": [0, 1], "head": [0, 2]})") + '\0' + "junk";
+    const std::string m = parse_error(text);
+    EXPECT_NE(m.find("sketch: a NUL byte at byte 50"), std::string::npos) << m;
+}
+
+TEST(ParseSketchErrors, DeepNestingAndHugeNamesGiveShortErrors) {
+    const std::string deep(100000, '[');
+    std::string m = parse_error(deep);
+    EXPECT_NE(m.find("sketch: arrays and objects nest deeper than 64 levels"), std::string::npos) << m;
+    m = parse_error(R"({"pelvis": [0, 0], "neck": [0, 1], "head": [0, 2], ")" + std::string(1 << 20, 'x') + R"(": [1, 1]})");
+    EXPECT_NE(m.find("unknown joint name 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' in sketch"), std::string::npos)
+        << m.substr(0, 200);
+    EXPECT_LT(m.size(), 400u);
+}
+
 TEST(ParseSketchErrors, NothingToMatch) {
     EXPECT_NE(parse_error("{}").find("nothing to match"), std::string::npos);
     const std::string m = parse_error(R"({"right_shoulder": [0, 0], "right_elbow": [-1, -1],

@@ -161,6 +161,62 @@ TEST_F(IngestFunctionsTest, OptionsSetUpAxisNameAndRoles) {
     }
 }
 
+// About 100,000 levels of '[' in each JSON argument, as 200 KB of SQL: an SQL
+// error naming the bound, in the sqlite3 shell and in Python, never a crash
+// of the host (dump() of such a value overflowed the stack).
+TEST_F(IngestFunctionsTest, DeeplyNestedJsonIsAnErrorInEveryEntryPoint) {
+    const fs::path a = clip("a.bvh", {});
+    ASSERT_EQ(query(db_, import_sql(a)), "1");
+    const std::string open = "printf('%.*c', 100000, '[')";
+    const std::string closed = open + " || printf('%.*c', 100000, ']')";
+    const std::string bound = "arrays and objects nest deeper than 64 levels";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"SELECT * FROM sketch_search(" + open + ")", "sketch_search: sketch: " + bound},
+        {"SELECT * FROM sketch_search('{\"head\": ' || " + closed + " || '}')", "sketch_search: sketch: " + bound},
+        {"SELECT * FROM sketch_search('{\"neck\": [0, 0], \"head\": [0, 1]}', " + closed + ")",
+         "sketch_search: search options: " + bound},
+        {"SELECT bvh_import(" + sql_text(a.string()) + ", " + open + ")", "bvh_import options: JSON: " + bound},
+        {"SELECT bvh_import(" + sql_text(a.string()) + ", '{\"up\": ' || " + closed + " || '}')",
+         "bvh_import options: JSON: " + bound},
+        {"SELECT bvh_import(" + sql_text(a.string()) + ", '{\"replace\": true, \"roles\": {\"head\": ' || " + closed +
+             " || '}}')",
+         "bvh_import options: JSON: " + bound},
+        {"SELECT posesketch_reindex(" + closed + ")", "posesketch_reindex: index config: " + bound},
+        {"SELECT posesketch_reindex('{\"torso\": {\"vertical_deg\": ' || " + closed + " || '}}')",
+         "posesketch_reindex: index config: " + bound},
+    };
+    std::ofstream py(dir_ / "deep.py");
+    py << "import sqlite3, sys\n"
+          "con = sqlite3.connect(sys.argv[1])\n"
+          "con.enable_load_extension(True)\n"
+          "con.load_extension(sys.argv[2])\n"
+          "for sql in sys.stdin.read().split('\\n'):\n"
+          "    try:\n"
+          "        print('rows:', con.execute(sql).fetchall())\n"
+          "    except sqlite3.Error as e:\n"
+          "        print('error:', e)\n";
+    py.close();
+    std::ofstream statements(dir_ / "deep.sql");
+    for (const auto& [sql, message] : cases) {
+        const Shell shell = sqlite(db_, {sql});
+        EXPECT_EQ(shell.status, 1) << sql.substr(0, 80) << ": " << shell.output.substr(0, 300);
+        EXPECT_NE(shell.output.find(message), std::string::npos) << sql.substr(0, 80) << ": " << shell.output.substr(0, 300);
+        EXPECT_LT(shell.output.size(), 300u) << sql.substr(0, 80);
+        statements << (&sql == &cases.front().first ? "" : "\n") << sql;
+    }
+    statements.close();
+    std::string output;
+    const int status = run_command(extension_host_prefix() + "/usr/bin/python3 " + shell_quote((dir_ / "deep.py").string()) +
+                                       " " + shell_quote(db_.string()) + " " + shell_quote(extension().string()) + " < " +
+                                       shell_quote((dir_ / "deep.sql").string()),
+                                   &output);
+    ASSERT_EQ(status, 0) << output.substr(0, 1000);
+    std::string expected;
+    for (const auto& [sql, message] : cases) expected += "error: " + message + "\n";
+    EXPECT_EQ(output, expected);
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
+}
+
 TEST_F(IngestFunctionsTest, ViewsDecodeTheStoredVectorsAndKeys) {
     ClipSpec rest;
     rest.frames = 4;

@@ -155,6 +155,21 @@ TEST_F(LoaderTest, ReindexRebuildsWithoutFiles) {
     EXPECT_EQ(load("--reindex '{}' " + q(db_) + " " + q(dir_ / "in"), dir_).status, 2);
 }
 
+// The loader's JSON inputs have the bounds of every JSON input: 100,000
+// levels of '[' are an error, not a crash, and nothing is imported.
+TEST_F(LoaderTest, DeeplyNestedJsonIsAnError) {
+    const fs::path path = clip("a.bvh", {});
+    ASSERT_EQ(load(q(db_) + " " + q(path), dir_).status, 0);
+    const LoadRun reindex = load("--reindex " + q(std::string(100000, '[')) + " " + q(db_), dir_);
+    EXPECT_EQ(reindex.status, 1);
+    EXPECT_EQ(reindex.err, "posesketch-load: index config: arrays and objects nest deeper than 64 levels\n");
+    write_text(dir_ / "deep.json", "{\"head\": " + std::string(100000, '[') + std::string(100000, ']') + "}");
+    const LoadRun roles = load("--replace --roles " + q(dir_ / "deep.json") + " " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(roles.status, 1);
+    EXPECT_EQ(roles.err, "posesketch-load: role overrides: arrays and objects nest deeper than 64 levels\n");
+    EXPECT_EQ(sql(db_, "SELECT count(*) || ' ' || (SELECT role_overrides FROM skeletons) FROM clips"), "1 {}");
+}
+
 TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
     for (const std::string& args : {std::string(""), std::string("--jobs x db.db a.bvh"), std::string("--up w db.db a.bvh"),
                                    std::string("--frobnicate db.db a.bvh"), std::string("db.db"),
