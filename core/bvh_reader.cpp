@@ -6,6 +6,8 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "excerpt.h"
+
 namespace posesketch {
 
 namespace {
@@ -41,24 +43,18 @@ std::string_view trim(std::string_view s) {
 
 // A token as it appears in a message: quoted, shortened, with bytes that
 // would garble a terminal shown as \xNN.
-std::string quote(std::string_view token) {
-    constexpr std::size_t kMax = 40;
-    std::string out = "'";
-    for (std::size_t i = 0; i < token.size() && i < kMax; ++i) {
-        unsigned char c = static_cast<unsigned char>(token[i]);
-        if (c >= 0x20 && c < 0x7f) {
-            out += char(c);
-        } else {
-            static const char digits[] = "0123456789abcdef";
-            out += "\\x";
-            out += digits[c >> 4];
-            out += digits[c & 15];
-        }
-    }
-    if (token.size() > kMax) out += "...";
-    out += "'";
-    return out;
+std::string quote(std::string_view token) { return quoted_excerpt(token); }
+
+// A carriage return that does not end its line: the file breaks lines with
+// CR alone (classic Mac OS), which would otherwise read as one long line.
+bool has_bare_carriage_return(std::string_view text) {
+    for (std::size_t i = 0; i + 1 < text.size(); ++i)
+        if (text[i] == '\r' && text[i + 1] != '\r') return true;
+    return false;
 }
+
+constexpr const char* kCarriageReturnsOnly =
+    "the line breaks are bare carriage returns (CR, as classic Mac OS wrote them): convert them to LF or CRLF";
 
 enum class NumberStatus { ok, not_a_number, out_of_range };
 
@@ -231,8 +227,10 @@ struct BvhReader::Impl {
     // gives; returns where keep now is. Only called before eof.
     char* refill(char* keep, long at) {
         std::size_t kept = static_cast<std::size_t>(end - keep);
-        if (kept == kBufferSize)
+        if (kept == kBufferSize) {
+            if (has_bare_carriage_return(std::string_view(keep, kept))) fail(at, kCarriageReturnsOnly);
             fail(at, "a line or value longer than " + std::to_string(kBufferSize) + " bytes");
+        }
         if (kept) std::memmove(buf.get(), keep, kept);
         end = buf.get() + kept;
         std::size_t got = source.read(end, kBufferSize - kept);
@@ -327,14 +325,17 @@ struct BvhReader::Impl {
                 // A UTF-8 byte order mark, as some Windows tools write.
                 if (text.size() >= 3 && std::memcmp(text.data(), "\xEF\xBB\xBF", 3) == 0)
                     text.remove_prefix(3);
+                if (has_bare_carriage_return(text)) fail(at, kCarriageReturnsOnly);
             }
             Words words(text);
             std::string_view w;
             while (words.next(w)) {
                 switch (state) {
                     case State::start:
+                        // Nothing of a file that is not BVH is shown: bvh_import
+                        // may be pointed at any file the process can read.
                         if (!iequals(w, "HIERARCHY"))
-                            fail(at, "expected HIERARCHY at the start of the file, found " + quote(w));
+                            fail(at, "not a BVH file: it does not start with HIERARCHY");
                         state = State::expect_root;
                         break;
 
@@ -595,10 +596,13 @@ struct BvhReader::Impl {
         const long row_line = line;
         const int expected = skeleton.channel_count;
         long count = 0;
-        double spare;
         do {
+            // A row longer than the skeleton's is an error as soon as it
+            // shows, not after reading on to its end (which may be far).
+            if (count == expected)
+                fail(row_line, "frame row has more values than the " + std::to_string(expected) + " expected");
             const char* token = p;
-            NumberStatus status = read_value(p, count < expected ? values[count] : spare, row_line, token);
+            NumberStatus status = read_value(p, values[count], row_line, token);
             if (status != NumberStatus::ok) {
                 std::string_view t(token, std::size_t(p - token));
                 if (status == NumberStatus::out_of_range)
@@ -608,6 +612,12 @@ struct BvhReader::Impl {
             ++count;
         } while (to_next_token<Within::row>(p));
         pos = p;
+        // A short row that the file ends in, without its line break: the
+        // file was cut (a copy or download that stopped).
+        if (count != expected && p == end && eof && last_byte != '\n')
+            fail(row_line, "unexpected end of file in the middle of frame row " + std::to_string(rows_read + 1) +
+                               " of " + std::to_string(motion.frame_count) + " (" + std::to_string(count) +
+                               " of its " + std::to_string(expected) + " values)");
         if (count != expected)
             fail(row_line, "frame row has " + std::to_string(count) + " value" + (count == 1 ? "" : "s") +
                                ", expected " + std::to_string(expected));

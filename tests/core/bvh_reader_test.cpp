@@ -370,7 +370,23 @@ TEST(BvhReaderErrors, OnlyWhiteSpace) {
 }
 
 TEST(BvhReaderErrors, DoesNotStartWithHierarchy) {
-    EXPECT_EQ(error_of("\nROOT Hips\n{\n"), "bad.bvh:2: expected HIERARCHY at the start of the file, found 'ROOT'");
+    EXPECT_EQ(error_of("\nROOT Hips\n{\n"), "bad.bvh:2: not a BVH file: it does not start with HIERARCHY");
+    // Nothing of the file is shown: it may be any file the process can read.
+    EXPECT_EQ(error_of("root:$6$secret:19000:0:99999:7:::\n"), "bad.bvh:1: not a BVH file: it does not start with HIERARCHY");
+}
+
+TEST(BvhReaderErrors, LineBreaksThatAreBareCarriageReturns) {
+    std::string text = small_clip("Frames: 1\n", kRow);
+    for (char& c : text)
+        if (c == '\n') c = '\r';
+    EXPECT_EQ(error_of(text),
+              "bad.bvh:1: the line breaks are bare carriage returns (CR, as classic Mac OS wrote them): convert them to "
+              "LF or CRLF");
+    // A first line longer than the buffer says the same, not that the line is too long.
+    std::string big = "HIERARCHY\rROOT Hips\r{\r";
+    while (big.size() < 300000) big += "\tJOINT J" + std::to_string(big.size()) + "\r\t{\r\t\tOFFSET 0 1 0\r\t}\r";
+    EXPECT_EQ(error_of(big).substr(0, 60), "bad.bvh:1: the line breaks are bare carriage returns (CR, as");
+    // CRLF still reads (CrlfLineEndingsGiveTheSameResultAndLines).
 }
 
 TEST(BvhReaderErrors, NoRoot) {
@@ -408,7 +424,50 @@ TEST(BvhReaderErrors, RowWithTooFewValues) {
 
 TEST(BvhReaderErrors, RowWithTooManyValues) {
     EXPECT_EQ(error_of(small_clip("Frames: 2\n", "1 2 3 4 5 6 7 8 9 10\n" + std::string(kRow))),
-              "bad.bvh:19: frame row has 10 values, expected 9");
+              "bad.bvh:19: frame row has more values than the 9 expected");
+}
+
+// A row of 64 MB is refused at its tenth value, not read to its end.
+TEST(BvhReaderErrors, HugeRowStopsAtTheExpectedCount) {
+    class EndlessRow final : public ByteSource {
+    public:
+        explicit EndlessRow(std::string header) : header_(std::move(header)) {}
+        std::size_t read(char* buf, std::size_t n) override {
+            // The header, then 64 MB of "1 1 1 ..." and the row's line break.
+            const std::uint64_t total = header_.size() + (std::uint64_t(64) << 20) + 1;
+            std::size_t given = 0;
+            for (; given < n && at_ < total; ++given, ++at_)
+                buf[given] = at_ < header_.size() ? header_[at_]
+                             : at_ + 1 == total   ? '\n'
+                             : (at_ - header_.size()) % 2 ? ' ' : '1';
+            return given;
+        }
+        std::uint64_t at_ = 0;
+
+    private:
+        std::string header_;
+    };
+    EndlessRow source(small_clip("Frames: 1\n", ""));
+    BvhReader reader(source, "endless.bvh");
+    reader.read_header();
+    double row[9];
+    try {
+        reader.next_frame(row);
+        FAIL() << "no error";
+    } catch (const BvhError& e) {
+        EXPECT_STREQ(e.what(), "endless.bvh:19: frame row has more values than the 9 expected");
+    }
+    EXPECT_LT(source.at_, 1u << 20);
+}
+
+TEST(BvhReaderErrors, FileCutInTheMiddleOfARow) {
+    EXPECT_EQ(error_of(small_clip("Frames: 3\n", std::string(kRow) + "1 2 3 4 5")),
+              "bad.bvh:20: unexpected end of file in the middle of frame row 2 of 3 (5 of its 9 values)");
+    EXPECT_EQ(error_of(small_clip("Frames: 1\n", "1 2 3 4 5 6 7 8 ")),
+              "bad.bvh:19: unexpected end of file in the middle of frame row 1 of 1 (8 of its 9 values)");
+    // A short row with its line break is a short row, wherever it is.
+    EXPECT_EQ(error_of(small_clip("Frames: 2\n", std::string(kRow) + "1 2 3 4 5\n")),
+              "bad.bvh:20: frame row has 5 values, expected 9");
 }
 
 TEST(BvhReaderErrors, RowSplitOverTwoLines) {
