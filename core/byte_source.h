@@ -4,7 +4,7 @@
 #pragma once
 
 #include <cstddef>
-#include <cstdio>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -28,7 +28,10 @@ private:
 };
 
 #ifndef POSESKETCH_NO_FILE_ACCESS
-// Reads a file. Throws std::runtime_error("path: cannot open: reason").
+// Reads a regular file. Anything else is refused before a byte is read: a
+// FIFO or a terminal would block the caller forever, a device or a directory
+// is never a clip. Throws std::runtime_error "path: reason" ("cannot open:
+// No such file or directory", "not a regular file but a FIFO (named pipe)").
 class FileSource final : public ByteSource {
 public:
     explicit FileSource(const std::string& path);
@@ -36,11 +39,18 @@ public:
     FileSource(const FileSource&) = delete;
     FileSource& operator=(const FileSource&) = delete;
     std::size_t read(char* buf, std::size_t n) override;
+    // The file's size when it was opened.
+    std::uint64_t size() const { return size_; }
 
 private:
-    std::FILE* file_ = nullptr;
+    int fd_ = -1;
+    std::uint64_t size_ = 0;
     std::string path_;
 };
+
+// What a file that is not a regular one is, for messages: "a directory",
+// "a FIFO (named pipe)", ...; mode as stat() gives it.
+const char* file_kind(unsigned mode);
 #endif
 
 }  // namespace posesketch
