@@ -2,19 +2,10 @@
 
 #include "schema_sql.h"
 #include "statement.h"
+#include "transaction.h"
 #include "version.h"
 
 namespace posesketch {
-
-namespace {
-
-void rollback(sqlite3* db) {
-    // Best effort: when SQLite has already rolled the transaction back itself,
-    // the savepoint is gone and there is nothing left to undo.
-    sqlite3_exec(db, "ROLLBACK TO posesketch_schema; RELEASE posesketch_schema;", nullptr, nullptr, nullptr);
-}
-
-}  // namespace
 
 bool has_schema(sqlite3* db) {
     Statement query(db, "SELECT 1 FROM main.sqlite_schema WHERE type = 'table' AND name = 'posesketch_meta'");
@@ -49,13 +40,17 @@ void ensure_schema(sqlite3* db) {
             sqlite3_exec(db, "PRAGMA main.page_size = 8192", nullptr, nullptr, nullptr);
             sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
         }
-        exec_sql(db, "SAVEPOINT posesketch_schema");
         try {
-            exec_sql(db, kSchemaSql);
-            write_index_config(db, IndexConfig{});
-            exec_sql(db, "RELEASE posesketch_schema");
+            // Checked again under the write lock: another connection (a second
+            // loader on the same new file) may have created it meanwhile,
+            // and creating it twice would fail one of them whole.
+            Transaction transaction(db, "posesketch_schema");
+            if (!has_schema(db)) {
+                exec_sql(db, kSchemaSql);
+                write_index_config(db, IndexConfig{});
+            }
+            transaction.commit();
         } catch (const SqliteError& e) {
-            rollback(db);
             throw SchemaError(std::string("cannot create the posesketch schema: ") + e.what());
         }
     }

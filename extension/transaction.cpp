@@ -6,7 +6,7 @@ namespace posesketch {
 
 Transaction::Transaction(sqlite3* db, const char* name)
     : db_(db), name_(name), savepoint_(!sqlite3_get_autocommit(db)) {
-    exec_sql(db_, savepoint_ ? ("SAVEPOINT " + name_).c_str() : "BEGIN");
+    exec_sql(db_, savepoint_ ? ("SAVEPOINT " + name_).c_str() : "BEGIN IMMEDIATE");
     open_ = true;
 }
 
