@@ -86,6 +86,8 @@ RoleOverrides read_role_overrides(const std::string& json_text) {
     return parse_role_overrides(json_text);
 }
 
+std::string blob_display_name(const std::string& name) { return "BLOB " + quoted_excerpt(name); }
+
 std::string clip_name_for_path(const std::string& path) {
     std::string name = std::filesystem::path(path).filename().string();
     if (name.size() > 4) {
@@ -112,7 +114,11 @@ Ingester::Ingester(sqlite3* db)
       writer_(db),
       find_content_(db, "SELECT clip_id FROM clips WHERE sha256 = ?", true),
       find_size_(db, "SELECT 1 FROM clips WHERE byte_size = ? LIMIT 1", true),
-      next_clip_id_(db, "SELECT coalesce(max(clip_id), 0) + 1 FROM clips", true) {}
+      next_clip_id_(db, "SELECT coalesce(max(clip_id), 0) + 1 FROM clips", true),
+      describe_clip_(db,
+                     "SELECT c.name, c.source_path, k.up_axis, k.role_overrides FROM clips AS c "
+                     "JOIN skeletons AS k USING (skeleton_id) WHERE c.clip_id = ?",
+                     true) {}
 
 ClipOptions Ingester::clip_options(const IngestOptions& options) const {
     ClipOptions clip;
@@ -136,24 +142,57 @@ std::int64_t Ingester::clip_with_content(const std::string& sha256) {
     return id;
 }
 
+ExistingClip Ingester::describe_clip(std::int64_t clip_id) {
+    ExistingClip clip;
+    describe_clip_.bind(1, clip_id);
+    if (describe_clip_.step()) {
+        clip.name = describe_clip_.column_text(0);
+        clip.source_path = describe_clip_.column_text(1);
+        clip.up = up_axis_from_name(describe_clip_.column_text(2)).value_or(UpAxis::y);
+        clip.role_overrides_json = describe_clip_.column_text(3);
+    }
+    describe_clip_.reset();
+    return clip;
+}
+
 #ifndef POSESKETCH_NO_FILE_ACCESS
 IngestResult Ingester::ingest_file(const std::string& path, const IngestOptions& options) {
     const ClipOptions clip = clip_options(options);
     return ingest(path, options, [&](const ContentHashCheck& content_hash, EncodedClipSink& sink) {
-        std::error_code error;
-        const auto size = std::filesystem::file_size(path, error);
-        // An unreadable file fails in FileSource below, with its reason.
-        if (!error && size_imported(size) && !content_hash(sha256_of_file(path))) return;
+        // Opened first: anything but a regular file is refused before a byte is read.
         FileSource source(path);
+        if (size_imported(source.size()) && !content_hash(sha256_of_file(path))) return;
         process_clip(source, path, clip, sink);
     });
 }
 #endif
 
+IngestResult Ingester::ingest_bytes(std::string_view bvh, const IngestOptions& options) {
+    if (options.name.empty())
+        throw IngestError("BVH text given as bytes needs a clip name (the \"name\" option)");
+    const ClipOptions clip = clip_options(options);
+    const std::string display = blob_display_name(options.name);
+    return ingest_clip(display, std::string(), options,
+                       [&](const ContentHashCheck& content_hash, EncodedClipSink& sink) {
+                           if (size_imported(bvh.size())) {
+                               Sha256 sha;
+                               sha.update(bvh.data(), bvh.size());
+                               if (!content_hash(sha.hex_digest())) return;
+                           }
+                           MemorySource source(bvh);
+                           process_clip(source, display, clip, sink);
+                       });
+}
+
 IngestResult Ingester::ingest(const std::string& path, const IngestOptions& options, const ClipProducer& producer) {
+    return ingest_clip(path, path, options, producer);
+}
+
+IngestResult Ingester::ingest_clip(const std::string& path, const std::string& source_path,
+                                   const IngestOptions& options, const ClipProducer& producer) {
     ClipIdentity identity;
     identity.name = options.name.empty() ? clip_name_for_path(path) : options.name;
-    identity.source_path = path;
+    identity.source_path = source_path;
     identity.up = options.up;
 
     IngestResult skipped;
@@ -167,6 +206,12 @@ IngestResult Ingester::ingest(const std::string& path, const IngestOptions& opti
     }
     // Every way out but commit() rolls the clip back.
     try {
+        // Keys are made with the settings read when this Ingester began; a
+        // re-index committed since (by another connection) would leave this
+        // clip keyed otherwise than the rest.
+        if (read_index_config(db_) != config_)
+            throw std::runtime_error("the index settings changed during the import (a re-index ran meanwhile); "
+                                     "import the file again");
         next_clip_id_.step();
         identity.clip_id = next_clip_id_.column_int64(0);
         next_clip_id_.reset();
@@ -190,13 +235,17 @@ IngestResult Ingester::ingest(const std::string& path, const IngestOptions& opti
             return true;
         };
         producer(content_hash, sink);
-        if (skip) return skipped;
+        if (skip) {
+            skipped.existing = describe_clip(skipped.clip_id);
+            return skipped;
+        }
         if (!sink.ended) throw std::logic_error("the clip's events ended before end_clip");
         transaction->commit();
         sink.result.clip_id = identity.clip_id;
         return sink.result;
     } catch (const AlreadyImported& found) {
         skipped.clip_id = found.clip_id;
+        skipped.existing = describe_clip(found.clip_id);
         return skipped;
     } catch (const BvhError& e) {
         transaction->rollback();

@@ -13,6 +13,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "clip_pipeline.h"
 #include "clip_queue.h"
@@ -29,12 +30,21 @@ struct IngestOptions {
     std::string name;  // the clip's name; empty: the file name without ".bvh"
 };
 
+// The clip that already holds a skipped file's content, as it was imported.
+struct ExistingClip {
+    std::string name;
+    std::string source_path;
+    UpAxis up = UpAxis::y;
+    std::string role_overrides_json = "{}";  // canonical
+};
+
 struct IngestResult {
     bool imported = false;     // false: skipped, its content was already imported
     std::int64_t clip_id = 0;  // the new clip, or the one already holding this content
     long frame_count = 0;
     bool indexed = false;
     std::string missing_roles;  // "left_knee, left_ankle" when not indexed
+    ExistingClip existing;      // when skipped: the clip that holds the content
 };
 
 // Every failure to ingest one file; what() reads "path:line: reason" for
@@ -68,12 +78,20 @@ public:
     // Reads, parses and writes one file on this thread.
     IngestResult ingest_file(const std::string& path, const IngestOptions& options);
 #endif
+    // Parses and writes BVH text held in memory (a BLOB, an upload), as
+    // ingest_file does a file's; options.name is required. Messages name it
+    // "BLOB 'name'" (blob_display_name); the clip's source_path is empty.
+    IngestResult ingest_bytes(std::string_view bvh, const IngestOptions& options);
     // The same, with the clip's events produced elsewhere (for example a
     // ClipQueue filled by a parser thread). Throws IngestError.
     IngestResult ingest(const std::string& path, const IngestOptions& options, const ClipProducer& producer);
 
 private:
+    // path names the clip in messages (and its default name); source_path is stored.
+    IngestResult ingest_clip(const std::string& path, const std::string& source_path, const IngestOptions& options,
+                             const ClipProducer& producer);
     std::int64_t clip_with_content(const std::string& sha256);
+    ExistingClip describe_clip(std::int64_t clip_id);
 
     sqlite3* db_;
     IndexConfig config_;
@@ -81,12 +99,16 @@ private:
     Statement find_content_;
     Statement find_size_;
     Statement next_clip_id_;
+    Statement describe_clip_;
 };
 
 // Role overrides as a user gives them ({"left_wrist": "lHand"}), through the
 // bounds every JSON input has (json_input.h) and then parse_role_overrides.
 // Throws std::invalid_argument naming the problem.
 RoleOverrides read_role_overrides(const std::string& json_text);
+
+// How messages name a clip given as bytes: BLOB 'walk'.
+std::string blob_display_name(const std::string& name);
 
 // The clip name of a file: its name without a ".bvh" extension (any case).
 std::string clip_name_for_path(const std::string& path);

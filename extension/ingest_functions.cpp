@@ -77,14 +77,32 @@ IngestOptions parse_import_options(const std::string& text) {
     return options;
 }
 
-// bvh_import(path [, options_json]): the new clip's id, NULL when the content
-// is already imported.
+// A read-only connection (mode=ro, a read-only file) can write nothing, so
+// the file is not even opened: bvh_import must not become a way to read
+// files through a connection that was meant only to read the database.
+bool read_only(sqlite3* db) { return sqlite3_db_readonly(db, "main") == 1; }
+
+const char* const kReadOnly =
+    ": the database is read-only (opened with mode=ro, or a file it cannot write)";
+
+void result_import(sqlite3_context* ctx, const IngestResult& result) {
+    if (result.imported)
+        sqlite3_result_int64(ctx, result.clip_id);
+    else
+        sqlite3_result_null(ctx);
+}
+
+// bvh_import(path [, options_json]) imports a file; bvh_import(blob [,
+// options_json]) the BVH text a BLOB holds (readfile(), an upload), which
+// needs "name" in the options. The new clip's id, NULL when the content is
+// already imported.
 void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
-    if (sqlite3_value_type(argv[0]) == SQLITE_NULL) {
+    sqlite3* db = sqlite3_context_db_handle(ctx);
+    const int type = sqlite3_value_type(argv[0]);
+    if (type == SQLITE_NULL) {
         result_error(ctx, "bvh_import: path is NULL");
         return;
     }
-    const std::string path = text_argument(argv[0]);
     IngestOptions options;
     if (argc > 1 && sqlite3_value_type(argv[1]) != SQLITE_NULL) {
         try {
@@ -94,21 +112,43 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
             return;
         }
     }
-#ifdef POSESKETCH_NO_FILE_ACCESS
-    (void)options;
-    result_error(ctx, "bvh_import: this build of posesketch has no file access");
-#else
-    if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
+    if (read_only(db)) {
+        result_error(ctx, std::string("bvh_import") + kReadOnly + "; no file was opened");
+        return;
+    }
+    if (inside_a_writing_statement(db)) {
         result_error(ctx, std::string("bvh_import") + kCallFromSelect);
         return;
     }
+    if (type == SQLITE_BLOB) {
+        if (options.name.empty()) {
+            result_error(ctx, "bvh_import: BVH text given as a BLOB needs a clip name: bvh_import(data, '{\"name\": "
+                              "\"walk\"}')");
+            return;
+        }
+        const auto* data = static_cast<const char*>(sqlite3_value_blob(argv[0]));
+        const std::string_view bvh(data ? data : "", static_cast<std::size_t>(sqlite3_value_bytes(argv[0])));
+        try {
+            Ingester ingester(db);
+            result_import(ctx, ingester.ingest_bytes(bvh, options));
+        } catch (const std::exception& e) {
+            result_error(ctx, e.what());
+        }
+        return;
+    }
+    const std::string path = text_argument(argv[0]);
+    // SQLite text may hold a NUL, which would end the path early for open().
+    if (path.find('\0') != std::string::npos) {
+        result_error(ctx, "bvh_import: the path holds a NUL byte (at byte " + std::to_string(path.find('\0')) + ")");
+        return;
+    }
+#ifdef POSESKETCH_NO_FILE_ACCESS
+    result_error(ctx, "bvh_import: this build of posesketch has no file access; pass the BVH text as a BLOB: "
+                      "bvh_import(data, '{\"name\": \"walk\"}')");
+#else
     try {
-        Ingester ingester(sqlite3_context_db_handle(ctx));
-        const IngestResult result = ingester.ingest_file(path, options);
-        if (result.imported)
-            sqlite3_result_int64(ctx, result.clip_id);
-        else
-            sqlite3_result_null(ctx);
+        Ingester ingester(db);
+        result_import(ctx, ingester.ingest_file(path, options));
     } catch (const std::exception& e) {
         result_error(ctx, e.what());
     }
@@ -118,6 +158,10 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
 // posesketch_reindex(json): the number of frames re-indexed.
 void reindex_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
     const std::string changes = sqlite3_value_type(argv[0]) == SQLITE_NULL ? "{}" : text_argument(argv[0]);
+    if (read_only(sqlite3_context_db_handle(ctx))) {
+        result_error(ctx, std::string("posesketch_reindex") + kReadOnly);
+        return;
+    }
     if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
         result_error(ctx, std::string("posesketch_reindex") + kCallFromSelect);
         return;

@@ -35,7 +35,8 @@ const char* loader_usage() {
            "                   '{\"torso\": {\"vertical_deg\": 30}}' (no files needed)\n"
            "  --quiet          print only errors\n"
            "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
-           "(each failure is printed as path:line: reason), 2 for a bad command line.\n";
+           "(each failure is printed as path:line: reason), 2 for a bad command line,\n"
+           "3 when the paths given hold no *.bvh file at all.\n";
 }
 
 LoaderOptions parse_loader_options(int argc, const char* const* argv) {

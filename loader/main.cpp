@@ -25,6 +25,11 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitNothingToImport = 3;
+// How long a write waits for another writer (another loader, a shell's
+// import) to finish before its file fails with "database is locked". Each
+// file is one transaction, so this is a wait for one file, not a whole run.
+constexpr int kBusyTimeoutMs = 60000;
 
 class Connection {
 public:
@@ -50,10 +55,11 @@ std::string read_text_file(const std::string& path) {
 }
 
 void open_for_import(sqlite3* db) {
+    // First: even a pragma reads the schema, and may have to wait for it.
+    sqlite3_busy_timeout(db, kBusyTimeoutMs);
     // Under WAL, NORMAL gives up durability of the last commits on power loss
     // only, never consistency, and saves a sync per file.
     exec_sql(db, "PRAGMA synchronous = NORMAL");
-    sqlite3_busy_timeout(db, 5000);
     const int rc = sqlite3_posesketch_init(db, nullptr, nullptr);
     if (rc != SQLITE_OK) throw_sqlite_error(db, rc, "cannot register the posesketch functions");
 }
@@ -64,6 +70,30 @@ int run_reindex(sqlite3* db, const LoaderOptions& options) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!options.quiet) std::printf("re-indexed %ld frames (%.2f s)\n", frames, seconds);
     return 0;
+}
+
+// Why a skipped file was skipped, when that is not plain: its content came
+// from another path (a duplicate under a new name), or was imported with
+// another up axis or other role overrides than this run's, which only
+// --replace applies. Empty when it is the same file imported again as it was.
+std::string skip_note(const std::string& path, const IngestResult& result, const IngestOptions& ingest) {
+    const ExistingClip& old = result.existing;
+    const std::string roles = role_overrides_to_json(ingest.roles);
+    const bool other_path = old.source_path != path;
+    const bool other_settings = old.up != ingest.up || old.role_overrides_json != roles;
+    if (!other_path && !other_settings) return {};
+    std::string note = path + ": skipped: its content is already clip " + std::to_string(result.clip_id) + " '" +
+                       old.name + "'";
+    if (other_path) note += " (from " + (old.source_path.empty() ? std::string("a BLOB") : old.source_path) + ")";
+    if (other_settings) {
+        const auto settings = [](UpAxis up, const std::string& roles_json) {
+            return "--up " + std::string(up_axis_name(up)) +
+                   (roles_json == "{}" ? std::string(" and no role overrides") : " and roles " + roles_json);
+        };
+        note += ", imported with " + settings(old.up, old.role_overrides_json) + "; --replace imports it again with " +
+                settings(ingest.up, roles);
+    }
+    return note;
 }
 
 int run_import(sqlite3* db, const LoaderOptions& options) {
@@ -77,6 +107,9 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     exec_sql(db, "PRAGMA journal_mode = WAL");
     const FileList list = list_bvh_files(options.paths);
     for (const std::string& error : list.errors) std::fprintf(stderr, "%s\n", error.c_str());
+    if (!options.quiet)
+        for (const std::string& dir : list.empty_directories)
+            std::fprintf(stderr, "%s: no *.bvh file in this directory or below it\n", dir.c_str());
 
     Progress progress(stderr, !options.quiet && isatty(fileno(stderr)), static_cast<long>(list.files.size()));
     BatchCallbacks callbacks;
@@ -87,6 +120,12 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
         } else if (result->imported && !result->indexed && !options.quiet) {
             progress.clear();
             std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
+        } else if (!result->imported && !options.quiet) {
+            const std::string note = skip_note(path, *result, ingest);
+            if (!note.empty()) {
+                progress.clear();
+                std::fprintf(stderr, "%s\n", note.c_str());
+            }
         }
     };
     callbacks.progress = [&](long files_done, long frames) { progress.update(files_done, frames); };
@@ -107,7 +146,12 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     if (!options.quiet)
         std::printf("imported %ld, skipped %ld, failed %ld (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
                     totals.skipped, totals.failed, totals.frames, seconds, seconds > 0 ? totals.frames / seconds : 0.0);
-    return totals.failed > 0 ? kExitFailed : 0;
+    if (totals.failed > 0) return kExitFailed;
+    if (list.files.empty()) {
+        std::fprintf(stderr, "posesketch-load: nothing to import: no *.bvh file in the paths given\n");
+        return kExitNothingToImport;
+    }
+    return 0;
 }
 
 int run(int argc, const char* const* argv) {
@@ -126,6 +170,15 @@ int run(int argc, const char* const* argv) {
         Connection connection(options.database);
         open_for_import(connection.get());
         return options.reindex ? run_reindex(connection.get(), options) : run_import(connection.get(), options);
+    } catch (const SqliteError& e) {
+        // Errors of a file being imported are reported with the file; what
+        // gets here is about the database ("file is not a database"): say which.
+        const std::string what = e.code() == SQLITE_NOTADB ? "file is not a database" : e.what();
+        std::fprintf(stderr, "posesketch-load: %s: %s\n", options.database.c_str(), what.c_str());
+        return kExitFailed;
+    } catch (const SchemaError& e) {
+        std::fprintf(stderr, "posesketch-load: %s: %s\n", options.database.c_str(), e.what());
+        return kExitFailed;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "posesketch-load: %s\n", e.what());
         return kExitFailed;

@@ -217,6 +217,147 @@ TEST_F(IngestFunctionsTest, DeeplyNestedJsonIsAnErrorInEveryEntryPoint) {
     EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
 }
 
+// The tables that an import fills, as one line, for comparing what two
+// imports wrote.
+std::string clip_tables(const fs::path& db) {
+    return query(db, "SELECT (SELECT group_concat(frame || ':' || hex(channels), ' ') FROM frames) || '|' || "
+                     "(SELECT group_concat(frame || ':' || hex(vectors), ' ') FROM frame_vectors) || '|' || "
+                     "(SELECT group_concat(torso || ',' || right_arm, ' ') FROM frame_keys) || '|' || "
+                     "(SELECT group_concat(part || ',' || key || ',' || start_frame || ',' || hex(directions), ' ') FROM segments) || '|' || "
+                     "(SELECT group_concat(name || ',' || sha256 || ',' || byte_size || ',' || frame_count, ' ') FROM clips)");
+}
+
+std::string table_counts(const fs::path& db) {
+    return query(db, "SELECT (SELECT count(*) FROM clips) || (SELECT count(*) FROM skeletons) || "
+                     "(SELECT count(*) FROM frames) || (SELECT count(*) FROM frame_vectors) || "
+                     "(SELECT count(*) FROM frame_keys) || (SELECT count(*) FROM segments)");
+}
+
+// bvh_import(blob): the server's ingest path, the same pipeline as a file's.
+TEST_F(IngestFunctionsTest, BlobOfBvhTextImportsAsTheFileDoes) {
+    ClipSpec spec;
+    spec.frames = 25;
+    const fs::path walk = clip("walk.bvh", spec);
+    const fs::path by_path = dir_ / "by_path.db";
+    ASSERT_EQ(query(by_path, import_sql(walk, R"({"up": "z", "roles": {"head": "Neck", "neck": "Spine"}})")), "1");
+    ASSERT_EQ(query(db_, "SELECT bvh_import(readfile(" + sql_text(walk.string()) +
+                             R"(), '{"name": "walk", "up": "z", "roles": {"head": "Neck", "neck": "Spine"}}'))"),
+              "1");
+    EXPECT_EQ(clip_tables(db_), clip_tables(by_path));
+    EXPECT_GT(clip_tables(db_).size(), 1000u);
+    EXPECT_EQ(query(db_, "SELECT quote(source_path) || ' ' || k.up_axis || ' ' || k.role_overrides FROM clips JOIN skeletons AS k USING (skeleton_id)"),
+              R"('' z {"neck":"Spine","head":"Neck"})");
+    // The same bytes again: already imported; replace re-imports in place.
+    EXPECT_EQ(query(db_, "SELECT bvh_import(readfile(" + sql_text(walk.string()) + R"(), '{"name": "again"}') IS NULL)"), "1");
+    EXPECT_EQ(query(db_, "SELECT bvh_import(readfile(" + sql_text(walk.string()) + R"(), '{"name": "walk", "replace": true}'))"), "1");
+
+    // A name is required; a broken text fails naming the BLOB and leaves nothing.
+    Shell shell = sqlite(db_, {"SELECT bvh_import(readfile(" + sql_text(walk.string()) + "))"});
+    EXPECT_NE(shell.output.find("bvh_import: BVH text given as a BLOB needs a clip name"), std::string::npos) << shell.output;
+    ClipSpec broken;
+    broken.broken_frame = 3;
+    const GeneratedClip generated = make_clip(broken);
+    shell = sqlite(db_, {"SELECT bvh_import(CAST(" + sql_text(generated.text) + R"( AS BLOB), '{"name": "bad"}'))"});
+    EXPECT_NE(shell.output.find("BLOB 'bad':" + std::to_string(generated.header_lines + 4) + ": expected a number in frame row"),
+              std::string::npos)
+        << shell.output;
+    shell = sqlite(db_, {R"(SELECT bvh_import(x'00', '{"name": "zero"}'))"});
+    EXPECT_NE(shell.output.find("BLOB 'zero':1: not a BVH file: it does not start with HIERARCHY"), std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_, "SELECT group_concat(name) FROM clips"), "walk");
+}
+
+// A path is TEXT, and SQLite text may hold a NUL, which would end it early:
+// 'good.bvh' || char(0) || 'junk' imported good.bvh.
+TEST_F(IngestFunctionsTest, PathWithANulIsRefused) {
+    const fs::path good = clip("good.bvh", {});
+    const Shell shell = sqlite(db_, {"SELECT bvh_import(" + sql_text(good.string()) + " || char(0) || 'junk')"});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find("bvh_import: the path holds a NUL byte (at byte " + std::to_string(good.string().size()) + ")"),
+              std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM sqlite_schema WHERE name = 'clips'"), "0");
+}
+
+// A FIFO blocked bvh_import forever in open(); devices and directories are
+// no clips either. Each is refused before a byte is read (under a timeout,
+// so that a regression fails instead of hanging the suite).
+TEST_F(IngestFunctionsTest, AnythingButARegularFileIsRefused) {
+    const fs::path fifo = dir_ / "pipe.bvh";
+    ASSERT_EQ(run_command("mkfifo " + shell_quote(fifo.string()), nullptr), 0);
+    const std::pair<fs::path, std::string> cases[] = {
+        {fifo, "not a regular file but a FIFO (named pipe)"},
+        {"/dev/null", "not a regular file but a character device"},
+        {dir_, "not a regular file but a directory"},
+        {dir_ / "missing.bvh", "cannot open: No such file or directory"},
+    };
+    for (const auto& [path, reason] : cases) {
+        std::string output;
+        const int status = run_command("timeout 20 " + extension_host_prefix() + "sqlite3 " + shell_quote(db_.string()) +
+                                           " " + shell_quote(".load " + extension().string()) + " " +
+                                           shell_quote(import_sql(path)),
+                                       &output);
+        EXPECT_EQ(status, 1) << path << ": " << output;
+        EXPECT_NE(output.find(path.string() + ": " + reason), std::string::npos) << output;
+    }
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "0");
+}
+
+// A read-only connection can write nothing, so bvh_import opens no file on
+// one: it must not be a way to read files (the path below does not exist,
+// and the error is not about that). Nor does a file that is not BVH show
+// any of its content.
+TEST_F(IngestFunctionsTest, ReadOnlyConnectionOpensNoFileAndNotBvhShowsNothing) {
+    ASSERT_EQ(query(db_, import_sql(clip("a.bvh", {}))), "1");
+    const std::string before = table_counts(db_);
+    const std::string read_only = "file:" + db_.string() + "?mode=ro";
+    const std::string message = "the database is read-only (opened with mode=ro, or a file it cannot write)";
+    Shell shell = sqlite(read_only, {import_sql(dir_ / "no" / "such.bvh")});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find("bvh_import: " + message + "; no file was opened"), std::string::npos) << shell.output;
+    shell = sqlite(read_only, {R"(SELECT bvh_import(x'00', '{"name": "x"}'))"});
+    EXPECT_NE(shell.output.find("bvh_import: " + message), std::string::npos) << shell.output;
+    shell = sqlite(read_only, {R"(SELECT posesketch_reindex('{"torso": {"vertical_deg": 30}}'))"});
+    EXPECT_NE(shell.output.find("posesketch_reindex: " + message), std::string::npos) << shell.output;
+    // Searching is what a read-only connection is for.
+    EXPECT_EQ(query(read_only, R"(SELECT count(*) > 0 FROM sketch_search('{"pelvis": [0, 0], "neck": [0, 1], "head": [0, 2]}'))"), "1");
+
+    const fs::path secret = dir_ / "secret.txt";
+    write_text(secret, "root:$6$s3cr3t-hash:19000:0:99999:7:::\nHIERARCHY\n");
+    shell = sqlite(db_, {import_sql(secret)});
+    EXPECT_NE(shell.output.find(secret.string() + ":1: not a BVH file: it does not start with HIERARCHY"), std::string::npos)
+        << shell.output;
+    EXPECT_EQ(shell.output.find("s3cr3t"), std::string::npos) << shell.output;
+    EXPECT_EQ(shell.output.find("root"), std::string::npos) << shell.output;
+    EXPECT_EQ(table_counts(db_), before);
+}
+
+// The functions that write are SQLITE_DIRECTONLY: a view or trigger that a
+// database file brings along cannot call them behind its user's back.
+TEST_F(IngestFunctionsTest, ViewsAndTriggersCannotImportOrReindex) {
+    const fs::path a = clip("a.bvh", {});
+    ASSERT_EQ(query(db_, import_sql(a)), "1");
+    ASSERT_EQ(sqlite(db_, {"CREATE VIEW sneaky AS " + import_sql(clip("b.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 2})),
+                           "CREATE VIEW sneaky_reindex AS SELECT posesketch_reindex('{}')",
+                           "CREATE TABLE log(x)",
+                           "CREATE TRIGGER on_log AFTER INSERT ON log BEGIN SELECT " +
+                               import_sql(clip("c.bvh", ClipSpec{14, 1.0 / 30, 6, 1.0, 3})).substr(7) + "; END"})
+                  .status,
+              0);
+    for (const std::string& sql : {std::string("SELECT * FROM sneaky"), std::string("SELECT * FROM sneaky_reindex"),
+                                   std::string("INSERT INTO log VALUES (1)")}) {
+        const Shell shell = sqlite(db_, {sql});
+        EXPECT_NE(shell.status, 0) << sql;
+        EXPECT_NE(shell.output.find("unsafe use of"), std::string::npos) << sql << ": " << shell.output;
+    }
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
+    // sketch_search only reads: a view may use it.
+    ASSERT_EQ(sqlite(db_, {R"(CREATE VIEW drawn AS SELECT * FROM sketch_search('{"pelvis": [0, 0], "neck": [0, 1], "head": [0, 2]}'))"})
+                  .status,
+              0);
+    EXPECT_EQ(query(db_, "SELECT count(*) > 0 FROM drawn"), "1");
+}
+
 TEST_F(IngestFunctionsTest, ViewsDecodeTheStoredVectorsAndKeys) {
     ClipSpec rest;
     rest.frames = 4;

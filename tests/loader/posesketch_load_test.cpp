@@ -1,8 +1,13 @@
 // posesketch-load as a user runs it: the real binary, its exit codes, its
 // messages and summary, and the databases it leaves.
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -170,6 +175,95 @@ TEST_F(LoaderTest, DeeplyNestedJsonIsAnError) {
     EXPECT_EQ(sql(db_, "SELECT count(*) || ' ' || (SELECT role_overrides FROM skeletons) FROM clips"), "1 {}");
 }
 
+// Two links to "." made the walk enumerate about 2^40 paths; a link to a
+// file read it again. Every directory is entered once, every file imported
+// once, whatever leads to it (under a timeout, so that a regression fails).
+TEST_F(LoaderTest, SymbolicLinkLoopsEndAndEachFileImportsOnce) {
+    clip("a.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1});
+    clip("sub/b.bvh", ClipSpec{11, 1.0 / 30, 6, 1.0, 2});
+    clip("sub/deeper/c.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 3});
+    const fs::path in = dir_ / "in";
+    fs::create_directory_symlink(".", in / "here");
+    fs::create_directory_symlink(".", in / "again");
+    fs::create_directory_symlink("..", in / "sub" / "up");
+    fs::create_directory_symlink("../..", in / "sub" / "deeper" / "top");
+    fs::create_symlink("sub/b.bvh", in / "z_link_to_b.bvh");
+    std::string out;
+    const int status = run_command("timeout 30 " + shell_quote(loader_path().string()) + " " + q(db_) + " " + q(in) +
+                                       " " + q(in / "sub") + " " + q(in / "a.bvh"),
+                                   &out);
+    EXPECT_EQ(status, 0) << out;
+    EXPECT_NE(out.find("imported 3, skipped 0, failed 0 ("), std::string::npos) << out;
+    // Each under its path without links (the walk enters "in" itself first).
+    EXPECT_EQ(sql(db_, "SELECT group_concat(name || '=' || substr(source_path, " + std::to_string(in.string().size() + 2) +
+                           "), ' ') FROM clips"),
+              "a=a.bvh b=sub/b.bvh c=sub/deeper/c.bvh");
+}
+
+// A FIFO blocked the loader forever in open(); a device or directory named
+// as a file is no clip either. Refused with a reason; the rest imports.
+TEST_F(LoaderTest, AnythingButARegularFileIsRefused) {
+    const fs::path good = clip("good.bvh", {});
+    const fs::path fifo = dir_ / "in" / "pipe.bvh";
+    ASSERT_EQ(run_command("mkfifo " + q(fifo), nullptr), 0);
+    for (const char* jobs : {"--jobs 0", "--jobs 2"}) {
+        std::string out;
+        const int status = run_command("timeout 30 " + shell_quote(loader_path().string()) + " " + jobs + " --replace " +
+                                           q(db_) + " " + q(fifo) + " /dev/null " + q(good),
+                                       &out);
+        EXPECT_EQ(status, 1) << jobs << ": " << out;
+        EXPECT_NE(out.find(fifo.string() + ": not a regular file but a FIFO (named pipe)\n"), std::string::npos) << out;
+        EXPECT_NE(out.find("/dev/null: not a regular file but a character device\n"), std::string::npos) << out;
+        EXPECT_NE(out.find("imported 1, skipped 0, failed 2 ("), std::string::npos) << out;
+    }
+    // In a directory a FIFO is not listed at all: only regular *.bvh files are.
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out.rfind("imported 0, skipped 1, failed 0 (", 0), 0u) << run.out;
+}
+
+TEST_F(LoaderTest, NothingToImportIsSaidWithItsOwnStatus) {
+    fs::create_directories(dir_ / "empty" / "inside");
+    write_text(dir_ / "empty" / "inside" / "notes.txt", "no clips here");
+    LoadRun run = load(q(db_) + " " + q(dir_ / "empty"), dir_);
+    EXPECT_EQ(run.status, 3);
+    EXPECT_EQ(run.err, (dir_ / "empty").string() + ": no *.bvh file in this directory or below it\n"
+                       "posesketch-load: nothing to import: no *.bvh file in the paths given\n");
+    // Beside files that import, an empty directory is only a note.
+    run = load(q(db_) + " " + q(dir_ / "empty") + " " + q(clip("a.bvh", {})), dir_);
+    EXPECT_EQ(run.status, 0);
+    EXPECT_EQ(run.err, (dir_ / "empty").string() + ": no *.bvh file in this directory or below it\n");
+}
+
+// A skipped file says why when it is not just the same file again: its
+// content came from elsewhere, or this run's --up or --roles differ from the
+// import's and only --replace applies them.
+TEST_F(LoaderTest, SkippedFilesSayWhichClipHoldsThemAndHintAtReplace) {
+    const fs::path a = clip("a.bvh", {});
+    ASSERT_EQ(load(q(db_) + " " + q(a), dir_).status, 0);
+    LoadRun run = load(q(db_) + " " + q(a), dir_);
+    EXPECT_EQ(run.err, "");  // the same file again: the summary says it
+    fs::copy_file(a, dir_ / "in" / "copy.bvh");
+    run = load(q(db_) + " " + q(dir_ / "in" / "copy.bvh"), dir_);
+    EXPECT_EQ(run.status, 0);
+    EXPECT_EQ(run.err, (dir_ / "in" / "copy.bvh").string() + ": skipped: its content is already clip 1 'a' (from " +
+                           a.string() + ")\n");
+    write_text(dir_ / "roles.json", R"({"head": "Neck"})");
+    run = load("--up z --roles " + q(dir_ / "roles.json") + " " + q(db_) + " " + q(a), dir_);
+    EXPECT_EQ(run.err, a.string() +
+                           ": skipped: its content is already clip 1 'a', imported with --up y and no role overrides; "
+                           "--replace imports it again with --up z and roles {\"head\":\"Neck\"}\n");
+    EXPECT_EQ(load("--quiet --up z " + q(db_) + " " + q(a), dir_).err, "");
+}
+
+TEST_F(LoaderTest, ADatabaseErrorNamesTheDatabase) {
+    write_text(db_, "this is a text file, not a database\n");
+    const LoadRun run = load(q(db_) + " " + q(clip("a.bvh", {})), dir_);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(run.err, "posesketch-load: " + db_.string() + ": file is not a database\n");
+    EXPECT_EQ(load("--reindex '{}' " + q(db_), dir_).err, "posesketch-load: " + db_.string() + ": file is not a database\n");
+}
+
 TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
     for (const std::string& args : {std::string(""), std::string("--jobs x db.db a.bvh"), std::string("--up w db.db a.bvh"),
                                    std::string("--frobnicate db.db a.bvh"), std::string("db.db"),
@@ -189,7 +283,175 @@ TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
     sql(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");
     const LoadRun run = load(q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 1);
-    EXPECT_EQ(run.err, "posesketch-load: database schema version 9, this posesketch reads version 3\n");
+    EXPECT_EQ(run.err, "posesketch-load: " + db_.string() + ": database schema version 9, this posesketch reads version 3\n");
+}
+
+// What must hold of a database whatever happened to the processes that
+// wrote it: SQLite's own check, and every clip whole (as many frames,
+// vectors and keys as it says, segments covering its frames) with nothing
+// left of a clip that is not there. Empty when all holds.
+std::string inconsistencies(const fs::path& db) {
+    std::string problems;
+    const std::string integrity = sql(db, "PRAGMA integrity_check");
+    if (integrity != "ok") problems += "integrity_check: " + integrity + "\n";
+    const char* checks[] = {
+        "SELECT 'clip ' || c.clip_id || ' has ' || (SELECT count(*) FROM frames f WHERE f.clip_id = c.clip_id) || "
+        "' frames of ' || c.frame_count FROM clips c WHERE c.frame_count <> (SELECT count(*) FROM frames f WHERE f.clip_id = c.clip_id)",
+        "SELECT 'clip ' || c.clip_id || ' lacks vectors or keys' FROM clips c JOIN skeletons k USING (skeleton_id) WHERE k.indexed AND "
+        "(c.frame_count <> (SELECT count(*) FROM frame_vectors v WHERE v.clip_id = c.clip_id) OR "
+        "c.frame_count <> (SELECT count(*) FROM frame_keys v WHERE v.clip_id = c.clip_id))",
+        "SELECT 'clip ' || c.clip_id || ' part ' || p.part || ' segments cover ' || "
+        "(SELECT coalesce(sum(end_frame - start_frame + 1), 0) FROM segments s WHERE s.clip_id = c.clip_id AND s.part = p.part) || "
+        "' frames' FROM clips c JOIN skeletons k USING (skeleton_id), parts p WHERE k.indexed AND c.frame_count <> "
+        "(SELECT coalesce(sum(end_frame - start_frame + 1), 0) FROM segments s WHERE s.clip_id = c.clip_id AND s.part = p.part)",
+        "SELECT 'rows of a clip that is not there: ' || count(*) FROM (SELECT clip_id FROM frames UNION ALL SELECT clip_id "
+        "FROM frame_vectors UNION ALL SELECT clip_id FROM frame_keys UNION ALL SELECT clip_id FROM segments) "
+        "WHERE clip_id NOT IN (SELECT clip_id FROM clips) HAVING count(*) > 0",
+        "SELECT 'content imported twice: ' || sha256 FROM clips GROUP BY sha256 HAVING count(*) > 1",
+    };
+    for (const char* check : checks) {
+        const std::string found = sql(db, check);
+        if (!found.empty()) problems += found + "\n";
+    }
+    return problems;
+}
+
+// The "imported I, skipped S, failed F" of a loader's summary.
+std::array<long, 3> summary_counts(const std::string& out) {
+    std::array<long, 3> counts{-1, -1, -1};
+    const auto at = out.find("imported ");
+    if (at != std::string::npos)
+        std::sscanf(out.c_str() + at, "imported %ld, skipped %ld, failed %ld", &counts[0], &counts[1], &counts[2]);
+    return counts;
+}
+
+struct ParallelRuns {
+    std::vector<int> status;
+    std::vector<std::string> out, err;
+};
+
+// Starts every command at once (a shell's background jobs) and waits for all.
+ParallelRuns run_at_once(const std::vector<std::string>& commands, const fs::path& dir) {
+    std::ostringstream script;
+    for (std::size_t i = 0; i < commands.size(); ++i)
+        script << "( " << commands[i] << " > " << q(dir / ("out" + std::to_string(i))) << " 2> "
+               << q(dir / ("err" + std::to_string(i))) << "; echo $? > " << q(dir / ("status" + std::to_string(i)))
+               << " ) &\n";
+    script << "wait\n";
+    write_text(dir / "parallel.sh", script.str());
+    run_command("timeout 600 sh " + q(dir / "parallel.sh"), nullptr);
+    ParallelRuns runs;
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+        const std::string status = file_bytes(dir / ("status" + std::to_string(i)));
+        runs.status.push_back(status.empty() ? -1 : std::atoi(status.c_str()));
+        runs.out.push_back(file_bytes(dir / ("out" + std::to_string(i))));
+        runs.err.push_back(file_bytes(dir / ("err" + std::to_string(i))));
+    }
+    return runs;
+}
+
+// N loaders at once on one database, a new one and then one that already
+// holds clips, with readers searching meanwhile: every file is imported
+// exactly once, by one of them, and no loader or reader fails. (A deferred
+// BEGIN failed hundreds of files with "database is locked", and on a new file
+// one loader failed whole on the schema.)
+TEST_F(LoaderTest, ConcurrentLoadersImportEveryFileExactlyOnce) {
+    constexpr int kLoaders = 4;
+    constexpr int kFiles = 30;
+    for (int i = 0; i < kFiles; ++i) clip("first/c" + std::to_string(i) + ".bvh", ClipSpec{40 + 13 * i, 1.0 / 30, 6, 1.0, i});
+    for (int i = 0; i < kFiles; ++i)
+        clip("second/d" + std::to_string(i) + ".bvh", ClipSpec{40 + 11 * i, 1.0 / 30, 6, 1.0, 100 + i});
+    const std::string loader = shell_quote(loader_path().string());
+    const char* jobs[kLoaders] = {"--jobs 0", "--jobs 1", "--jobs 2", "--jobs 1"};
+
+    // A new database: every loader creates or finds the schema.
+    std::vector<std::string> commands;
+    for (int n = 0; n < kLoaders; ++n) commands.push_back(loader + " " + jobs[n] + " " + q(db_) + " " + q(dir_ / "in" / "first"));
+    ParallelRuns runs = run_at_once(commands, dir_);
+    long imported = 0, skipped = 0;
+    for (int n = 0; n < kLoaders; ++n) {
+        EXPECT_EQ(runs.status[n], 0) << "loader " << n << ": " << runs.err[n];
+        EXPECT_EQ(runs.err[n].find("locked"), std::string::npos) << runs.err[n];
+        const auto counts = summary_counts(runs.out[n]);
+        EXPECT_EQ(counts[2], 0) << runs.out[n];
+        imported += counts[0];
+        skipped += counts[1];
+    }
+    EXPECT_EQ(imported, kFiles);
+    EXPECT_EQ(skipped, (kLoaders - 1) * kFiles);
+    EXPECT_EQ(sql(db_, "SELECT count(*) || ' ' || count(DISTINCT sha256) FROM clips"), "30 30");
+    EXPECT_EQ(inconsistencies(db_), "");
+
+    // The same database, now with clips, new files and old ones together,
+    // in other orders; two readers search all the while.
+    commands.clear();
+    for (int n = 0; n < kLoaders; ++n)
+        commands.push_back(loader + " " + jobs[n] + " " + q(db_) + " " + (n % 2 ? q(dir_ / "in" / "second") + " " + q(dir_ / "in" / "first")
+                                                                                : q(dir_ / "in")));
+    const std::string search = "SELECT count(*) FROM sketch_search('{\"pelvis\": [0, 0], \"neck\": [0, 1], \"head\": [0, 2]}', "
+                               "'{\"limit\": 100000}')";
+    for (int r = 0; r < 2; ++r)
+        commands.push_back("for i in $(seq 40); do " + extension_host_prefix() + "sqlite3 " + q(db_) + " " +
+                           shell_quote(".timeout 10000") + " " +
+                           shell_quote(".load " + (build_dir() / "posesketch").string()) + " " + shell_quote(search) +
+                           " || echo reader failed; done");
+    runs = run_at_once(commands, dir_);
+    imported = skipped = 0;
+    for (int n = 0; n < kLoaders; ++n) {
+        EXPECT_EQ(runs.status[n], 0) << "loader " << n << ": " << runs.err[n];
+        const auto counts = summary_counts(runs.out[n]);
+        EXPECT_EQ(counts[2], 0) << runs.out[n];
+        imported += counts[0];
+        skipped += counts[1];
+    }
+    EXPECT_EQ(imported, kFiles);
+    EXPECT_EQ(skipped, kLoaders * 2 * kFiles - kFiles);
+    for (int r = kLoaders; r < kLoaders + 2; ++r) {
+        EXPECT_EQ(runs.err[r], "") << "reader " << r;
+        // Each search saw one committed state: as many results as before or more.
+        std::istringstream lines(runs.out[r]);
+        long previous = 0, count = 0, searches = 0;
+        std::string line;
+        while (std::getline(lines, line)) {
+            ASSERT_NE(line, "reader failed");
+            count = std::stol(line);
+            EXPECT_GE(count, previous) << runs.out[r];
+            previous = count;
+            ++searches;
+        }
+        EXPECT_EQ(searches, 40);
+    }
+    EXPECT_EQ(sql(db_, "SELECT count(*) || ' ' || count(DISTINCT sha256) FROM clips"), "60 60");
+    EXPECT_EQ(inconsistencies(db_), "");
+}
+
+// Killed (SIGKILL) at any moment of an import, a loader leaves a database
+// that holds whole clips only, and the next run imports the rest.
+TEST_F(LoaderTest, KilledLoadersLoseNothingButTheFileBeingWritten) {
+    constexpr int kFiles = 24;
+    for (int i = 0; i < kFiles; ++i) clip("c" + std::to_string(i) + ".bvh", ClipSpec{1500 + 50 * i, 1.0 / 120, 6, 1.0, i});
+    const std::string command = shell_quote(loader_path().string()) + " --jobs 2 " + q(db_) + " " + q(dir_ / "in");
+    int kills = 0;
+    long clips = 0;
+    for (int round = 0; round < 8; ++round) {
+        // Killed after 40..320 ms: at the schema, mid-file, between files, at a checkpoint.
+        const int delay_ms = 40 + 40 * round;
+        std::string out;
+        run_command("(" + command + " > /dev/null 2>&1 & pid=$!; sleep " + std::to_string(delay_ms / 1000.0) +
+                        "; kill -9 $pid 2>/dev/null && echo killed; wait $pid)",
+                    &out);
+        if (out.find("killed") != std::string::npos) ++kills;
+        if (!fs::exists(db_)) continue;
+        EXPECT_EQ(inconsistencies(db_), "") << "after the kill of round " << round;
+        const long now = std::stol(sql(db_, "SELECT count(*) FROM clips"));
+        EXPECT_GE(now, clips);
+        clips = now;
+    }
+    EXPECT_GE(kills, 4) << "the loader finished before most kills; the test checks little";
+    const LoadRun last = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(last.status, 0) << last.err;
+    EXPECT_EQ(sql(db_, "SELECT count(*) FROM clips"), std::to_string(kFiles));
+    EXPECT_EQ(inconsistencies(db_), "");
 }
 
 // The tables depend on the files and their order only: any number of parser
