@@ -292,6 +292,13 @@ BoneFrame decode_vectors(const void* blob, std::size_t size) {
     for (int axis = 0; axis < 3; ++axis) frame.root_vector[axis] = read_float32_le(p + 4 * axis);
     for (int b = 0; b < kBoneCount; ++b)
         for (int axis = 0; axis < 3; ++axis) frame.bones[b][axis] = read_float32_le(p + 4 * (3 + 3 * b + axis));
+    // An import stores finite vectors only; anything else was written by hand.
+    for (int i = 0; i < 33; ++i) {
+        const float v = read_float32_le(p + 4 * i);
+        if (!std::isfinite(v))
+            throw std::invalid_argument("vector blob: float " + std::to_string(i) + " is not finite (" +
+                                        std::to_string(v) + ")");
+    }
     return frame;
 }
 

@@ -1,7 +1,6 @@
 #include "segment_index.h"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -15,11 +14,10 @@ SegmentIndex::~SegmentIndex() = default;
 void SegmentIndex::add(Part part, PartKey key, std::int64_t clip_id, long start_frame, long end_frame,
                        const std::uint16_t* directions) {
     if (finished_) throw std::logic_error("SegmentIndex::add after finish()");
-    constexpr long kMost = std::numeric_limits<std::int32_t>::max();
-    if (start_frame < 0 || end_frame < 0 || start_frame > kMost || end_frame > kMost)
+    if (start_frame < 0 || end_frame < 0 || start_frame > kMaxFrameNumber || end_frame > kMaxFrameNumber)
         throw std::invalid_argument("segment of clip " + std::to_string(clip_id) + " has frames " +
-                                    std::to_string(start_frame) + ".." + std::to_string(end_frame) +
-                                    " outside [0, 2^31)");
+                                    std::to_string(start_frame) + ".." + std::to_string(end_frame) + " outside [0, " +
+                                    std::to_string(kMaxFrameNumber) + "]");
     std::size_t offset = kNone;
     if (directions && end_frame >= start_frame) {
         offset = pending_directions_.size();

@@ -35,6 +35,10 @@ constexpr int part_count(PartMask mask) {
     return n;
 }
 
+// The largest frame number an index holds: frame counts (end + 1) still fit
+// 32 bits.
+constexpr std::int32_t kMaxFrameNumber = 2147483646;
+
 struct IndexedSegment {
     std::int32_t start_frame;
     std::int32_t end_frame;  // inclusive
@@ -51,7 +55,7 @@ public:
     SegmentIndex(const SegmentIndex&) = delete;
     SegmentIndex& operator=(const SegmentIndex&) = delete;
 
-    // Adds one stored segment, in any order. Frames must fit 32 bits.
+    // Adds one stored segment, in any order. Frames lie in [0, kMaxFrameNumber].
     // directions: the direction cells of the part's two bones on each of its
     // frames (Segment::directions, 2 a frame); a clip with a segment
     // given without them has no directions (has_directions).

@@ -1,11 +1,14 @@
 #include "reindex.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "clip_pipeline.h"
 #include "clip_writer.h"
 #include "database.h"
+#include "excerpt.h"
 #include "frame_encoding.h"
+#include "segment_index.h"
 #include "statement.h"
 #include "transaction.h"
 
@@ -26,9 +29,21 @@ std::vector<IndexedClip> indexed_clips(sqlite3* db) {
                     "JOIN skeletons AS k USING (skeleton_id) WHERE k.indexed ORDER BY c.clip_id");
     std::vector<IndexedClip> clips;
     while (query.step()) {
+        const std::int64_t clip_id = query.column_int64(0);
         const auto up = up_axis_from_name(query.column_text(3));
-        if (!up) throw SchemaError("skeleton with up_axis '" + query.column_text(3) + "'");
-        clips.push_back({query.column_int64(0), static_cast<long>(query.column_int64(1)), query.column_double(2), *up});
+        if (!up) throw SchemaError("clip " + std::to_string(clip_id) + " has a skeleton with up_axis " +
+                                   quoted_excerpt(query.column_text(3)));
+        // Checked before they are counted or divided by: a tampered row is an
+        // error, never arithmetic on whatever it holds.
+        const std::int64_t frames = query.column_int64(1);
+        if (frames < 0 || frames > std::int64_t(kMaxFrameNumber) + 1)
+            throw SchemaError("clip " + std::to_string(clip_id) + " has frame_count " + std::to_string(frames) +
+                              " (0 to " + std::to_string(std::int64_t(kMaxFrameNumber) + 1) + ")");
+        const double frame_time = query.column_double(2);
+        if (!(frame_time > 0.0 && std::isfinite(frame_time)))
+            throw SchemaError("clip " + std::to_string(clip_id) + " has frame_time " + query.column_text(2) +
+                              " (a positive number of seconds)");
+        clips.push_back({clip_id, static_cast<long>(frames), frame_time, *up});
     }
     return clips;
 }

@@ -22,10 +22,19 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
                                      " has part " + std::to_string(part) + "; rebuild the index");
         }
         const std::int64_t clip = rows.column_int64(2);
-        const long start = static_cast<long>(rows.column_int64(3)), end = static_cast<long>(rows.column_int64(4));
+        // Checked before any arithmetic on them: a tampered row (an end frame
+        // near 2^31 or 2^63) would overflow it.
+        const std::int64_t start = rows.column_int64(3), end = rows.column_int64(4);
+        if (start < 0 || end < start || end > kMaxFrameNumber) {
+            rows.reset();
+            throw std::runtime_error("index is inconsistent: a " + std::string(part_name(static_cast<Part>(part))) +
+                                     " segment of clip " + std::to_string(clip) + " has frames " +
+                                     std::to_string(start) + ".." + std::to_string(end) + " (a segment runs from 0 <= " +
+                                     "start <= end <= " + std::to_string(kMaxFrameNumber) + "); rebuild the index");
+        }
         // Two direction cells a frame; anything else would misplace every bound.
-        const long bytes = static_cast<long>(rows.column_bytes(5));
-        if (end >= start && bytes != 4 * (end - start + 1)) {
+        const std::int64_t bytes = rows.column_bytes(5);
+        if (bytes != 4 * (end - start + 1)) {
             rows.reset();
             throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) + " (frames " +
                                      std::to_string(start) + ".." + std::to_string(end) + ") has " +
@@ -33,7 +42,8 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
                                      std::to_string(4 * (end - start + 1)) + "; rebuild the index");
         }
         decode_direction_cells(rows.column_blob(5), static_cast<std::size_t>(bytes), directions);
-        index->add(static_cast<Part>(part), rows.column_int64(1), clip, start, end, directions.data());
+        index->add(static_cast<Part>(part), rows.column_int64(1), clip, static_cast<long>(start), static_cast<long>(end),
+                   directions.data());
     }
     index->finish();
     return index;

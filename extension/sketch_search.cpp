@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "database.h"
+#include "excerpt.h"
 #include "frame_encoding.h"
 #include "ranking.h"
 #include "search.h"
@@ -91,7 +92,10 @@ public:
         clip_.reset();
         if (up == "z") info.up = UpAxis::z;
         else if (up != "y")
-            throw std::runtime_error("clip " + std::to_string(clip_id) + " has an unknown up axis '" + up + "'");
+            throw std::runtime_error("clip " + std::to_string(clip_id) + " has an unknown up axis " + quoted_excerpt(up));
+        if (!(info.frame_time > 0.0 && std::isfinite(info.frame_time)))
+            throw std::runtime_error("clip " + std::to_string(clip_id) + " has frame_time " +
+                                     std::to_string(info.frame_time) + " (a positive number of seconds)");
         return clips_.emplace(clip_id, info).first->second;
     }
 

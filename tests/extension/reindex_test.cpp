@@ -123,5 +123,43 @@ TEST_F(ReindexTest, GapInTheVectorsIsReportedAndRolledBack) {
     EXPECT_EQ(index_rows(db.db), before);
 }
 
+// Stored values are checked before they are used: a tampered row is an
+// error naming it, and the index is left as it was.
+TEST_F(ReindexTest, TamperedRowsAreErrorsAndChangeNothing) {
+    Connection db(dir_ / "db.db");
+    import_all(db.db);
+    const std::string before = index_rows(db.db);
+    const std::pair<const char*, const char*> cases[] = {
+        {"UPDATE clips SET frame_count = 1099511627776 WHERE clip_id = 2", "clip 2 has frame_count 1099511627776"},
+        {"UPDATE clips SET frame_count = -5 WHERE clip_id = 2", "clip 2 has frame_count -5"},
+        {"UPDATE clips SET frame_count = 7 WHERE clip_id = 2", "clip 2 has 7 frames but 130 frame_vectors"},
+        {"UPDATE clips SET frame_time = 0 WHERE clip_id = 1", "clip 1 has frame_time 0.0 (a positive number of seconds)"},
+        {"UPDATE clips SET frame_time = 'soon' WHERE clip_id = 1", "clip 1 has frame_time soon"},
+        {"UPDATE frame_vectors SET vectors = x'0000c07f' || substr(vectors, 5) WHERE clip_id = 3 AND frame = 4",
+         "vector blob: float 0 is not finite"},
+        {"UPDATE frame_vectors SET vectors = x'00' WHERE clip_id = 3 AND frame = 4", "vector blob: 1 bytes, expected 132"},
+        {"UPDATE skeletons SET up_axis = 'x' WHERE skeleton_id = 1", nullptr},  // refused by the schema's CHECK
+    };
+    for (const auto& [tamper, message] : cases) {
+        exec_sql(db.db, "SAVEPOINT tamper");
+        try {
+            exec_sql(db.db, tamper);
+        } catch (const SqliteError& e) {
+            EXPECT_EQ(message, nullptr) << tamper << ": " << e.what();
+            exec_sql(db.db, "ROLLBACK TO tamper; RELEASE tamper");
+            continue;
+        }
+        try {
+            reindex(db.db, R"({"all": {"vertical_deg": 45}, "min_segment_seconds": 0.1})");
+            ADD_FAILURE() << tamper << ": no error";
+        } catch (const std::exception& e) {
+            ASSERT_NE(message, nullptr) << tamper << ": " << e.what();
+            EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << tamper << ": " << e.what();
+        }
+        exec_sql(db.db, "ROLLBACK TO tamper; RELEASE tamper");
+        EXPECT_EQ(index_rows(db.db), before) << tamper;
+    }
+}
+
 }  // namespace
 }  // namespace posesketch

@@ -142,5 +142,41 @@ TEST_F(SegmentIndexCacheTest, BrokenRowsAndMissingSchemaAreErrors) {
     EXPECT_THROW(AcquiredIndex acquired(cache), SchemaError);
 }
 
+// Rows a hand (or a bug elsewhere) may have written: each is an error naming
+// what is wrong, checked before any arithmetic on it (under UBSan an end
+// frame near 2^31 overflowed it).
+TEST_F(SegmentIndexCacheTest, TamperedRowsAreErrorsNotArithmetic) {
+    struct Case {
+        const char* values;
+        const char* message;
+    };
+    const Case cases[] = {
+        {"(0, 1, 3, 0, 2147483647, x'00000000')",
+         "index is inconsistent: a right_arm segment of clip 3 has frames 0..2147483647 (a segment runs from 0 <= start "
+         "<= end <= 2147483646); rebuild the index"},
+        {"(1, 1, 3, 2147483646, 2147483646, x'00000000')", nullptr},  // the last frame there is: fine
+        {"(1, 1, 3, 0, 9223372036854775807, x'')", "has frames 0..9223372036854775807"},
+        {"(2, 1, 3, -9223372036854775808, 5, x'')", "has frames -9223372036854775808..5"},
+        {"(3, 1, 3, 7, 6, x'')", "has frames 7..6"},
+        {"(4, 1, 3, 0, 1, x'0000')", "(frames 0..1) has 2 bytes of directions, not 8"},
+        {"(4, 1, 3, 0, 1, 'text')", "(frames 0..1) has 4 bytes of directions, not 8"},
+        {"(9, 1, 3, 0, 1, x'')", "has part 9"},
+    };
+    for (const Case& c : cases) {
+        Connection db(path_);
+        exec_sql(db.db, "SAVEPOINT tamper");
+        exec_sql(db.db, (std::string("INSERT INTO segments VALUES ") + c.values).c_str());
+        SegmentIndexCache cache(db.db);
+        try {
+            AcquiredIndex acquired(cache);
+            EXPECT_EQ(c.message, nullptr) << c.values << ": no error";
+        } catch (const std::runtime_error& e) {
+            ASSERT_NE(c.message, nullptr) << c.values << ": " << e.what();
+            EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << c.values << ": " << e.what();
+        }
+        exec_sql(db.db, "ROLLBACK TO tamper; RELEASE tamper");
+    }
+}
+
 }  // namespace
 }  // namespace posesketch

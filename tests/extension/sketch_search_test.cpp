@@ -597,6 +597,42 @@ TEST_F(SketchSearchSql, MissingTableIsAnErrorUntilItIsBack) {
     EXPECT_EQ(query(other.db, "SELECT rank, clip_id, start_frame FROM sketch_search(?)", {joints}), before);
 }
 
+// A tampered table gives an SQL error naming what is inconsistent, never a
+// wrong answer or undefined behaviour (the sanitizer build runs this too);
+// once the row is put right, the search answers as before.
+TEST_F(SketchSearchSql, TamperedTablesAreErrorsNamingTheInconsistency) {
+    Db db(path_);
+    const std::string joints = sketches(1, 7)[0];
+    const std::string search = "SELECT rank, clip_id, start_frame, score FROM sketch_search(?)";
+    const Rows before = query(db.db, search, {joints});
+    ASSERT_FALSE(before.empty());
+    const std::string clip = std::to_string(clips_[2].id);
+    const std::pair<std::string, std::string> cases[] = {
+        {"UPDATE segments SET end_frame = 2147483647 WHERE clip_id = " + clip + " AND part = 1",
+         "sketch_search: index is inconsistent: a left_arm segment of clip " + clip + " has frames"},
+        {"UPDATE segments SET start_frame = -9223372036854775808 WHERE (part, key, clip_id, start_frame) IN "
+         "(SELECT part, key, clip_id, start_frame FROM segments WHERE clip_id = " + clip + " AND part = 0 LIMIT 1)",
+         "sketch_search: index is inconsistent: a right_arm segment of clip " + clip + " has frames -9223372036854775808.."},
+        {"UPDATE segments SET directions = x'01' WHERE clip_id = " + clip, "bytes of directions, not"},
+        {"UPDATE clips SET frame_time = -1", "has frame_time -1.000000 (a positive number of seconds)"},
+        {"UPDATE frame_vectors SET vectors = x'0000807f' || substr(vectors, 5)", "vector blob: float 0 is not finite"},
+    };
+    for (const auto& [tamper, message] : cases) {
+        query(db.db, "SAVEPOINT tamper");
+        // The vectors are read only for the clips the index holds no cells of,
+        // as when short segments are left out.
+        const bool vectors = tamper.find("frame_vectors") != std::string::npos;
+        if (vectors) query(db.db, "SELECT posesketch_reindex('{\"min_segment_seconds\": 0.5}')");
+        query(db.db, tamper);
+        const std::string error = error_of(db.db, vectors ? "SELECT * FROM sketch_search(?, '{\"limit\": 100000}')" : search.c_str(),
+                                           {joints});
+        EXPECT_NE(error.find(message), std::string::npos) << tamper << ": " << error;
+        query(db.db, "ROLLBACK TO tamper");
+        query(db.db, "RELEASE tamper");
+        EXPECT_EQ(query(db.db, search, {joints}), before) << "after " << tamper;
+    }
+}
+
 TEST(SketchSearchSqlNoSchema, ErrorInADatabaseWithoutPosesketchTables) {
     const fs::path dir = testing::fresh_temp_dir("d-sketch-search-empty");
     {
