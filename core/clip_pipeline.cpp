@@ -1,8 +1,11 @@
 #include "clip_pipeline.h"
 
+#include <cmath>
+#include <cstdio>
 #include <utility>
 #include <vector>
 
+#include "excerpt.h"
 #include "kinematics.h"
 #include "sha256.h"
 
@@ -48,6 +51,32 @@ KinematicChain needed_joints(const Skeleton& full, const RigMapping& mapping) {
     return chain;
 }
 
+// How far from the origin a joint may be. Bone vectors are differences of
+// world positions in double precision; at 1e12 units those still carry
+// 1e-4 units, finer than any bone. Beyond it, and certainly at 1e308, the
+// offsets vanish in the root position and every bone came out zero (key
+// 0,0,0,0), or an overflow made them Inf or NaN: stored silently before.
+constexpr double kMaxCoordinate = 1e12;
+
+// Throws BvhError at the row's line when a joint of the chain is not finite
+// or too far out.
+void check_positions(const std::vector<glm::dvec3>& world, const Skeleton& chain, const std::string& path,
+                     long line, long frame) {
+    for (std::size_t j = 0; j < world.size(); ++j) {
+        const glm::dvec3& p = world[j];
+        if (std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate && std::abs(p.z) <= kMaxCoordinate)
+            continue;  // NaN fails each comparison, so it falls through too
+        const std::string joint = "joint " + quoted_excerpt(chain.joints[j].name);
+        const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+        char where[128];
+        std::snprintf(where, sizeof where, "(%g, %g, %g)", p.x, p.y, p.z);
+        throw BvhError(path, line,
+                       "frame " + std::to_string(frame) + ": forward kinematics puts " + joint + " at " + where +
+                           (finite ? ", farther than 1e12 from the origin: so far out the bones keep no precision"
+                                   : ": OFFSET or position values too large to add up"));
+    }
+}
+
 }  // namespace
 
 ClipIndexer::ClipIndexer(const IndexConfig& config, UpAxis up, double frame_time, SegmentBuilder::Sink segment_sink)
@@ -76,6 +105,7 @@ ClipSummary process_clip(ByteSource& source, const std::string& display_path,
         BoneFrame features;
         while (reader.next_frame(values.data())) {
             kinematics.solve(values.data(), world);
+            check_positions(world, chain.skeleton, display_path, reader.line(), frame);
             // The front of frame n-1 stands in when frame n's hips give none.
             features = extract_bone_frame(chain.mapping, world, options.up,
                                           frame > 0 ? &features.root_vector : nullptr);

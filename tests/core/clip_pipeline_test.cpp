@@ -2,7 +2,11 @@
 // features and keys it hands on, and segments as the maximal runs of keys.
 #include "clip_pipeline.h"
 
+#include <cmath>
+#include <cstring>
 #include <map>
+
+#include <glm/geometric.hpp>
 
 #include <gtest/gtest.h>
 
@@ -227,6 +231,53 @@ TEST(ClipPipeline, BadInputThrowsBeforeEndClip) {
     RecordingSink untouched;
     EXPECT_THROW(process_clip(good, "clip.bvh", options, untouched), std::invalid_argument);
     EXPECT_EQ(untouched.r.events, "");
+}
+
+std::string error_of(const std::string& text) {
+    try {
+        run(text);
+    } catch (const BvhError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+// The first frame row's value number `value` replaced by `by`.
+std::string with_first_row_value(const GeneratedClip& clip, int value, const std::string& by) {
+    std::string text = clip.text;
+    std::size_t at = 0;
+    for (int line = 0; line < clip.header_lines; ++line) at = text.find('\n', at) + 1;
+    for (int v = 0; v < value; ++v) at = text.find(' ', at) + 1;
+    return text.replace(at, text.find_first_of(" \n", at) - at, by);
+}
+
+// Finite numbers can still give geometry that cannot be indexed: OFFSETs
+// whose sum overflows (Inf, then NaN bones), or a root so far out that every
+// offset vanishes in it (all bones zero, key 0,0,0,0). Either is an error
+// naming the frame row and the joint; nothing of it is indexed.
+TEST(ClipPipeline, GeometryBeyondWhatCanBeIndexedIsAnError) {
+    ClipSpec spec;
+    spec.frames = 3;
+    spec.motion = 0.0;  // the rest pose: the Hips at (0, 90, 0), the Spine 10 above
+    const GeneratedClip clip = make_clip(spec);
+    const std::string row = "clip.bvh:" + std::to_string(clip.header_lines + 1) + ": frame 0: forward kinematics puts ";
+    const std::string far = ", farther than 1e12 from the origin: so far out the bones keep no precision";
+    std::string text = clip.text;
+    text.replace(text.find("OFFSET 0 10 0"), 13, "OFFSET 0 1e308 0");
+    EXPECT_EQ(error_of(text), row + "joint 'Spine' at (0, 1e+308, 0)" + far);
+    EXPECT_EQ(error_of(with_first_row_value(clip, 0, "1e308")), row + "joint 'Hips' at (1e+308, 90, 0)" + far);
+    EXPECT_EQ(error_of(with_first_row_value(clip, 1, "-1.5e12")), row + "joint 'Hips' at (0, -1.5e+12, 0)" + far);
+    // Two finite numbers that add up to Inf.
+    text = with_first_row_value(clip, 0, "1.7e308");
+    text.replace(text.find("OFFSET 0 0 0"), 12, "OFFSET 1.7e308 0 0");
+    EXPECT_EQ(error_of(text), row + "joint 'Hips' at (inf, 90, 0): OFFSET or position values too large to add up");
+    // Within the bound all is as usual, and any rotation is a rotation: its
+    // angle is reduced exactly, modulo 360.
+    EXPECT_EQ(run(with_first_row_value(clip, 0, "9.9e11")).keys.size(), 3u);
+    const Recorded turned = run(with_first_row_value(clip, 3, "1e308"));
+    ASSERT_EQ(turned.features.size(), 3u);
+    for (const auto& bone : turned.features[0].bones)
+        EXPECT_TRUE(std::isfinite(bone.x) && std::isfinite(bone.y) && std::isfinite(bone.z) && glm::length(bone) > 1.0f);
 }
 
 }  // namespace
