@@ -294,6 +294,13 @@ std::string inconsistencies(const fs::path& db) {
     std::string problems;
     const std::string integrity = sql(db, "PRAGMA integrity_check");
     if (integrity != "ok") problems += "integrity_check: " + integrity + "\n";
+    // The schema is created whole or not at all (a loader killed before it
+    // committed leaves an empty database).
+    const std::string tables = sql(db, "SELECT count(*) FROM sqlite_schema WHERE type = 'table' AND name IN "
+                                       "('posesketch_meta', 'clips', 'skeletons', 'joints', 'frames', "
+                                       "'frame_vectors', 'frame_keys', 'segments', 'parts', 'bones')");
+    if (tables == "0") return problems;
+    if (tables != "10") return problems + "a schema of " + tables + " tables\n";
     const char* checks[] = {
         "SELECT 'clip ' || c.clip_id || ' has ' || (SELECT count(*) FROM frames f WHERE f.clip_id = c.clip_id) || "
         "' frames of ' || c.frame_count FROM clips c WHERE c.frame_count <> (SELECT count(*) FROM frames f WHERE f.clip_id = c.clip_id)",
@@ -443,7 +450,8 @@ TEST_F(LoaderTest, KilledLoadersLoseNothingButTheFileBeingWritten) {
         if (out.find("killed") != std::string::npos) ++kills;
         if (!fs::exists(db_)) continue;
         EXPECT_EQ(inconsistencies(db_), "") << "after the kill of round " << round;
-        const long now = std::stol(sql(db_, "SELECT count(*) FROM clips"));
+        const bool schema = sql(db_, "SELECT count(*) FROM sqlite_schema WHERE name = 'clips'") == "1";
+        const long now = schema ? std::stol(sql(db_, "SELECT count(*) FROM clips")) : 0;
         EXPECT_GE(now, clips);
         clips = now;
     }
