@@ -13,10 +13,30 @@ option(POSESKETCH_TESTS "Build the tests" ON)
 option(POSESKETCH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(POSESKETCH_NO_FILE_ACCESS "Build the extension without file access (servers)" OFF)
 option(POSESKETCH_BENCH "Build the benchmark programs (bench/)" ON)
+option(POSESKETCH_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/)" OFF)
 
 if(POSESKETCH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Undefined behaviour stops the program, so that a test that meets it fails.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(POSESKETCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "POSESKETCH_FUZZ needs clang (libFuzzer); configure with CC=clang CXX=clang++")
+  endif()
+  # Everything carries the fuzzer's coverage instrumentation and the
+  # sanitizers, so that the fuzzers see and check the code they call.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(POSESKETCH_TESTS OFF)
+  set(POSESKETCH_BENCH OFF)
+endif()
+if(POSESKETCH_NO_FILE_ACCESS)
+  # A server's build: the extension only. The loader, the tests and the
+  # benchmarks read files, which is what this build leaves out.
+  set(POSESKETCH_TESTS OFF)
+  set(POSESKETCH_BENCH OFF)
 endif()
 add_compile_options(-Wall -Wextra)
 
@@ -67,7 +87,7 @@ target_link_libraries(posesketch_sqlite PUBLIC posesketch_core SQLite::SQLite3 T
 
 # --- programs ----------------------------------------------------------------
 file(GLOB POSESKETCH_LOADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/loader/*.cpp)
-if(POSESKETCH_LOADER_SOURCES)
+if(POSESKETCH_LOADER_SOURCES AND NOT POSESKETCH_NO_FILE_ACCESS)
   add_executable(posesketch-load ${POSESKETCH_LOADER_SOURCES})
   target_link_libraries(posesketch-load PRIVATE posesketch_sqlite)
 endif()
@@ -125,4 +145,9 @@ if(POSESKETCH_TESTS)
     add_dependencies(posesketch_load_test posesketch-load)
     add_dependencies(corpus_import_test posesketch-load)
   endif()
+  # The fuzz targets' inputs kept in tests/fuzz/inputs, replayed through the
+  # targets themselves in every build.
+  file(GLOB POSESKETCH_FUZZ_TARGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/*_fuzz.cpp)
+  target_sources(fuzz_regressions_test PRIVATE ${POSESKETCH_FUZZ_TARGET_SOURCES}
+                 ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_support.cpp)
 endif()

@@ -78,11 +78,23 @@ std::string with_path(const std::string& path, const std::string& message) {
 }  // namespace
 
 RoleOverrides read_role_overrides(const std::string& json_text) {
+    if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return {};
+    nlohmann::json doc;
     try {
-        parse_json_input(json_text, "role overrides");
-    } catch (const nlohmann::json::exception&) {
-        // A syntax error: parse_role_overrides words it the same as before.
+        doc = parse_json_input(json_text, "role overrides");
+    } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument("role overrides: not JSON: " + json_error_reason(e));
     }
+    // parse_role_overrides would quote an unknown role whole, and a key may
+    // be of any size: those are refused here, with an excerpt.
+    if (doc.is_object())
+        for (const auto& [key, value] : doc.items())
+            if (!role_from_name(key)) {
+                std::string roles;
+                for (int r = 0; r < kRoleCount; ++r) roles += std::string(r ? ", " : "") + role_name(static_cast<Role>(r));
+                throw std::invalid_argument("role overrides: unknown role " + quoted_excerpt(key) + " (roles are " +
+                                            roles + ")");
+            }
     return parse_role_overrides(json_text);
 }
 

@@ -1,25 +1,19 @@
-# libFuzzer target for the BVH reader (clang only). Included from the top
-# level when POSESKETCH_FUZZ is ON:
+# The libFuzzer targets (clang only), one executable each, included from the
+# top level when POSESKETCH_FUZZ is ON (which instruments the whole build):
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DPOSESKETCH_FUZZ=ON
-#   cmake --build build-fuzz --target bvh_reader_fuzz
-#   build-fuzz/bvh_reader_fuzz -max_total_time=120 <corpus dir>
-option(POSESKETCH_FUZZ "Build the libFuzzer targets (clang only)" OFF)
-
-if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  message(FATAL_ERROR "POSESKETCH_FUZZ needs clang (libFuzzer); configure with CXX=clang++")
-endif()
-
-# The reader's own sources are compiled into the target so that they carry the
-# fuzzer's coverage instrumentation, whatever the rest of the build uses.
-add_executable(bvh_reader_fuzz
-  ${CMAKE_SOURCE_DIR}/tests/fuzz/bvh_reader_fuzz.cpp
-  ${CMAKE_SOURCE_DIR}/core/bvh_reader.cpp
-  ${CMAKE_SOURCE_DIR}/core/bvh_writer.cpp
-  ${CMAKE_SOURCE_DIR}/core/byte_source.cpp
-  ${CMAKE_SOURCE_DIR}/core/sha256.cpp
-  ${CMAKE_SOURCE_DIR}/core/skeleton.cpp)
-target_include_directories(bvh_reader_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/core)
-target_compile_definitions(bvh_reader_fuzz PRIVATE GLM_FORCE_XYZW_ONLY)
-target_link_libraries(bvh_reader_fuzz PRIVATE glm::glm)
-target_compile_options(bvh_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
-target_link_options(bvh_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+#   cmake --build build-fuzz --target ingest_fuzz
+#   build-fuzz/ingest_fuzz -max_total_time=600 <corpus dir>
+# scripts/fuzz.sh builds them all and runs each with seeds from
+# tests/fuzz/inputs and the shared corpus.
+set(POSESKETCH_FUZZ_TARGETS bvh_reader ingest sketch search_options index_config role_overrides)
+foreach(target ${POSESKETCH_FUZZ_TARGETS})
+  add_executable(${target}_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_main.cpp
+                 ${CMAKE_SOURCE_DIR}/tests/fuzz/${target}_fuzz.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_support.cpp)
+  target_compile_definitions(${target}_fuzz PRIVATE POSESKETCH_FUZZ_TARGET=${target})
+  target_link_libraries(${target}_fuzz PRIVATE posesketch_sqlite)
+  target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_custom_target(fuzz_targets)
+foreach(target ${POSESKETCH_FUZZ_TARGETS})
+  add_dependencies(fuzz_targets ${target}_fuzz)
+endforeach()

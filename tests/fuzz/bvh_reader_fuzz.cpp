@@ -1,6 +1,6 @@
-// libFuzzer target for the BVH reader. Any input must either parse or raise a
-// BvhError of the form "path:line: reason"; one that parses must survive
-// write -> parse bit for bit.
+// Fuzz target for the BVH reader. Any input must either parse or raise a
+// BvhError of the form "path:line: reason", short whatever the input; one
+// that parses must survive write -> parse bit for bit.
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -10,6 +10,7 @@
 
 #include "bvh_reader.h"
 #include "bvh_writer.h"
+#include "fuzz_targets.h"
 
 namespace {
 
@@ -59,7 +60,9 @@ void same_or_abort(const Clip& a, const Clip& b) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+namespace posesketch::fuzz {
+
+int bvh_reader(const std::uint8_t* data, std::size_t size) {
     std::string_view text(reinterpret_cast<const char*>(data), size);
     Clip clip;
     try {
@@ -68,6 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::string what = e.what();
         const std::string prefix = "fuzz.bvh:" + std::to_string(e.line()) + ": ";
         if (e.line() < 1 || what.compare(0, prefix.size(), prefix) != 0 || e.reason().empty()) std::abort();
+        abort_if_long(what);
         return 0;
     }
     std::ostringstream out;
@@ -85,3 +89,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     same_or_abort(parse(out.str()), clip);
     return 0;
 }
+
+}  // namespace posesketch::fuzz
