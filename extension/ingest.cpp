@@ -1,7 +1,6 @@
 #include "ingest.h"
 
 #include <filesystem>
-#include <system_error>
 
 #include "database.h"
 #include "json_input.h"

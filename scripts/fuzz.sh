@@ -18,18 +18,8 @@ targets=("$@")
 ((${#targets[@]})) || targets=(bvh_reader ingest sketch search_options index_config role_overrides)
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 
-scripts/setup-deps.sh
 # libFuzzer comes with clang's runtime (Debian: libclang-rt-14-dev).
-missing=()
-for pkg in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
-done
-if ((${#missing[@]})); then
-  echo "fuzz: installing ${missing[*]}"
-  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
+scripts/setup-deps.sh clang libclang-rt-14-dev
 
 CC=clang CXX=clang++ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPOSESKETCH_FUZZ=ON >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)" --target "${targets[@]/%/_fuzz}"

@@ -293,7 +293,7 @@ TEST_F(IngestFunctionsTest, AnythingButARegularFileIsRefused) {
     };
     for (const auto& [path, reason] : cases) {
         std::string output;
-        const int status = run_command("timeout 20 " + extension_host_prefix() + "sqlite3 " + shell_quote(db_.string()) +
+        const int status = run_command(extension_host_prefix() + "timeout 20 sqlite3 " + shell_quote(db_.string()) +
                                            " " + shell_quote(".load " + extension().string()) + " " +
                                            shell_quote(import_sql(path)),
                                        &output);
