@@ -55,13 +55,17 @@ start=$(date +%s.%N)
 span=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 landed=0
 for ((k = 1; k <= kills; ++k)); do
-  # A database that holds every clip starts over, so that each kill meets an import.
-  if [[ $(sqlite3 "$db" "SELECT count(*) FROM clips" 2>/dev/null) == "$distinct" ]]; then
+  # A database that holds every clip starts over, so that each kill meets an
+  # import; the kill falls within the time the clips still missing take.
+  have=$(sqlite3 "$db" "SELECT count(*) FROM clips" 2>/dev/null || echo 0)
+  if [[ $have == "$distinct" ]]; then
     rm -f "$db" "$db-wal" "$db-shm"
+    have=0
   fi
   "$load" --quiet --jobs 2 "$db" "$corpus" >/dev/null 2>&1 &
   pid=$!
-  sleep "$(awk -v s="$RANDOM" -v span="$span" 'BEGIN { srand(s); printf "%.2f", 0.02 + span * rand() }')"
+  sleep "$(awk -v s="$RANDOM" -v span="$span" -v left="$((distinct - have))" -v all="$distinct" \
+             'BEGIN { srand(s); printf "%.2f", 0.02 + span * left / all * rand() }')"
   if kill -9 "$pid" 2>/dev/null; then landed=$((landed + 1)); fi
   wait "$pid" 2>/dev/null || true
   check "$db"
