@@ -34,7 +34,9 @@ int bone_argument(sqlite3_value* value) {
         return b >= 0 && b < kBoneCount ? static_cast<int>(b) : -1;
     }
     if (sqlite3_value_type(value) == SQLITE_TEXT) {
-        const std::string name = reinterpret_cast<const char*>(sqlite3_value_text(value));
+        // All of the text, a NUL included: 'torso' || char(0) || 'x' names no bone.
+        const auto* text = reinterpret_cast<const char*>(sqlite3_value_text(value));
+        const std::string name(text ? text : "", static_cast<std::size_t>(sqlite3_value_bytes(value)));
         for (int b = 0; b < kBoneCount; ++b)
             if (name == bone_name(static_cast<Bone>(b))) return b;
     }
@@ -55,8 +57,9 @@ void bone_angle(sqlite3_context* ctx, int, sqlite3_value** argv) {
         sqlite3_result_error(ctx, (std::string(name) + ": bone must be 0..9 or a bone name such as 'right_forearm'").c_str(), -1);
         return;
     }
-    const unsigned char* up_text = sqlite3_value_text(argv[2]);
-    const auto up = up_text ? up_axis_from_name(reinterpret_cast<const char*>(up_text)) : std::nullopt;
+    const auto* up_text = reinterpret_cast<const char*>(sqlite3_value_text(argv[2]));
+    const auto up = up_text ? up_axis_from_name(std::string_view(up_text, static_cast<std::size_t>(sqlite3_value_bytes(argv[2]))))
+                            : std::nullopt;
     if (!up) {
         sqlite3_result_error(ctx, (std::string(name) + ": up_axis must be 'y' or 'z'").c_str(), -1);
         return;

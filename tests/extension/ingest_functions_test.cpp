@@ -383,6 +383,13 @@ TEST_F(IngestFunctionsTest, ViewsDecodeTheStoredVectorsAndKeys) {
               "right_arm=3,1,3,1 left_arm=0,1,0,1 right_leg=3,1,2,1 left_leg=0,1,1,1 torso=0,0,3,0");
     EXPECT_EQ(query(db_, "SELECT group_concat(part || ':' || key || ':' || frame_count, ' ') FROM part_segments"),
               "right_arm:3,1,3,1:4 left_arm:0,1,0,1:4 right_leg:3,1,2,1:4 left_leg:0,1,1,1:4 torso:0,0,3,0:4");
+    // Text is taken whole: a NUL does not end a bone's name or an up axis early.
+    EXPECT_NE(sqlite(db_, {"SELECT posesketch_vertical_deg(vectors, 'torso' || char(0) || 'x', 'y') FROM frame_vectors LIMIT 1"})
+                  .output.find("bone must be 0..9 or a bone name"),
+              std::string::npos);
+    EXPECT_NE(sqlite(db_, {"SELECT posesketch_vertical_deg(vectors, 8, 'y' || char(0)) FROM frame_vectors LIMIT 1"})
+                  .output.find("up_axis must be 'y' or 'z'"),
+              std::string::npos);
     // A bone given by name works as well as by number.
     EXPECT_EQ(query(db_, "SELECT posesketch_vertical_deg(vectors, 'torso', 'y') = posesketch_vertical_deg(vectors, 8, 'y') "
                          "FROM frame_vectors LIMIT 1"),
