@@ -95,19 +95,40 @@ std::string json_error_reason(const json::exception& e) {
     std::string detail = e.what();
     const auto tag_end = detail.find("] ");
     if (tag_end != std::string::npos) detail = detail.substr(tag_end + 2);
-    // The token the library quotes ("last read: '...'", "parsing '...'") is the
-    // user's text, as long as it is.
+    // The token the library quotes ("last read: '...'", "parsing '...'") is
+    // the user's text, as long as it is, and may hold anything, quotes and
+    // "; expected" included. It runs to the message's last quote, or to the
+    // "; expected <what>" the parser adds after it, whose <what> is one of
+    // its own few token names.
+    static const char* const kExpected[] = {
+        "'[', '{', or a literal", "true literal", "false literal", "null literal", "string literal",
+        "number literal", "'['", "'{'", "']'", "'}'", "':'", "','", "<parse error>", "end of input",
+        "unknown token", "<uninitialized>",
+    };
     for (const char* lead : {"last read: '", "parsing '"}) {
         const auto start = detail.find(lead);
         if (start == std::string::npos) continue;
         const auto from = start + std::char_traits<char>::length(lead);
-        auto to = detail.rfind("'; expected ");
-        if (to == std::string::npos || to < from) to = detail.rfind('\'');
-        if (to == std::string::npos || to < from) break;
-        if (to - from > kMaxExcerptBytes)
+        auto to = std::string::npos;
+        for (const char* expected : kExpected) {
+            const std::string suffix = std::string("'; expected ") + expected;
+            if (detail.size() >= from + suffix.size() &&
+                detail.compare(detail.size() - suffix.size(), suffix.size(), suffix) == 0) {
+                to = detail.size() - suffix.size();
+                break;
+            }
+        }
+        if (to == std::string::npos && detail.size() > from && detail.back() == '\'') to = detail.size() - 1;
+        if (to != std::string::npos && to - from > kMaxExcerptBytes)
             detail = detail.substr(0, from - 1) + quoted_excerpt(std::string_view(detail).substr(from, to - from)) +
                      detail.substr(to + 1);
         break;
+    }
+    // Whatever the library wrote, the message stays short.
+    constexpr std::size_t kMostBytes = 300;
+    if (detail.size() > kMostBytes) {
+        detail.resize(kMostBytes);
+        detail += "...";
     }
     return detail;
 }

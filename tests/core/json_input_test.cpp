@@ -66,6 +66,10 @@ TEST(JsonErrorReason, CutsTheQuotedToken) {
     EXPECT_NE(number.find("number overflow parsing '1000000000000000000000000000000000000000...'"),
               std::string::npos)
         << number;
+    // A token that holds what follows a token ("'; expected ..."): found by the fuzzer.
+    const std::string tricky = error_of("{\"a\": \"" + std::string(100, 'y') + "'; expected " + std::string(600, 'z') + "\\q\"}");
+    EXPECT_LT(tricky.size(), 320u) << tricky;
+    EXPECT_NE(tricky.find("last read: '\"yyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyy...'"), std::string::npos) << tricky;
     // Short tokens stay as the library wrote them.
     EXPECT_NE(error_of("[tru]").find("invalid literal; last read: '[tru]'"), std::string::npos) << error_of("[tru]");
 }
