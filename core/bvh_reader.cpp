@@ -194,14 +194,16 @@ BvhError::BvhError(const std::string& path, long line, const std::string& reason
       reason_(reason) {}
 
 struct BvhReader::Impl {
-    Impl(ByteSource& s, std::string p)
-        : source(s), path(std::move(p)), buf(new char[kBufferSize + 1]) {
+    Impl(ByteSource& s, std::string p, const BvhLimits& l)
+        : source(s), path(std::move(p)), limits(l), buf(new char[kBufferSize + 1]) {
         pos = end = buf.get();
         *end = '\n';
     }
 
     ByteSource& source;
     std::string path;
+    BvhLimits limits;
+    std::vector<ClipWarning> warnings;
     // One byte past the data always holds '\n', so scanning loops stop at the
     // end of the data without a bounds test of their own.
     std::unique_ptr<char[]> buf;
@@ -218,6 +220,7 @@ struct BvhReader::Impl {
     bool finished = false;
     long rows_read = 0;
     long last_row_line = 0;
+    std::vector<double> extra_row;  // where a row past the announced ones is read, then dropped
 
     [[noreturn]] void fail(long at, const std::string& reason) { throw BvhError(path, at, reason); }
 
@@ -230,7 +233,8 @@ struct BvhReader::Impl {
     // Slides [keep, end) to the front of the buffer and appends what the source
     // gives; returns where keep now is. Only called before eof.
     char* refill(char* keep, long at) {
-        std::size_t kept = static_cast<std::size_t>(end - keep);
+        // keep never passes end; the test lets the compiler see memmove's bound is sane.
+        std::size_t kept = keep < end ? static_cast<std::size_t>(end - keep) : 0;
         if (kept == kBufferSize)
             fail(at, "a line or value longer than " + std::to_string(kBufferSize) + " bytes");
         if (kept) std::memmove(buf.get(), keep, kept);
@@ -287,6 +291,19 @@ struct BvhReader::Impl {
         return "joint " + quote(joint.name);
     }
 
+    // Checked as each joint is added, so that nothing grows past a limit.
+    void check_limits(long at, std::size_t depth) {
+        const int j = static_cast<int>(skeleton.joints.size()) - 1;
+        if (static_cast<long>(skeleton.joints.size()) > limits.max_joints)
+            fail(at, "too many joints: " + joint_label(j) + " is joint " + std::to_string(skeleton.joints.size()) +
+                         ", over the limit of " + std::to_string(limits.max_joints) +
+                         " (End Sites count; raise it with the max_joints option, --max-joints)");
+        if (static_cast<long>(depth) > limits.max_depth)
+            fail(at, "hierarchy too deep: " + joint_label(j) + " is " + std::to_string(depth) +
+                         " levels below ROOT, over the limit of " + std::to_string(limits.max_depth) +
+                         " (raise it with the max_depth option, --max-depth)");
+    }
+
     void parse_hierarchy() {
         State state = State::start;
         std::vector<Open> open;
@@ -304,6 +321,7 @@ struct BvhReader::Impl {
             if (!open.empty()) open.back().has_children = true;
             skeleton.joints.push_back(std::move(j));
             open.push_back(Open{static_cast<int>(skeleton.joints.size() - 1)});
+            check_limits(at, open.size() - 1);
         };
         // ROOT and JOINT names run to the end of the line or to a '{'.
         auto begin_named = [&](Words& words, const char* keyword) {
@@ -388,9 +406,7 @@ struct BvhReader::Impl {
                             if (iequals(w, "JOINT")) {
                                 begin_named(words, "JOINT");
                             } else {
-                                std::string_view site;
-                                if (!words.next(site) || !iequals(site, "Site"))
-                                    fail(at, "expected 'End Site', found 'End' without 'Site'");
+                                begin_end_site(words, at);
                                 add_joint(std::string(), true);
                                 state = State::expect_brace;
                             }
@@ -435,6 +451,23 @@ struct BvhReader::Impl {
                                " is not closed");
             case State::after_root: fail(last, "unexpected end of file, expected MOTION");
         }
+    }
+
+    // After "End": "Site", then up to a brace nothing in the format, though
+    // some viewers write a name there ("End Site Head_end", "End Site4"). An
+    // End Site has no name in BVH, so one is dropped with a warning.
+    void begin_end_site(Words& words, long at) {
+        std::string_view rest = words.take_rest();
+        while (!rest.empty() && is_space(rest.front())) rest.remove_prefix(1);
+        if (!istarts_with(rest, "Site")) fail(at, "expected 'End Site', found 'End' without 'Site'");
+        rest.remove_prefix(4);
+        const std::size_t brace = rest.find_first_of("{}");
+        const std::string_view name = trim(rest.substr(0, brace));
+        if (brace != std::string_view::npos) words.set_rest(rest.substr(brace));
+        if (!name.empty())
+            warnings.push_back({WarningKind::named_end_site, at,
+                                "End Site followed by a name, " + quote(name) +
+                                    ": End Sites have no name in BVH, so it is ignored"});
     }
 
     void parse_channels(Words& words, Joint& joint, long at) {
@@ -565,28 +598,39 @@ struct BvhReader::Impl {
         return status;
     }
 
-    void check_nothing_follows() {
+    // After the announced rows: true when another row starts there (a number
+    // follows; pos is left on it), false at the end of the input. Any other
+    // text is an error.
+    bool row_follows() {
         char* p = pos;
         if (!to_next_token<Within::file>(p)) {
             pos = p;
-            return;
+            return false;
         }
         const long at = line;
         double v;
         const char* token = p;
         NumberStatus status = read_value(p, v, at, token);
-        if (status != NumberStatus::not_a_number)
-            fail(at, "more frame rows than the " + std::to_string(motion.frame_count) +
-                         " announced by 'Frames:'");
-        fail(at, "unexpected text after the last frame: " + quote(std::string_view(token, std::size_t(p - token))));
+        if (status == NumberStatus::not_a_number)
+            fail(at, "unexpected text after the last frame: " + quote(std::string_view(token, std::size_t(p - token))));
+        // A refill may have moved the buffer; token is where the number starts now.
+        pos = const_cast<char*>(token);
+        return true;
     }
 
     bool next_frame(double* values) {
         if (finished) return false;
-        if (rows_read == motion.frame_count) {
-            check_nothing_follows();
-            finished = true;
-            return false;
+        // One row more than "Frames:" announces (assimp ships such a file as a
+        // test model, and reads the announced count): it is read and checked
+        // like any other row, into a scratch row, and dropped with a warning.
+        const bool extra = rows_read == motion.frame_count;
+        if (extra) {
+            if (!row_follows()) {
+                finished = true;
+                return false;
+            }
+            extra_row.resize(static_cast<std::size_t>(skeleton.channel_count));
+            values = extra_row.data();
         }
         char* p = pos;
         if (!to_next_token<Within::file>(p))
@@ -611,14 +655,25 @@ struct BvhReader::Impl {
         if (count != expected)
             fail(row_line, "frame row has " + std::to_string(count) + " value" + (count == 1 ? "" : "s") +
                                ", expected " + std::to_string(expected));
+        if (extra) {
+            const std::string announced = std::to_string(motion.frame_count);
+            if (row_follows())
+                fail(line, "more frame rows than the " + announced +
+                               " announced by 'Frames:' (one extra row is ignored with a warning; this is a second)");
+            warnings.push_back({WarningKind::extra_frame_row, row_line,
+                                "one frame row more than the " + announced + " announced by 'Frames:': the " +
+                                    announced + " announced frames are imported, this row is ignored"});
+            finished = true;
+            return false;
+        }
         ++rows_read;
         last_row_line = row_line;
         return true;
     }
 };
 
-BvhReader::BvhReader(ByteSource& source, std::string display_path)
-    : impl_(std::make_unique<Impl>(source, std::move(display_path))) {}
+BvhReader::BvhReader(ByteSource& source, std::string display_path, const BvhLimits& limits)
+    : impl_(std::make_unique<Impl>(source, std::move(display_path), limits)) {}
 
 BvhReader::~BvhReader() = default;
 
@@ -640,5 +695,7 @@ bool BvhReader::next_frame(double* values) {
 }
 
 long BvhReader::line() const { return impl_->last_row_line; }
+
+const std::vector<ClipWarning>& BvhReader::warnings() const { return impl_->warnings; }
 
 }  // namespace posesketch

@@ -2,6 +2,8 @@
 // at a time, so memory is bounded by the hierarchy and not by the file.
 //
 // Every error is a BvhError whose what() reads "path:line: what was expected".
+// What the reader accepts but finds odd (one frame row more than "Frames:"
+// announces, a named End Site) it reports as warnings.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "byte_source.h"
+#include "clip_warning.h"
 #include "skeleton.h"
 
 namespace posesketch {
@@ -33,10 +36,19 @@ struct MotionHeader {
     double frame_time = 0.0;  // seconds, > 0
 };
 
+// Bounds on the hierarchy, checked as it is read: past them a file is
+// rejected at the line of the joint that exceeds them, before any work over
+// the skeleton. Real rigs stay far below (the shared corpus: at most 101
+// joints, 12 levels); a file made to be hostile does not.
+struct BvhLimits {
+    long max_joints = 10000;  // ROOT, JOINTs and End Sites together
+    long max_depth = 1000;    // levels below ROOT: ROOT is 0, its children 1
+};
+
 class BvhReader {
 public:
     // display_path is only used in error messages.
-    BvhReader(ByteSource& source, std::string display_path);
+    BvhReader(ByteSource& source, std::string display_path, const BvhLimits& limits = {});
     ~BvhReader();
 
     // Parses HIERARCHY up to and including "Frame Time:". Call once, first.
@@ -51,6 +63,11 @@ public:
 
     // Line number of the last row read (1-based), for callers' messages.
     long line() const;
+
+    // What was accepted with a warning so far, in the order found: a named
+    // End Site while the header is read, an extra frame row once next_frame
+    // has returned false.
+    const std::vector<ClipWarning>& warnings() const;
 
 private:
     struct Impl;

@@ -24,11 +24,12 @@ struct Parsed {
     MotionHeader motion;
     std::vector<std::vector<double>> frames;
     std::vector<long> lines;
+    std::vector<ClipWarning> warnings;
 };
 
-Parsed parse(const std::string& text, const std::string& path = "clip.bvh") {
+Parsed parse(const std::string& text, const std::string& path = "clip.bvh", const BvhLimits& limits = {}) {
     MemorySource source(text);
-    BvhReader reader(source, path);
+    BvhReader reader(source, path, limits);
     Parsed out;
     out.skeleton = reader.read_header();
     out.motion = reader.motion();
@@ -37,13 +38,14 @@ Parsed parse(const std::string& text, const std::string& path = "clip.bvh") {
         out.frames.push_back(row);
         out.lines.push_back(reader.line());
     }
+    out.warnings = reader.warnings();
     return out;
 }
 
 // The full what() of the error parsing `text` raises, or "no error".
-std::string error_of(const std::string& text) {
+std::string error_of(const std::string& text, const BvhLimits& limits = {}) {
     try {
-        parse(text, "bad.bvh");
+        parse(text, "bad.bvh", limits);
     } catch (const BvhError& e) {
         return e.what();
     }
@@ -361,6 +363,109 @@ TEST(BvhReader, EveryNumberFormIsReadToTheNearestDouble) {
     }
 }
 
+// ---- accepted with a warning ----------------------------------------------
+
+TEST(BvhReaderWarnings, OneRowMoreThanAnnouncedIsIgnored) {
+    // assimp's own test model has one row more than its Frames: count.
+    const Parsed p = parse(small_clip("Frames: 2\n", std::string(kRow) + kRow + "\n9 8 7 6 5 4 3 2 1\n\n"));
+    ASSERT_EQ(p.frames.size(), 2u);
+    EXPECT_EQ(p.frames[1][0], 1.0);
+    EXPECT_EQ(p.lines, (std::vector<long>{19, 20}));
+    ASSERT_EQ(p.warnings.size(), 1u);
+    EXPECT_EQ(p.warnings[0].kind, WarningKind::extra_frame_row);
+    EXPECT_EQ(p.warnings[0].line, 22);
+    EXPECT_EQ(warning_text("clip.bvh", p.warnings[0]),
+              "clip.bvh:22: warning: one frame row more than the 2 announced by 'Frames:': the 2 announced "
+              "frames are imported, this row is ignored");
+
+    // Frames: 0 and one row: a rest pose, and the row ignored.
+    const Parsed rest = parse(small_clip("Frames: 0\n", kRow));
+    EXPECT_TRUE(rest.frames.empty());
+    ASSERT_EQ(rest.warnings.size(), 1u);
+    EXPECT_EQ(rest.warnings[0].line, 19);
+
+    // No warning when the rows match.
+    EXPECT_TRUE(parse(small_clip("Frames: 2\n", std::string(kRow) + kRow + "  \n")).warnings.empty());
+}
+
+TEST(BvhReaderWarnings, ExtraRowReadAcrossEveryShortRead) {
+    const std::string text = small_clip("Frames: 2\n", std::string(kRow) + "-1.5 2 3 4 5 6 7 8 9\n" + kRow);
+    for (std::size_t step : {1u, 2u, 3u, 7u, 64u}) {
+        testing::TrickleSource source(text, step);
+        BvhReader reader(source, "clip.bvh");
+        const Skeleton& skeleton = reader.read_header();
+        std::vector<double> row(std::size_t(skeleton.channel_count));
+        int frames = 0;
+        while (reader.next_frame(row.data())) ++frames;
+        EXPECT_EQ(frames, 2) << step;
+        EXPECT_EQ(row[0], -1.5) << step;  // the ignored row is not handed out
+        ASSERT_EQ(reader.warnings().size(), 1u) << step;
+        EXPECT_EQ(reader.warnings()[0].line, 21) << step;
+    }
+}
+
+TEST(BvhReaderWarnings, NamedEndSiteIsAnEndSite) {
+    for (const std::string& written :
+         {std::string("\t\tEnd Site Head_end\n"), std::string("\t\tEnd Site4\n"), std::string("\t\tEND SITE Tip of head\n")}) {
+        const Parsed p = parse(small_hierarchy_with("\t\tEnd Site\n", written) + "Frames: 1\nFrame Time: 0.04\n" + kRow);
+        ASSERT_EQ(p.skeleton.joints.size(), 3u) << written;
+        EXPECT_TRUE(p.skeleton.joints[2].end_site);
+        EXPECT_EQ(p.skeleton.joints[2].name, "");
+        EXPECT_EQ(p.skeleton.joints[2].offset, glm::dvec3(0, 3, 0));
+        ASSERT_EQ(p.warnings.size(), 1u) << written;
+        EXPECT_EQ(p.warnings[0].kind, WarningKind::named_end_site);
+        EXPECT_EQ(p.warnings[0].line, 10);
+    }
+    const Parsed named = parse(small_hierarchy_with("\t\tEnd Site\n\t\t{\n", "\t\tEnd Site Head_end {\n") +
+                               "Frames: 1\nFrame Time: 0.04\n" + kRow);
+    ASSERT_EQ(named.warnings.size(), 1u);
+    EXPECT_EQ(warning_text("clip.bvh", named.warnings[0]),
+              "clip.bvh:10: warning: End Site followed by a name, 'Head_end': End Sites have no name in BVH, so it "
+              "is ignored");
+    EXPECT_EQ(named.skeleton.joints.size(), 3u);
+    // Plain End Sites, with the brace on their line or not, warn about nothing.
+    EXPECT_TRUE(parse(small_clip("Frames: 1\n", kRow)).warnings.empty());
+    EXPECT_TRUE(parse(small_hierarchy_with("\t\tEnd Site\n\t\t{\n", "\t\tEnd Site{\n") +
+                      "Frames: 1\nFrame Time: 0.04\n" + kRow)
+                    .warnings.empty());
+    // "End" alone is still an error.
+    EXPECT_EQ(error_of(small_hierarchy_with("\t\tEnd Site\n", "\t\tEnd\n") + "Frames: 1\nFrame Time: 0.04\n" + kRow),
+              "bad.bvh:10: expected 'End Site', found 'End' without 'Site'");
+}
+
+// ---- limits on the hierarchy ------------------------------------------------
+
+// ROOT with a chain of `depth` joints below it, each with an End Site.
+std::string chain_clip(int depth) {
+    std::string text = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n";
+    for (int i = 1; i <= depth; ++i) text += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 1 0\n";
+    text += "End Site\n{\nOFFSET 0 1 0\n}\n";
+    for (int i = 0; i <= depth; ++i) text += "}\n";
+    return text + "MOTION\nFrames: 1\nFrame Time: 0.04\n1 2 3\n";
+}
+
+TEST(BvhReaderLimits, JointsAndDepthUpToTheLimitsAreRead) {
+    // 6 joints and the End Site, 6 levels deep at the End Site.
+    const Parsed p = parse(chain_clip(5), "clip.bvh", BvhLimits{7, 6});
+    EXPECT_EQ(p.skeleton.joints.size(), 7u);
+    EXPECT_EQ(p.frames.size(), 1u);
+    // The defaults take rigs far larger than any real one.
+    EXPECT_EQ(parse(chain_clip(900)).skeleton.joints.size(), 902u);
+}
+
+TEST(BvhReaderLimits, BeyondTheLimitsIsAnErrorAtTheJointsLine) {
+    // Line 3 * i + 3 opens joint j{i}; the End Site below j5 is on line 21.
+    EXPECT_EQ(error_of(chain_clip(5), BvhLimits{6, 100}),
+              "bad.bvh:21: too many joints: End Site of 'j5' is joint 7, over the limit of 6 (End Sites count; raise "
+              "it with the max_joints option, --max-joints)");
+    EXPECT_EQ(error_of(chain_clip(5), BvhLimits{100, 4}),
+              "bad.bvh:18: hierarchy too deep: joint 'j5' is 5 levels below ROOT, over the limit of 4 (raise it with "
+              "the max_depth option, --max-depth)");
+    const std::string deep = error_of(chain_clip(1001));
+    EXPECT_EQ(deep, "bad.bvh:3006: hierarchy too deep: joint 'j1001' is 1001 levels below ROOT, over the limit of "
+                    "1000 (raise it with the max_depth option, --max-depth)");
+}
+
 // ---- one test per kind of bad input, with the full message ----------------
 
 TEST(BvhReaderErrors, EmptyFile) { EXPECT_EQ(error_of(""), "bad.bvh:1: empty file, expected HIERARCHY"); }
@@ -416,11 +521,21 @@ TEST(BvhReaderErrors, RowSplitOverTwoLines) {
               "bad.bvh:19: frame row has 5 values, expected 9");
 }
 
+// One extra row is accepted with a warning (below); a second is not.
 TEST(BvhReaderErrors, MoreRowsThanAnnounced) {
-    EXPECT_EQ(error_of(small_clip("Frames: 1\n", std::string(kRow) + "\n" + kRow)),
-              "bad.bvh:21: more frame rows than the 1 announced by 'Frames:'");
-    EXPECT_EQ(error_of(small_clip("Frames: 0\n", kRow)),
-              "bad.bvh:19: more frame rows than the 0 announced by 'Frames:'");
+    EXPECT_EQ(error_of(small_clip("Frames: 1\n", std::string(kRow) + "\n" + kRow + kRow)),
+              "bad.bvh:22: more frame rows than the 1 announced by 'Frames:' (one extra row is ignored with a "
+              "warning; this is a second)");
+    EXPECT_EQ(error_of(small_clip("Frames: 0\n", std::string(kRow) + kRow)),
+              "bad.bvh:20: more frame rows than the 0 announced by 'Frames:' (one extra row is ignored with a "
+              "warning; this is a second)");
+    // The extra row is checked like any other.
+    EXPECT_EQ(error_of(small_clip("Frames: 1\n", std::string(kRow) + "1 2 3\n")),
+              "bad.bvh:20: frame row has 3 values, expected 9");
+    EXPECT_EQ(error_of(small_clip("Frames: 1\n", std::string(kRow) + "1 2 x 4 5 6 7 8 9\n")),
+              "bad.bvh:20: expected a number in frame row, found 'x'");
+    EXPECT_EQ(error_of(small_clip("Frames: 1\n", std::string(kRow) + kRow + "EOF\n")),
+              "bad.bvh:21: unexpected text after the last frame: 'EOF'");
 }
 
 TEST(BvhReaderErrors, TextAfterTheLastFrame) {
