@@ -80,18 +80,23 @@ bool starts_with_body_word(std::string_view rest) {
     return false;
 }
 
-Side word_side(const std::string& w) {
-    if (w == "l" || w == "left") return Side::left;
-    if (w == "r" || w == "right") return Side::right;
+struct WordSide {
+    Side side = Side::none;
+    std::size_t prefix = 0;  // letters of the word that say it: all of "left", 1 of "lwrist"
+};
+
+WordSide side_of_word(const std::string& w) {
+    if (w == "l" || w == "left") return {Side::left, w.size()};
+    if (w == "r" || w == "right") return {Side::right, w.size()};
     for (const auto& [prefix, side] : {std::pair<const char*, Side>{"left", Side::left},
                                        {"right", Side::right}, {"l", Side::left},
                                        {"r", Side::right}}) {
         const std::size_t n = std::char_traits<char>::length(prefix);
         if (w.size() > n && w.compare(0, n, prefix) == 0 &&
             starts_with_body_word(std::string_view(w).substr(n)))
-            return side;
+            return {side, n};
     }
-    return Side::none;
+    return {};
 }
 
 bool is_end_site(const Joint& j) { return j.end_site || j.name.empty(); }
@@ -107,20 +112,74 @@ bool names_ankle(const std::string& lname) {
     return contains_any(lname, {"foot", "ankle"}) && !names_digit_or_end(lname);
 }
 
-int depth_of(const Skeleton& s, int j) {
-    int d = 0;
-    // Bounded so that a hand-built cyclic parent array cannot loop forever.
-    for (int p = s.joints[j].parent; p >= 0 && d <= static_cast<int>(s.joints.size());
-         p = s.joints[p].parent)
-        ++d;
-    return d;
-}
-
 int parent_of(const Skeleton& s, int j) {
     if (j < 0) return -1;
     const int p = s.joints[j].parent;
     return (p >= 0 && p < static_cast<int>(s.joints.size())) ? p : -1;
 }
+
+// Every joint's depth in one pass: a BVH lists each parent before its
+// children. A joint whose parent does not come first (only a hand-built
+// skeleton can have one) counts as a root, so that nothing loops.
+std::vector<int> depths_of(const Skeleton& s) {
+    std::vector<int> depth(s.joints.size(), 0);
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {
+        const int p = s.joints[j].parent;
+        if (p >= 0 && static_cast<std::size_t>(p) < j) depth[j] = depth[p] + 1;
+    }
+    return depth;
+}
+
+// METHOD §1's in-line helper joints. A joint's bone name: its words without
+// the side (l, Left, the r of rhumerus) and without helper words, run
+// together ("upperarm01.L" and "upperarm02.L" -> upperarm, "LeftForeArmRoll"
+// -> forearm); marked when the name has a number or a helper word. A joint
+// and its parent are pieces of one bone when their bone names are equal and
+// one of them is marked: "LeftArm" and "LeftForeArm" stay two bones, and so
+// do two unmarked joints whose names differ only by side.
+struct BoneName {
+    std::string stem;
+    bool marked = false;
+};
+
+bool is_helper_word(const std::string& w) { return w == "twist" || w == "roll" || w == "split"; }
+
+BoneName bone_name_of(const Joint& joint) {
+    BoneName name;
+    const std::string_view bare = strip_namespace(joint.name);
+    for (char c : bare) name.marked |= std::isdigit(static_cast<unsigned char>(c)) != 0;
+    for (const std::string& w : words_of(bare)) {
+        if (is_helper_word(w)) {
+            name.marked = true;
+            continue;
+        }
+        name.stem += w.substr(side_of_word(w).prefix);
+    }
+    return name;
+}
+
+bool one_bone(const Joint& child, const Joint& parent) {
+    if (is_end_site(child) || is_end_site(parent)) return false;
+    const BoneName a = bone_name_of(child);
+    const BoneName b = bone_name_of(parent);
+    return !a.stem.empty() && a.stem == b.stem && (a.marked || b.marked);
+}
+
+// The first joint of the bone whose last piece is `last`: up the chain while
+// parent and child are pieces of one bone.
+int first_joint_of_bone(const Skeleton& s, int last) {
+    int first = last;
+    for (std::size_t steps = 0; first >= 0 && steps < s.joints.size(); ++steps) {
+        const int p = parent_of(s, first);
+        if (p < 0 || !one_bone(s.joints[first], s.joints[p])) break;
+        first = p;
+    }
+    return first;
+}
+
+// The joint above the bone that ends at j, walking up: for a wrist, the
+// elbow (the first joint of the forearm); for an elbow, the shoulder.
+int start_of_bone_above(const Skeleton& s, int j) { return first_joint_of_bone(s, parent_of(s, j)); }
 
 int lowest_common_ancestor(const Skeleton& s, int a, int b) {
     if (a < 0 || b < 0) return -1;
@@ -150,14 +209,14 @@ struct NamedJoints {
     Shallowest head, neck;
 };
 
-NamedJoints find_named_joints(const Skeleton& s) {
+NamedJoints find_named_joints(const Skeleton& s, const std::vector<int>& depth) {
     NamedJoints found;
     for (int j = 0; j < static_cast<int>(s.joints.size()); ++j) {
         const Joint& joint = s.joints[j];
         if (is_end_site(joint)) continue;
         const std::string_view bare = strip_namespace(joint.name);
         const std::string lname = lower(bare);
-        const int d = depth_of(s, j);
+        const int d = depth[j];
         if (contains(lname, "head")) found.head.offer(j, d);
         if (contains(lname, "neck")) found.neck.offer(j, d);
         const bool wrist = names_wrist(lname);
@@ -172,6 +231,26 @@ NamedJoints find_named_joints(const Skeleton& s) {
     return found;
 }
 
+// METHOD §1's leaf neck: from the shallowest joint named neck down through
+// children named neck (the first in file order) to the last; that joint when
+// it has no child joints (End Sites aside), else -1.
+int leaf_of_neck_chain(const Skeleton& s, int neck) {
+    if (neck < 0) return -1;
+    const std::size_t n = s.joints.size();
+    std::vector<int> neck_child(n, -1);
+    std::vector<bool> has_child(n, false);
+    for (std::size_t j = 0; j < n; ++j) {
+        const int p = parent_of(s, static_cast<int>(j));
+        if (p < 0 || is_end_site(s.joints[j])) continue;
+        has_child[p] = true;
+        if (neck_child[p] < 0 && contains(lower(strip_namespace(s.joints[j].name)), "neck"))
+            neck_child[p] = static_cast<int>(j);
+    }
+    int last = neck;
+    for (std::size_t steps = 0; neck_child[last] >= 0 && steps < n; ++steps) last = neck_child[last];
+    return has_child[last] ? -1 : last;
+}
+
 int role_index(Role r) { return static_cast<int>(r); }
 
 }  // namespace
@@ -179,7 +258,7 @@ int role_index(Role r) { return static_cast<int>(r); }
 Side name_side(std::string_view joint_name) {
     bool left = false, right = false;
     for (const std::string& w : words_of(strip_namespace(joint_name))) {
-        const Side s = word_side(w);
+        const Side s = side_of_word(w).side;
         left |= s == Side::left;
         right |= s == Side::right;
     }
@@ -223,13 +302,14 @@ RigMapping map_rig(const Skeleton& skeleton, const RoleOverrides& overrides) {
         fixed[r] = true;
     }
 
-    const NamedJoints named = find_named_joints(skeleton);
+    const NamedJoints named = find_named_joints(skeleton, depths_of(skeleton));
     auto set = [&](Role role, int joint) {
         if (!fixed[role_index(role)]) m.joint[role_index(role)] = joint;
     };
 
-    // Each chain hangs from its end joint: a role takes its child role's
-    // final joint's parent, so overrides propagate up the chain.
+    // Each chain hangs from its end joint: a role takes the first joint of
+    // the bone above its child role's final joint (its parent on a plain
+    // rig), so overrides propagate up the chain.
     struct Chain {
         Role end, middle, top;
         const Shallowest& found;
@@ -242,13 +322,19 @@ RigMapping map_rig(const Skeleton& skeleton, const RoleOverrides& overrides) {
     };
     for (const Chain& c : chains) {
         set(c.end, c.found.joint);
-        set(c.middle, parent_of(skeleton, m[c.end]));
-        set(c.top, parent_of(skeleton, m[c.middle]));
+        set(c.middle, start_of_bone_above(skeleton, m[c.end]));
+        set(c.top, start_of_bone_above(skeleton, m[c.middle]));
     }
 
     set(Role::pelvis, lowest_common_ancestor(skeleton, m[Role::left_hip], m[Role::right_hip]));
-    set(Role::head, named.head.joint);
-    set(Role::neck, named.neck.joint >= 0 ? named.neck.joint : parent_of(skeleton, m[Role::head]));
+    const int leaf_neck = named.head.joint < 0 ? leaf_of_neck_chain(skeleton, named.neck.joint) : -1;
+    if (leaf_neck >= 0) {
+        set(Role::head, leaf_neck);
+        set(Role::neck, parent_of(skeleton, m[Role::head]));
+    } else {
+        set(Role::head, named.head.joint);
+        set(Role::neck, named.neck.joint >= 0 ? named.neck.joint : parent_of(skeleton, m[Role::head]));
+    }
     return m;
 }
 

@@ -1,6 +1,6 @@
 // Maps a skeleton's joints onto the fifteen roles by the structural rule of
-// METHOD §1: wrists and ankles by name, elbows/shoulders and knees/hips as their
-// parents, the pelvis as the hips' lowest common ancestor, head and neck as the
+// METHOD §1: wrists and ankles by name, elbows/shoulders and knees/hips above
+// them, the pelvis as the hips' lowest common ancestor, head and neck as the
 // shallowest joints so named. Users may override any role by joint name.
 //
 // Name matching is case-insensitive and ignores a namespace ("mixamorig:"
@@ -9,8 +9,21 @@
 //   neither may contain finger, thumb, index, middle, ring, pinky, toe or end.
 //   Of several candidates on one side the shallowest wins (the first in file
 //   order among equals), so raw CMU's lwrist beats its child lhand.
+//   elbow: the first joint of the bone above the wrist, shoulder: the first
+//   joint of the bone above the elbow (knee and hip alike). On a plain rig
+//   that is the parent and the grandparent; on a rig that splits a bone into
+//   a chain of joints (MakeHuman's upperarm01 -> upperarm02 -> lowerarm01 ->
+//   lowerarm02 -> wrist, or a ...Twist/...Roll/...Split joint in line), the
+//   consecutive joints of one bone count as one: same name once the side and
+//   the helper word are taken out, and a number or a helper word in one of
+//   the two names.
 //   head: the shallowest joint containing "head"; neck: the shallowest
-//   containing "neck", else the head's parent.
+//   containing "neck", else the head's parent. With no joint named head, when
+//   the chain of neck joints below the shallowest one ends in a leaf
+//   (LowerNeck -> Neck and nothing above, as ASF-converted files have), the
+//   head is that last neck joint and the neck its parent.
+// Depths come from one pass over the parent array (parents come first), so
+// the mapping is linear in the number of joints.
 // The side comes from the name (see name_side). Derived roles follow the final
 // value of the role they hang from: overriding left_wrist also moves
 // left_elbow and left_shoulder unless those are overridden too, and the

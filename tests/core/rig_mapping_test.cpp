@@ -284,6 +284,173 @@ TEST(MapRig, NeckFallsBackToTheHeadsParent) {
     EXPECT_EQ(at(s, m, Role::head), "Head");
 }
 
+// METHOD §1's first refinement: MakeHuman's default rig splits the upper arm,
+// forearm, thigh and shin into two joints each. Taking parents literally
+// would make lowerarm01 the shoulder and lowerarm02 the elbow.
+Skeleton makehuman() {
+    std::vector<std::pair<std::string, std::string>> rows = {
+        {"root", ""},          {"spine05", "root"},     {"spine04", "spine05"}, {"spine03", "spine04"},
+        {"spine02", "spine03"}, {"spine01", "spine02"}, {"neck01", "spine01"},  {"neck02", "neck01"},
+        {"neck03", "neck02"},  {"head", "neck03"},      {"*", "head"}};
+    for (const char* side : {"L", "R"}) {
+        const std::string s = std::string(".") + side;
+        const std::vector<std::pair<std::string, std::string>> limb = {
+            {"clavicle" + s, "spine01"},          {"shoulder01" + s, "clavicle" + s},
+            {"upperarm01" + s, "shoulder01" + s}, {"upperarm02" + s, "upperarm01" + s},
+            {"lowerarm01" + s, "upperarm02" + s}, {"lowerarm02" + s, "lowerarm01" + s},
+            {"wrist" + s, "lowerarm02" + s},      {"metacarpal1" + s, "wrist" + s},
+            {"finger1-1" + s, "metacarpal1" + s}, {"pelvis" + s, "root"},
+            {"upperleg01" + s, "pelvis" + s},     {"upperleg02" + s, "upperleg01" + s},
+            {"lowerleg01" + s, "upperleg02" + s}, {"lowerleg02" + s, "lowerleg01" + s},
+            {"foot" + s, "lowerleg02" + s},       {"toe1-1" + s, "foot" + s}};
+        rows.insert(rows.end(), limb.begin(), limb.end());
+    }
+    return rig(rows);
+}
+
+TEST(MapRig, SplitBonesOfMakeHumanCountAsOne) {
+    const Skeleton s = makehuman();
+    const RigMapping m = map_rig(s);
+    EXPECT_TRUE(m.complete()) << m.missing_text();
+    expect_mapping(s, m,
+                   {{Role::pelvis, "root"},            {Role::neck, "neck01"},
+                    {Role::head, "head"},              {Role::right_shoulder, "upperarm01.R"},
+                    {Role::right_elbow, "lowerarm01.R"}, {Role::right_wrist, "wrist.R"},
+                    {Role::left_shoulder, "upperarm01.L"}, {Role::left_elbow, "lowerarm01.L"},
+                    {Role::left_wrist, "wrist.L"},     {Role::right_hip, "upperleg01.R"},
+                    {Role::right_knee, "lowerleg01.R"}, {Role::right_ankle, "foot.R"},
+                    {Role::left_hip, "upperleg01.L"},  {Role::left_knee, "lowerleg01.L"},
+                    {Role::left_ankle, "foot.L"}});
+    // An overridden elbow takes the bone above it along: lowerarm02's own
+    // bone starts at lowerarm01, whose parent begins the upper arm's.
+    const RigMapping o = map_rig(s, {{Role::right_elbow, "lowerarm02.R"}});
+    EXPECT_EQ(at(s, o, Role::right_elbow), "lowerarm02.R");
+    EXPECT_EQ(at(s, o, Role::right_shoulder), "lowerarm01.R");
+}
+
+// Twist, roll and split helpers in line, with or without a number, before
+// or after the joint they belong to; helpers beside the chain change nothing.
+TEST(MapRig, HelperJointsInLineCountAsOneBone) {
+    const Skeleton s = rig({{"Hips", ""},
+                            {"Spine", "Hips"},
+                            {"Neck", "Spine"},
+                            {"Head", "Neck"},
+                            {"LeftShoulder", "Spine"},
+                            {"LeftArm", "LeftShoulder"},
+                            {"LeftArmRoll", "LeftArm"},
+                            {"LeftForeArm", "LeftArmRoll"},
+                            {"LeftForeArmTwist", "LeftForeArm"},
+                            {"LeftForeArmTwist1", "LeftForeArmTwist"},
+                            {"LeftHand", "LeftForeArmTwist1"},
+                            {"RightShoulder", "Spine"},
+                            {"RightArm", "RightShoulder"},
+                            {"RightArmTwist", "RightArm"},  // beside the chain
+                            {"RightForeArm", "RightArm"},
+                            {"RightHand", "RightForeArm"},
+                            {"CC_Base_L_Thigh", "Hips"},
+                            {"CC_Base_L_ThighSplit", "CC_Base_L_Thigh"},
+                            {"CC_Base_L_Calf", "CC_Base_L_ThighSplit"},
+                            {"CC_Base_L_CalfTwist01", "CC_Base_L_Calf"},
+                            {"CC_Base_L_Foot", "CC_Base_L_CalfTwist01"},
+                            {"RightUpLeg", "Hips"},
+                            {"RightLegRoll", "RightUpLeg"},  // a helper above its bone's first joint
+                            {"RightLeg", "RightLegRoll"},
+                            {"RightFoot", "RightLeg"}});
+    const RigMapping m = map_rig(s);
+    EXPECT_TRUE(m.complete()) << m.missing_text();
+    EXPECT_EQ(at(s, m, Role::left_elbow), "LeftForeArm");
+    EXPECT_EQ(at(s, m, Role::left_shoulder), "LeftArm");
+    EXPECT_EQ(at(s, m, Role::right_elbow), "RightForeArm");
+    EXPECT_EQ(at(s, m, Role::right_shoulder), "RightArm");
+    EXPECT_EQ(at(s, m, Role::left_knee), "CC_Base_L_Calf");
+    EXPECT_EQ(at(s, m, Role::left_hip), "CC_Base_L_Thigh");
+    EXPECT_EQ(at(s, m, Role::right_knee), "RightLegRoll");
+    EXPECT_EQ(at(s, m, Role::right_hip), "RightUpLeg");
+}
+
+// Numbers alone, or side alone, do not make two bones one.
+TEST(MapRig, DifferentBonesStayApart) {
+    const Skeleton s = rig({{"Bip01 Pelvis", ""},
+                            {"Bip01 Spine", "Bip01 Pelvis"},
+                            {"Bip01 Neck", "Bip01 Spine"},
+                            {"Bip01 Head", "Bip01 Neck"},
+                            {"Bip01 L UpperArm", "Bip01 Spine"},
+                            {"Bip01 L Forearm", "Bip01 L UpperArm"},
+                            {"Bip01 L Hand", "Bip01 L Forearm"},
+                            {"arm", "Bip01 Spine"},  // the same name but for the side, unmarked
+                            {"arm_r", "arm"},
+                            {"hand_r", "arm_r"},
+                            {"Bip01 R Thigh", "Bip01 Pelvis"},
+                            {"Bip01 R Calf", "Bip01 R Thigh"},
+                            {"Bip01 R Foot", "Bip01 R Calf"}});
+    const RigMapping m = map_rig(s);
+    EXPECT_EQ(at(s, m, Role::left_elbow), "Bip01 L Forearm");
+    EXPECT_EQ(at(s, m, Role::left_shoulder), "Bip01 L UpperArm");
+    EXPECT_EQ(at(s, m, Role::right_elbow), "arm_r");
+    EXPECT_EQ(at(s, m, Role::right_shoulder), "arm");
+    EXPECT_EQ(at(s, m, Role::right_knee), "Bip01 R Calf");
+    EXPECT_EQ(at(s, m, Role::right_hip), "Bip01 R Thigh");
+}
+
+// METHOD §1's second refinement: ASF-converted files end the neck in a leaf.
+TEST(MapRig, LeafNeckIsTheHead) {
+    const Skeleton s = rig({{"hip", ""},           {"lowerback", "hip"},   {"thorax", "lowerback"},
+                            {"LowerNeck", "thorax"}, {"Neck", "LowerNeck"}, {"*", "Neck"},
+                            {"lclavicle", "thorax"}, {"lhumerus", "lclavicle"}, {"lradius", "lhumerus"},
+                            {"lwrist", "lradius"},   {"rclavicle", "thorax"}, {"rhumerus", "rclavicle"},
+                            {"rradius", "rhumerus"}, {"rwrist", "rradius"},  {"lfemur", "hip"},
+                            {"ltibia", "lfemur"},    {"lfoot", "ltibia"},    {"rfemur", "hip"},
+                            {"rtibia", "rfemur"},    {"rfoot", "rtibia"}});
+    const RigMapping m = map_rig(s);
+    EXPECT_TRUE(m.complete()) << m.missing_text();
+    EXPECT_EQ(at(s, m, Role::head), "Neck");
+    EXPECT_EQ(at(s, m, Role::neck), "LowerNeck");
+
+    // One neck joint, a leaf: the head, and the neck is what it hangs from.
+    const Skeleton one = rig({{"Hips", ""}, {"Chest", "Hips"}, {"Neck", "Chest"}});
+    const RigMapping n = map_rig(one);
+    EXPECT_EQ(at(one, n, Role::head), "Neck");
+    EXPECT_EQ(at(one, n, Role::neck), "Chest");
+
+    // A neck chain that goes on into a joint of another name is no head.
+    const Skeleton on = rig({{"Hips", ""}, {"Neck", "Hips"}, {"Neck1", "Neck"}, {"Skull", "Neck1"}});
+    EXPECT_EQ(at(on, map_rig(on), Role::head), "");
+    EXPECT_EQ(at(on, map_rig(on), Role::neck), "Neck");
+
+    // With a joint named head, the rule is the plain one.
+    const Skeleton headed = rig({{"Hips", ""}, {"Neck", "Hips"}, {"Neck1", "Neck"}, {"Head", "Hips"}});
+    EXPECT_EQ(at(headed, map_rig(headed), Role::head), "Head");
+    EXPECT_EQ(at(headed, map_rig(headed), Role::neck), "Neck");
+
+    // An overridden head takes the neck along.
+    const RigMapping o = map_rig(s, {{Role::head, "thorax"}});
+    EXPECT_EQ(at(s, o, Role::head), "thorax");
+    EXPECT_EQ(at(s, o, Role::neck), "lowerback");
+}
+
+// Depths come from one pass over the parents: a chain of 200,000 joints maps
+// (the time is measured in bench/deep_chain.sh, not here).
+TEST(MapRig, DeepChainMapsByDepth) {
+    std::vector<std::pair<std::string, std::string>> rows = {{"Hips", ""}};
+    std::string above = "Hips";
+    for (int i = 0; i < 200000; ++i) {
+        const std::string name = "link" + std::to_string(i);
+        rows.emplace_back(name, above);
+        above = name;
+    }
+    // A left hand at the bottom of the chain and a shallower one beside it.
+    rows.push_back({"LeftForeArm", above});
+    rows.push_back({"LeftHand", "LeftForeArm"});
+    rows.push_back({"LeftArm2", "Hips"});
+    rows.push_back({"LeftForeArm2", "LeftArm2"});
+    rows.push_back({"LeftHand2", "LeftForeArm2"});
+    const Skeleton s = rig(rows);
+    const RigMapping m = map_rig(s);
+    EXPECT_EQ(at(s, m, Role::left_wrist), "LeftHand2");
+    EXPECT_EQ(at(s, m, Role::left_elbow), "LeftForeArm2");
+    EXPECT_EQ(at(s, m, Role::left_shoulder), "LeftArm2");
+}
+
 TEST(MapRig, MissingLeftFootIsReported) {
     Skeleton s = daz();
     // Rename the left foot so that nothing on the left qualifies as an ankle.
