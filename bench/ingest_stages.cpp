@@ -76,7 +76,7 @@ void add_since(const Stamp& start, Elapsed& total) {
 // Counts what the pipeline hands over, so that none of it is optimised away.
 class CountingSink final : public ClipSink {
 public:
-    void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&) override {}
+    void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&, UpAxis) override {}
     void frame(long, const double* values, const BoneFrame* features,
                const std::array<PartKey, kPartCount>* keys) override {
         checksum += values[0];

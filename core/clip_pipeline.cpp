@@ -5,6 +5,8 @@
 
 #include "kinematics.h"
 #include "sha256.h"
+#include "straight_limbs.h"
+#include "up_axis_detection.h"
 
 namespace posesketch {
 
@@ -58,34 +60,47 @@ ClipIndexer::ClipIndexer(const IndexConfig& config, UpAxis up, double frame_time
 ClipSummary process_clip(ByteSource& source, const std::string& display_path,
                          const ClipOptions& options, ClipSink& sink) {
     HashingSource hashing(source);
-    BvhReader reader(hashing, display_path);
+    BvhReader reader(hashing, display_path, options.limits);
     const Skeleton& skeleton = reader.read_header();
     const MotionHeader motion = reader.motion();
     const RigMapping mapping = map_rig(skeleton, options.role_overrides);
     const bool indexed = mapping.complete();
-
-    sink.begin_clip(skeleton, mapping, motion);
+    std::vector<ClipWarning> warnings;
 
     std::vector<double> values(static_cast<std::size_t>(skeleton.channel_count));
     long frame = 0;
+    SkeletonUp skeleton_up{up_axis_of_rest_pose(skeleton, mapping), "rest pose"};
     if (indexed) {
         const KinematicChain chain = needed_joints(skeleton, mapping);
         ForwardKinematics kinematics(chain.skeleton);
         std::vector<glm::dvec3> world;
-        ClipIndexer index(options.index, options.up, motion.frame_time, [&sink](const Segment& s) { sink.segment(s); });
+        // When the rest pose shows no up axis, the first frame is read now to
+        // tell it, and indexed first below.
+        bool have_row = false;
+        if (!skeleton_up.axis && (have_row = reader.next_frame(values.data()))) {
+            kinematics.solve(values.data(), world);
+            skeleton_up = {up_axis_of_pose(chain.mapping, world), "first frame"};
+        }
+        const UpAxis up = choose_up_axis(options.up, skeleton_up, indexed, warnings);
+        sink.begin_clip(skeleton, mapping, motion, up);
+
+        ClipIndexer index(options.index, up, motion.frame_time, [&sink](const Segment& s) { sink.segment(s); });
+        StraightLimbCheck straight;
         BoneFrame features;
-        while (reader.next_frame(values.data())) {
+        for (; have_row || reader.next_frame(values.data()); have_row = false) {
             kinematics.solve(values.data(), world);
             // The front of frame n-1 stands in when frame n's hips give none.
-            features = extract_bone_frame(chain.mapping, world, options.up,
-                                          frame > 0 ? &features.root_vector : nullptr);
+            features = extract_bone_frame(chain.mapping, world, up, frame > 0 ? &features.root_vector : nullptr);
+            straight.add_frame(features);
             index.add_frame(features, [&](const std::array<PartKey, kPartCount>& keys) {
                 sink.frame(frame, values.data(), &features, &keys);
             });
             ++frame;
         }
         index.finish();
+        straight.report(skeleton, mapping, warnings);
     } else {
+        sink.begin_clip(skeleton, mapping, motion, choose_up_axis(options.up, skeleton_up, indexed, warnings));
         while (reader.next_frame(values.data())) {
             sink.frame(frame, values.data(), nullptr, nullptr);
             ++frame;
@@ -98,6 +113,8 @@ ClipSummary process_clip(ByteSource& source, const std::string& display_path,
     summary.byte_size = hashing.bytes();
     summary.frame_count = frame;
     summary.indexed = indexed;
+    summary.warnings = reader.warnings();
+    summary.warnings.insert(summary.warnings.end(), warnings.begin(), warnings.end());
     sink.end_clip(summary);
     return summary;
 }

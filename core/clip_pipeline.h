@@ -1,16 +1,21 @@
 // The one ingest path: parse a BVH stream, solve kinematics, extract the bone
 // vectors, key every part and cut segments, and hand each result to a sink.
 // posesketch-load and bvh_import() both run this; only their sinks differ
-// (the SQLite writer, or a queue feeding it from another thread).
+// (the SQLite writer, or a queue feeding it from another thread). What the
+// reader and the pipeline accept with a warning reaches the sink in the
+// clip's summary, so that every ingest path reports the same warnings.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "body_frame.h"
 #include "bvh_reader.h"
 #include "byte_source.h"
+#include "clip_warning.h"
 #include "index_config.h"
 #include "part_keys.h"
 #include "rig_mapping.h"
@@ -21,9 +26,10 @@
 namespace posesketch {
 
 struct ClipOptions {
-    UpAxis up = UpAxis::y;
+    std::optional<UpAxis> up;  // forced; nullopt: told from the skeleton (up_axis_detection.h)
     RoleOverrides role_overrides;
     IndexConfig index;
+    BvhLimits limits;
 };
 
 struct ClipSummary {
@@ -31,13 +37,16 @@ struct ClipSummary {
     std::uint64_t byte_size = 0;
     long frame_count = 0;
     bool indexed = false;      // every role mapped: vectors, keys and segments produced
+    // The reader's (in file order), then the pipeline's (up axis, straight limbs).
+    std::vector<ClipWarning> warnings;
 };
 
 class ClipSink {
 public:
     virtual ~ClipSink() = default;
-    virtual void begin_clip(const Skeleton& skeleton, const RigMapping& mapping,
-                            const MotionHeader& motion) = 0;
+    // up: the axis the features use, forced or detected.
+    virtual void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                            UpAxis up) = 0;
     // features and keys are null when the skeleton is not indexed.
     virtual void frame(long index, const double* values, const BoneFrame* features,
                        const std::array<PartKey, kPartCount>* keys) = 0;

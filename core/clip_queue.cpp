@@ -25,6 +25,7 @@ struct ClipStart {
     Skeleton skeleton;
     RigMapping mapping;
     MotionHeader motion;
+    UpAxis up;
 };
 
 constexpr std::size_t kKeyBytes = sizeof(std::array<PartKey, kPartCount>);
@@ -48,9 +49,10 @@ class ClipQueue::Producer final : public ClipSink {
 public:
     Producer(ClipQueue& queue, std::size_t batch_bytes) : queue_(queue), batch_bytes_(batch_bytes) {}
 
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                    UpAxis up) override {
         channel_count_ = skeleton.channel_count;
-        current().start = std::make_unique<ClipStart>(ClipStart{skeleton, mapping, motion});
+        current().start = std::make_unique<ClipStart>(ClipStart{skeleton, mapping, motion, up});
         current().events.push_back(Event{EventKind::begin});
     }
 
@@ -191,7 +193,7 @@ void ClipQueue::replay(EncodedClipSink& target, const std::function<bool(const s
                     }
                     case EventKind::begin:
                         start = std::move(batch->start);
-                        target.begin_clip(start->skeleton, start->mapping, start->motion);
+                        target.begin_clip(start->skeleton, start->mapping, start->motion, start->up);
                         break;
                     case EventKind::frame: {
                         const char* bytes = batch->bytes.data() + event.offset;

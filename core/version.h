@@ -3,5 +3,5 @@ namespace posesketch {
 // The library's version, also returned by SQL's posesketch_version().
 const char* version();
 // The database schema version this build reads and writes (sql/schema.sql).
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 }  // namespace posesketch

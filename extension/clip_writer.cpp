@@ -89,9 +89,9 @@ void ClipWriter::start(const ClipIdentity& identity) {
     frame_time_ = 0.0;
 }
 
-std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping) {
+std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping, UpAxis up_axis) {
     const std::string signature = skeleton.signature();
-    const char* up = up_axis_name(identity_.up);
+    const char* up = up_axis_name(up_axis);
     Statement find(db_,
                    "SELECT skeleton_id FROM skeletons WHERE signature = ? AND up_axis = ? AND role_overrides = ?");
     find.bind_text(1, signature).bind_text(2, up).bind_text(3, identity_.role_overrides_json);
@@ -153,10 +153,11 @@ std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const
     return id;
 }
 
-void ClipWriter::begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) {
+void ClipWriter::begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                            UpAxis up) {
     channel_count_ = skeleton.channel_count;
     frame_time_ = motion.frame_time;
-    skeleton_id_ = find_or_insert_skeleton(skeleton, mapping);
+    skeleton_id_ = find_or_insert_skeleton(skeleton, mapping, up);
 }
 
 void ClipWriter::frame(long index, const double* values, const BoneFrame* features,
@@ -246,6 +247,19 @@ void ClipWriter::end_clip(const ClipSummary& summary) {
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));
     insert.bind(6, static_cast<std::int64_t>(summary.frame_count)).bind(7, frame_time_).bind(8, skeleton_id_);
     insert.run();
+    if (!summary.warnings.empty()) {
+        Statement warning(db_, "INSERT INTO clip_warnings(clip_id, seq, kind, line, message) VALUES (?, ?, ?, ?, ?)");
+        for (std::size_t i = 0; i < summary.warnings.size(); ++i) {
+            const ClipWarning& w = summary.warnings[i];
+            warning.bind(1, identity_.clip_id).bind(2, static_cast<std::int64_t>(i)).bind_text(3, warning_kind_name(w.kind));
+            if (w.line > 0)
+                warning.bind(4, static_cast<std::int64_t>(w.line));
+            else
+                warning.bind_null(4);
+            warning.bind_text(5, w.message);
+            warning.run();
+        }
+    }
     if (progress_) progress_(frames_written_);
 }
 
@@ -259,7 +273,7 @@ void ClipWriter::delete_clip(std::int64_t clip_id) {
     }
     for (const char* sql : {"DELETE FROM frames WHERE clip_id = ?", "DELETE FROM frame_vectors WHERE clip_id = ?",
                             "DELETE FROM frame_keys WHERE clip_id = ?", "DELETE FROM segments WHERE clip_id = ?",
-                            "DELETE FROM clips WHERE clip_id = ?"}) {
+                            "DELETE FROM clip_warnings WHERE clip_id = ?", "DELETE FROM clips WHERE clip_id = ?"}) {
         Statement remove(db_, sql);
         remove.bind(1, clip_id);
         remove.run();

@@ -1,7 +1,7 @@
 // Writes one clip's rows as its events stream in: the skeleton (shared by
 // every clip of the same rig, up axis and role overrides), its joints and
 // roles, each frame's channels, vectors and keys, the segments, and last the
-// clips row. Statements are prepared once and reused for every clip; the
+// clips row and the clip's warnings. Statements are prepared once and reused for every clip; the
 // caller owns the transaction.
 #pragma once
 
@@ -31,7 +31,6 @@ struct ClipIdentity {
     std::int64_t clip_id = 0;
     std::string name;
     std::string source_path;
-    UpAxis up = UpAxis::y;
     std::string role_overrides_json = "{}";  // canonical (role_overrides_to_json)
 };
 
@@ -44,7 +43,8 @@ public:
     // Called with the clip's frame count every few thousand frames.
     void set_progress(std::function<void(long frames)> progress) { progress_ = std::move(progress); }
 
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) override;
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                    UpAxis up) override;
     void frame(long index, const double* values, const BoneFrame* features,
                const std::array<PartKey, kPartCount>* keys) override;
     void encoded_frame(long index, std::string_view channels, const unsigned char* vectors,
@@ -72,7 +72,7 @@ private:
     // Queues a frame whose channel blob ends pending_bytes_ from channels_offset on.
     void add_pending(long index, std::size_t channels_offset, const unsigned char* vectors,
                      const std::array<PartKey, kPartCount>* keys);
-    std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping);
+    std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping, UpAxis up);
     void write_pending();
     void write_pending_one_by_one();
 

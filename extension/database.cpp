@@ -8,10 +8,49 @@ namespace posesketch {
 
 namespace {
 
+// Version 3 is this version without clip_warnings: readers take it as it
+// is, and a writer adds the table.
+constexpr int kUpgradableVersion = 3;
+
 void rollback(sqlite3* db) {
     // Best effort: when SQLite has already rolled the transaction back itself,
     // the savepoint is gone and there is nothing left to undo.
     sqlite3_exec(db, "ROLLBACK TO posesketch_schema; RELEASE posesketch_schema;", nullptr, nullptr, nullptr);
+}
+
+// The stored schema_version, -1 when it is not an integer.
+std::int64_t stored_version(sqlite3* db) {
+    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'");
+    if (!query.step()) throw SchemaError("database has posesketch_meta but no schema_version");
+    const bool integer = sqlite3_column_type(query.get(), 0) == SQLITE_INTEGER;
+    const std::int64_t version = integer ? query.column_int64(0) : -1;
+    query.reset();
+    return version;
+}
+
+// CREATE TABLE clip_warnings(...) as sql/schema.sql writes it, so that an
+// upgraded database holds the very table a new one does.
+std::string clip_warnings_sql() {
+    const std::string schema = kSchemaSql;
+    const std::size_t start = schema.find("CREATE TABLE clip_warnings(");
+    const std::size_t end = schema.find(';', start);
+    if (start == std::string::npos || end == std::string::npos)
+        throw SchemaError("schema.sql has no CREATE TABLE clip_warnings");
+    return schema.substr(start, end - start + 1);
+}
+
+void upgrade_from_version_3(sqlite3* db) {
+    exec_sql(db, "SAVEPOINT posesketch_schema");
+    try {
+        exec_sql(db, clip_warnings_sql().c_str());
+        exec_sql(db, ("UPDATE posesketch_meta SET value = " + std::to_string(kSchemaVersion) +
+                      " WHERE key = 'schema_version'")
+                         .c_str());
+        exec_sql(db, "RELEASE posesketch_schema");
+    } catch (const SqliteError& e) {
+        rollback(db);
+        throw SchemaError(std::string("cannot upgrade the posesketch schema from version 3: ") + e.what());
+    }
 }
 
 }  // namespace
@@ -31,7 +70,7 @@ void check_schema(sqlite3* db) {
     const std::string text = query.column_text(0);
     const std::int64_t version = query.column_int64(0);
     query.reset();
-    if (!integer || version != kSchemaVersion)
+    if (!integer || (version != kSchemaVersion && version != kUpgradableVersion))
         throw SchemaError("database schema version " + text + ", this posesketch reads version " +
                           std::to_string(kSchemaVersion) +
                           (integer && version < kSchemaVersion ? " (import the clips again into a new database)" : ""));
@@ -60,6 +99,7 @@ void ensure_schema(sqlite3* db) {
         }
     }
     check_schema(db);
+    if (stored_version(db) == kUpgradableVersion) upgrade_from_version_3(db);
 }
 
 std::string read_index_config_json(sqlite3* db) {

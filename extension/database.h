@@ -20,11 +20,14 @@ public:
 bool has_schema(sqlite3* db);
 
 // Throws SchemaError: "database schema version N, this posesketch reads
-// version 1", or "no posesketch schema in this database" when it has none.
+// version 4", or "no posesketch schema in this database" when it has none.
+// Version 3 is read as it is: it is version 4 without clip_warnings, which
+// only imports write.
 void check_schema(sqlite3* db);
 
 // Creates the schema (sql/schema.sql and the default index settings) when the
-// database has none, switching a new file to WAL; then check_schema().
+// database has none, switching a new file to WAL; upgrades a version-3
+// database in place (creates clip_warnings); then check_schema().
 void ensure_schema(sqlite3* db);
 
 // The settings the index was built with (posesketch_meta 'index_config');

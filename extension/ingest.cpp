@@ -27,9 +27,10 @@ public:
     // The old clip has already been removed after an early hash.
     void content_checked() { checked_ = true; }
 
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                    UpAxis up) override {
         result.missing_roles = mapping.missing_text();
-        writer_.begin_clip(skeleton, mapping, motion);
+        writer_.begin_clip(skeleton, mapping, motion, up);
     }
     void frame(long index, const double* values, const BoneFrame* features,
                const std::array<PartKey, kPartCount>* keys) override {
@@ -51,6 +52,7 @@ public:
         result.imported = true;
         result.frame_count = summary.frame_count;
         result.indexed = summary.indexed;
+        result.warnings = summary.warnings;
         ended = true;
     }
 
@@ -109,6 +111,7 @@ ClipOptions Ingester::clip_options(const IngestOptions& options) const {
     clip.up = options.up;
     clip.role_overrides = options.roles;
     clip.index = config_;
+    clip.limits = options.limits;
     return clip;
 }
 
@@ -144,7 +147,6 @@ IngestResult Ingester::ingest(const std::string& path, const IngestOptions& opti
     ClipIdentity identity;
     identity.name = options.name.empty() ? clip_name_for_path(path) : options.name;
     identity.source_path = path;
-    identity.up = options.up;
 
     IngestResult skipped;
     bool skip = false;

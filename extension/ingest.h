@@ -11,8 +11,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "clip_pipeline.h"
 #include "clip_queue.h"
@@ -23,10 +25,11 @@
 namespace posesketch {
 
 struct IngestOptions {
-    UpAxis up = UpAxis::y;
+    std::optional<UpAxis> up;  // forced; nullopt ("auto"): told from the skeleton
     RoleOverrides roles;
     bool replace = false;
     std::string name;  // the clip's name; empty: the file name without ".bvh"
+    BvhLimits limits;
 };
 
 struct IngestResult {
@@ -35,6 +38,7 @@ struct IngestResult {
     long frame_count = 0;
     bool indexed = false;
     std::string missing_roles;  // "left_knee, left_ankle" when not indexed
+    std::vector<ClipWarning> warnings;  // of an imported clip, as stored in clip_warnings
 };
 
 // Every failure to ingest one file; what() reads "path:line: reason" for

@@ -10,6 +10,7 @@
 #include "ingest.h"
 #include "reindex.h"
 #include "sqlite_api.h"
+#include "up_axis_detection.h"
 #include "version.h"
 
 namespace posesketch {
@@ -39,7 +40,15 @@ const char* const kCallFromSelect =
     ": cannot run inside a statement that writes (INSERT ... SELECT, UPDATE, ...); call it from a SELECT "
     "and store its result with a statement of its own";
 
-// {"up": "z", "replace": true, "roles": {...}, "name": "..."}
+// A limit on the hierarchy (BvhLimits): a whole number from 1 up.
+long parse_limit(const std::string& key, const nlohmann::json& value) {
+    if (!value.is_number_integer() || value.get<long long>() < 1 || value.get<long long>() > 1000000000)
+        throw std::invalid_argument(key + ": expected a whole number from 1 to 1000000000, got " + value.dump());
+    return static_cast<long>(value.get<long long>());
+}
+
+// {"up": "auto"|"y"|"z", "replace": true, "roles": {...}, "name": "...",
+//  "max_joints": N, "max_depth": N}
 IngestOptions parse_import_options(const std::string& text) {
     IngestOptions options;
     nlohmann::json doc;
@@ -51,9 +60,8 @@ IngestOptions parse_import_options(const std::string& text) {
     if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + doc.dump());
     for (const auto& [key, value] : doc.items()) {
         if (key == "up") {
-            const auto up = value.is_string() ? up_axis_from_name(value.get<std::string>()) : std::nullopt;
-            if (!up) throw std::invalid_argument("up: expected \"y\" or \"z\", got " + value.dump());
-            options.up = *up;
+            if (!value.is_string() || !parse_up_setting(value.get<std::string>(), options.up))
+                throw std::invalid_argument("up: expected \"auto\", \"y\" or \"z\", got " + value.dump());
         } else if (key == "replace") {
             if (!value.is_boolean()) throw std::invalid_argument("replace: expected true or false, got " + value.dump());
             options.replace = value.get<bool>();
@@ -65,8 +73,13 @@ IngestOptions parse_import_options(const std::string& text) {
             if (!value.is_string() || value.get<std::string>().empty())
                 throw std::invalid_argument("name: expected a non-empty string, got " + value.dump());
             options.name = value.get<std::string>();
+        } else if (key == "max_joints") {
+            options.limits.max_joints = parse_limit(key, value);
+        } else if (key == "max_depth") {
+            options.limits.max_depth = parse_limit(key, value);
         } else {
-            throw std::invalid_argument("unknown option '" + key + "' (expected up, replace, roles or name)");
+            throw std::invalid_argument("unknown option '" + key +
+                                        "' (expected up, replace, roles, name, max_joints or max_depth)");
         }
     }
     return options;

@@ -24,6 +24,7 @@ struct Tally {
         } else if (result->imported) {
             ++totals.imported;
             totals.frames += result->frame_count;
+            totals.warnings += static_cast<long>(result->warnings.size());
         } else {
             ++totals.skipped;
         }

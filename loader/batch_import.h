@@ -17,7 +17,8 @@ struct BatchTotals {
     long imported = 0;
     long skipped = 0;
     long failed = 0;
-    long frames = 0;  // of the clips imported
+    long frames = 0;    // of the clips imported
+    long warnings = 0;  // of the clips imported
 };
 
 struct BatchCallbacks {

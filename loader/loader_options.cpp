@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "up_axis_detection.h"
+
 namespace posesketch {
 
 namespace {
@@ -18,6 +20,17 @@ int parse_jobs(const std::string& text) {
     return jobs;
 }
 
+constexpr long kMostLimit = 1000000000;
+
+long parse_limit(const char* option, const std::string& text) {
+    long value = -1;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || value < 1 || value > kMostLimit)
+        throw UsageError(std::string(option) + ": expected a whole number from 1 to " + std::to_string(kMostLimit) +
+                         ", got '" + text + "'");
+    return value;
+}
+
 }  // namespace
 
 const char* loader_usage() {
@@ -29,11 +42,18 @@ const char* loader_usage() {
            "  --replace        re-import files whose content is already imported\n"
            "  --jobs N         parse with N threads while one thread writes (default 1;\n"
            "                   0 parses on the writing thread)\n"
-           "  --up y|z         the files' up axis (default y)\n"
+           "  --up auto|y|z    the files' up axis; auto (the default) tells it from each\n"
+           "                   skeleton, y or z forces it (with a warning where the\n"
+           "                   skeleton disagrees)\n"
            "  --roles FILE     JSON {\"role\": \"joint name\"} overriding the rig mapping\n"
            "  --reindex JSON   rebuild the index with new settings, e.g.\n"
            "                   '{\"torso\": {\"vertical_deg\": 30}}' (no files needed)\n"
+           "  --max-joints N   refuse a hierarchy of more than N joints, End Sites\n"
+           "                   included (default 10000)\n"
+           "  --max-depth N    refuse a joint more than N levels below ROOT (default 1000)\n"
            "  --quiet          print only errors\n"
+           "A file accepted with something odd in it is imported and the oddity printed\n"
+           "as path:line: warning: ... (stored in the table clip_warnings).\n"
            "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
            "(each failure is printed as path:line: reason), 2 for a bad command line.\n";
 }
@@ -64,9 +84,11 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             options.jobs = parse_jobs(arg.substr(7));
         } else if (arg == "--up") {
             const std::string up = value("--up");
-            const auto axis = up_axis_from_name(up);
-            if (!axis) throw UsageError("--up: expected y or z, got '" + up + "'");
-            options.up = *axis;
+            if (!parse_up_setting(up, options.up)) throw UsageError("--up: expected auto, y or z, got '" + up + "'");
+        } else if (arg == "--max-joints") {
+            options.limits.max_joints = parse_limit("--max-joints", value("--max-joints"));
+        } else if (arg == "--max-depth") {
+            options.limits.max_depth = parse_limit("--max-depth", value("--max-depth"));
         } else if (arg == "--roles") {
             options.roles_file = value("--roles");
         } else if (arg == "--reindex") {

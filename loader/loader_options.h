@@ -1,11 +1,13 @@
 // The command line of posesketch-load.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "body_frame.h"
+#include "bvh_reader.h"
 
 namespace posesketch {
 
@@ -14,7 +16,8 @@ struct LoaderOptions {
     std::vector<std::string> paths;  // files and directories, as given
     bool replace = false;
     int jobs = 1;                    // parser threads; 0 parses on the writer thread
-    UpAxis up = UpAxis::y;
+    std::optional<UpAxis> up;        // --up y|z; nullopt (--up auto): told from each skeleton
+    BvhLimits limits;                // --max-joints, --max-depth
     std::string roles_file;          // JSON {role: joint name}, empty for none
     std::string reindex_json;        // non-empty: re-index instead of importing
     bool reindex = false;

@@ -69,6 +69,7 @@ int run_reindex(sqlite3* db, const LoaderOptions& options) {
 int run_import(sqlite3* db, const LoaderOptions& options) {
     IngestOptions ingest;
     ingest.up = options.up;
+    ingest.limits = options.limits;
     ingest.replace = options.replace;
     if (!options.roles_file.empty()) ingest.roles = parse_role_overrides(read_text_file(options.roles_file));
 
@@ -84,10 +85,14 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
         if (!result) {
             progress.clear();
             std::fprintf(stderr, "%s\n", error.c_str());
-        } else if (result->imported && !result->indexed && !options.quiet) {
-            progress.clear();
-            std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
+            return;
         }
+        if (options.quiet || !result->imported || (result->warnings.empty() && result->indexed)) return;
+        progress.clear();
+        for (const ClipWarning& warning : result->warnings)
+            std::fprintf(stderr, "%s\n", warning_text(path, warning).c_str());
+        if (!result->indexed)
+            std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
     };
     callbacks.progress = [&](long files_done, long frames) { progress.update(files_done, frames); };
 
@@ -104,9 +109,13 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     totals.failed += static_cast<long>(list.errors.size());
+    // The warnings' count only when there are some, so that a clean run's
+    // summary reads as it always has.
+    const std::string warned = totals.warnings ? ", warnings " + std::to_string(totals.warnings) : std::string();
     if (!options.quiet)
-        std::printf("imported %ld, skipped %ld, failed %ld (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
-                    totals.skipped, totals.failed, totals.frames, seconds, seconds > 0 ? totals.frames / seconds : 0.0);
+        std::printf("imported %ld, skipped %ld, failed %ld%s (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
+                    totals.skipped, totals.failed, warned.c_str(), totals.frames, seconds,
+                    seconds > 0 ? totals.frames / seconds : 0.0);
     return totals.failed > 0 ? kExitFailed : 0;
 }
 

@@ -1,19 +1,21 @@
--- posesketch database schema, version 3 (2 added segments.directions; 3 keeps
--- their cell 0 for a bone without a direction, which the shape score reads).
+-- posesketch database schema, version 4 (2 added segments.directions; 3 keeps
+-- their cell 0 for a bone without a direction, which the shape score reads;
+-- 4 adds clip_warnings, and nothing else: a version-3 database is read as it
+-- is, and upgraded in place by the first import into it).
 --
 -- Storage (what came from the BVH files), features (derived vectors, checkable
 -- against forward kinematics) and index (keys and segments, rebuilt by
 -- posesketch_reindex) are kept in separate tables, as FTS5 keeps storage,
 -- index and query apart. The extension creates this schema in an empty
--- database and refuses a database whose schema_version differs.
+-- database and refuses a database of any other schema_version than 3 or 4.
 
 CREATE TABLE posesketch_meta(
   key   TEXT PRIMARY KEY,
   value ANY
 ) WITHOUT ROWID;
--- Rows: ('schema_version', 3), inserted below; ('index_config', canonical JSON of the settings
+-- Rows: ('schema_version', 4), inserted below; ('index_config', canonical JSON of the settings
 -- the current index was built with: cell sizes, min segment duration, polar cap).
-INSERT INTO posesketch_meta VALUES ('schema_version', 3);
+INSERT INTO posesketch_meta VALUES ('schema_version', 4);
 
 -- Fixed vocabularies, so that SQL can name what the index stores as numbers.
 CREATE TABLE parts(
@@ -74,6 +76,22 @@ CREATE TABLE clips(
   skeleton_id INTEGER NOT NULL REFERENCES skeletons
 );
 CREATE INDEX clips_by_byte_size ON clips(byte_size);
+
+-- What an import accepted but found odd in a clip, in the order
+-- posesketch-load prints them ("path:line: warning: message"). kind is one of
+-- 'named_end_site' (a name after End Site, ignored), 'extra_frame_row' (one row
+-- more than Frames: announces, ignored), 'up_axis' (a forced up axis the
+-- skeleton disagrees with, or one it cannot tell), 'straight_limb' (an arm or
+-- leg whose two bones stay in line in nearly every frame: check the rig
+-- mapping). The version-3 upgrade creates this table from this statement.
+CREATE TABLE clip_warnings(
+  clip_id INTEGER NOT NULL,
+  seq     INTEGER NOT NULL,                 -- 0-based, the order they were found in
+  kind    TEXT NOT NULL,
+  line    INTEGER,                          -- line of the file, NULL for the whole clip
+  message TEXT NOT NULL,
+  PRIMARY KEY (clip_id, seq)
+) WITHOUT ROWID;
 
 -- Raw channel values of every frame, exactly as parsed, so that a frame range
 -- can be exported again (posesketch_frame_values(channels) gives them as a

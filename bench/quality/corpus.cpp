@@ -54,8 +54,8 @@ class CorpusSink final : public ClipSink {
 public:
     explicit CorpusSink(CorpusClip& clip) : clip_(clip) {}
 
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping,
-                    const MotionHeader& motion) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                    UpAxis) override {
         mapping_ = mapping;
         clip_.frame_time = motion.frame_time;
         if (mapping.complete()) kinematics_ = std::make_unique<ForwardKinematics>(skeleton);

@@ -3,6 +3,9 @@
 #include "clip_pipeline.h"
 
 #include <map>
+#include <sstream>
+
+#include <glm/geometric.hpp>
 
 #include <gtest/gtest.h>
 
@@ -24,14 +27,16 @@ struct Recorded {
     ClipSummary summary;
     int null_features = 0;
     RigMapping mapping;
+    UpAxis up = UpAxis::y;
 };
 
 class RecordingSink final : public ClipSink {
 public:
     Recorded r;
     int channels = 0;
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader&) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader&, UpAxis up) override {
         r.events += "B";
+        r.up = up;
         channels = skeleton.channel_count;
         r.mapping = mapping;
     }
@@ -227,6 +232,143 @@ TEST(ClipPipeline, BadInputThrowsBeforeEndClip) {
     RecordingSink untouched;
     EXPECT_THROW(process_clip(good, "clip.bvh", options, untouched), std::invalid_argument);
     EXPECT_EQ(untouched.r.events, "");
+}
+
+}  // namespace
+}  // namespace posesketch
+
+namespace posesketch {
+namespace {
+
+// ---- the up axis, told from the skeleton -----------------------------------
+
+TEST(ClipPipelineUpAxis, ZUpAndYUpSkeletonsAreToldApartWithoutBeingAsked) {
+    ClipSpec spec;
+    spec.frames = 120;
+    const Recorded y = run(make_clip(spec).text);
+    spec.z_up = true;
+    const Recorded z = run(make_clip(spec).text);
+    EXPECT_EQ(y.up, UpAxis::y);
+    EXPECT_EQ(z.up, UpAxis::z);
+    EXPECT_TRUE(y.summary.warnings.empty());
+    EXPECT_TRUE(z.summary.warnings.empty());
+    // The Z-up file is the Y-up one turned +90° about X: its bones are the
+    // Y-up bones turned (x, y, z) -> (x, -z, y), and so its keys are equal.
+    ASSERT_EQ(z.keys.size(), y.keys.size());
+    EXPECT_EQ(z.keys, y.keys);
+    for (std::size_t f = 0; f < y.features.size(); f += 17) {
+        for (int b = 0; b < kBoneCount; ++b) {
+            const glm::vec3 v = y.features[f].bones[b];
+            const glm::vec3 turned(v.x, -v.z, v.y);
+            EXPECT_LT(glm::length(z.features[f].bones[b] - turned), 1e-4f * (1.0f + glm::length(v))) << f << " " << b;
+        }
+    }
+    // Read as Y-up, the same file lies flat: the torso is horizontal.
+    ClipOptions forced;
+    forced.up = UpAxis::y;
+    const Recorded flat = run(make_clip(spec).text, forced);
+    EXPECT_EQ(flat.up, UpAxis::y);
+    EXPECT_NE(flat.keys, y.keys);
+}
+
+TEST(ClipPipelineUpAxis, AForcedAxisTheSkeletonDisagreesWithIsUsedAndSaidSo) {
+    ClipSpec spec;
+    spec.frames = 12;
+    ClipOptions options;
+    options.up = UpAxis::z;
+    const Recorded r = run(make_clip(spec).text, options);
+    EXPECT_EQ(r.up, UpAxis::z);
+    ASSERT_EQ(r.summary.warnings.size(), 1u);
+    EXPECT_EQ(r.summary.warnings[0].kind, WarningKind::up_axis);
+    EXPECT_EQ(r.summary.warnings[0].message,
+              "up axis z was given, but the skeleton stands along +Y (pelvis to head, rest pose); indexed with z as "
+              "given (leave the up axis to auto to use y)");
+    // Forcing what the skeleton shows says nothing.
+    options.up = UpAxis::y;
+    EXPECT_TRUE(run(make_clip(spec).text, options).summary.warnings.empty());
+    spec.z_up = true;
+    const Recorded z = run(make_clip(spec).text, options);
+    ASSERT_EQ(z.summary.warnings.size(), 1u);
+    EXPECT_NE(z.summary.warnings[0].message.find("stands along +Z"), std::string::npos);
+}
+
+// Bandai Namco's rigs lie along +X in the rest pose, and their root rotation
+// stands them up: the first frame tells the axis.
+TEST(ClipPipelineUpAxis, ARestPoseLyingAlongXLeavesItToTheFirstFrame) {
+    ClipSpec spec;
+    spec.frames = 4;
+    spec.motion = 0.0;
+    const std::string upright = make_clip(spec).text;
+    // Every OFFSET (x, y, z) turned -90° about Z to (y, -x, z), and the
+    // root's Zrotation (the fourth value of a row) +90° to turn it back.
+    std::istringstream in(upright);
+    std::string text, line;
+    bool motion = false;
+    while (std::getline(in, line)) {
+        const auto at = line.find("OFFSET ");
+        if (at != std::string::npos) {
+            std::istringstream xyz(line.substr(at + 7));
+            double x = 0, y = 0, z = 0;
+            xyz >> x >> y >> z;
+            std::ostringstream turned;
+            turned << line.substr(0, at + 7) << y << " " << (x == 0 ? 0.0 : -x) << " " << z;
+            line = turned.str();
+        } else if (motion) {
+            std::istringstream values(line);
+            std::string v, row;
+            for (int c = 0; values >> v; ++c) row += (c ? " " : "") + (c == 3 ? std::string("90") : v);
+            line = row;
+        }
+        if (line.rfind("Frame Time", 0) == 0) motion = true;
+        text += line + "\n";
+    }
+    const Recorded r = run(text);
+    EXPECT_EQ(r.up, UpAxis::y);
+    EXPECT_TRUE(r.summary.warnings.empty());
+    const Recorded reference = run(upright);
+    ASSERT_EQ(r.keys.size(), 4u);
+    EXPECT_EQ(r.keys, reference.keys);
+    EXPECT_EQ(r.events, reference.events);  // the first frame read early is indexed once, first
+
+    // With no frames either, nothing tells: Y, and a warning.
+    std::string rest_only = text.substr(0, text.find("Frames: 4")) + "Frames: 0\nFrame Time: 0.0333333\n";
+    const Recorded none = run(rest_only);
+    EXPECT_EQ(none.up, UpAxis::y);
+    ASSERT_EQ(none.summary.warnings.size(), 1u);
+    EXPECT_EQ(none.summary.warnings[0].message,
+              "the skeleton stands along neither +Y nor +Z (pelvis to head, rest pose); indexed with y (give the "
+              "up axis, y or z, to choose)");
+}
+
+TEST(ClipPipelineUpAxis, AnUnmappedRigKeepsTheRestPosesAxisWithoutAWord) {
+    ClipSpec spec;
+    spec.legs = false;  // no pelvis
+    spec.z_up = true;
+    const Recorded r = run(make_clip(spec).text);
+    EXPECT_FALSE(r.summary.indexed);
+    EXPECT_EQ(r.up, UpAxis::y);
+    EXPECT_TRUE(r.summary.warnings.empty());
+}
+
+// ---- warnings reach the summary, the reader's first ---------------------------
+
+TEST(ClipPipelineWarnings, TheReadersAndThePipelinesInOneList) {
+    ClipSpec spec;
+    spec.frames = 3;
+    GeneratedClip clip = make_clip(spec);
+    std::string text = clip.text;
+    text.replace(text.find("End Site"), 8, "End Site Toe_end");
+    const std::string last_row = text.substr(text.rfind('\n', text.size() - 2) + 1);
+    text += last_row;  // one row more than Frames: 3
+    ClipOptions options;
+    options.up = UpAxis::z;
+    const Recorded r = run(text, options);
+    EXPECT_EQ(r.summary.frame_count, 3);
+    ASSERT_EQ(r.summary.warnings.size(), 3u);
+    EXPECT_EQ(r.summary.warnings[0].kind, WarningKind::named_end_site);
+    EXPECT_EQ(r.summary.warnings[1].kind, WarningKind::extra_frame_row);
+    EXPECT_EQ(r.summary.warnings[1].line, clip.header_lines + 4);
+    EXPECT_EQ(r.summary.warnings[2].kind, WarningKind::up_axis);
 }
 
 }  // namespace

@@ -22,10 +22,11 @@ class TextSink final : public EncodedClipSink {
 public:
     std::string log;
     int channels = 0;
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader& motion,
+                    UpAxis up) override {
         channels = skeleton.channel_count;
         log += "begin " + std::to_string(skeleton.joints.size()) + " " + std::to_string(mapping.complete()) + " " +
-               std::to_string(motion.frame_count) + "\n";
+               std::to_string(motion.frame_count) + " up " + up_axis_name(up) + "\n";
     }
     void frame(long index, const double* values, const BoneFrame* features,
                const std::array<PartKey, kPartCount>* keys) override {
@@ -163,7 +164,7 @@ TEST(ClipQueue, WriterThrowingCancelsTheParser) {
     std::atomic<bool> cancelled{false};
     std::thread parser = start_cancellable_parser(queue, text, cancelled);
     struct Failing final : EncodedClipSink {
-        void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&) override {}
+        void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&, UpAxis) override {}
         void frame(long, const double*, const BoneFrame*, const std::array<PartKey, kPartCount>*) override {}
         void encoded_frame(long index, std::string_view, const unsigned char*,
                            const std::array<PartKey, kPartCount>*) override {

@@ -129,7 +129,7 @@ public:
     CheckingSink(const IndexConfig& config, const std::string& clip, Tally& tally)
         : config_(config), clip_(clip), tally_(tally) {}
 
-    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader&) override {
+    void begin_clip(const Skeleton& skeleton, const RigMapping& mapping, const MotionHeader&, UpAxis) override {
         mapping_ = mapping;
         kinematics_ = std::make_unique<ForwardKinematics>(skeleton);
     }

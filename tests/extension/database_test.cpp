@@ -70,7 +70,7 @@ TEST_F(DatabaseTest, OtherSchemaVersionIsRefusedWithTheVersions) {
         ensure_schema(db_);
         FAIL() << "no error";
     } catch (const SchemaError& e) {
-        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 3");
+        EXPECT_STREQ(e.what(), "database schema version 7, this posesketch reads version 4");
     }
     EXPECT_THROW(check_schema(db_), SchemaError);
 }
@@ -86,7 +86,7 @@ TEST_F(DatabaseTest, OlderSchemaVersionSaysHowToMoveOn) {
             ADD_FAILURE() << "no error for version " << version;
         } catch (const SchemaError& e) {
             EXPECT_EQ(std::string(e.what()), "database schema version " + std::to_string(version) +
-                                                 ", this posesketch reads version 3 "
+                                                 ", this posesketch reads version 4 "
                                                  "(import the clips again into a new database)");
         }
     }

@@ -136,7 +136,7 @@ TEST_F(IngestFunctionsTest, SchemaOfAnotherVersionIsRefusedClearly) {
     query(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");
     const Shell shell = sqlite(db_, {import_sql(clip("b.bvh", ClipSpec{12, 1.0 / 30, 6, 1.0, 2}))});
     EXPECT_NE(shell.status, 0);
-    EXPECT_NE(shell.output.find("database schema version 9, this posesketch reads version 3"), std::string::npos)
+    EXPECT_NE(shell.output.find("database schema version 9, this posesketch reads version 4"), std::string::npos)
         << shell.output;
     EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "1");
 }

@@ -59,6 +59,13 @@ struct ClipSpec {
     bool legs = true;      // false: no legs, so the rig cannot be indexed
     int broken_frame = -1; // this frame row gets a bad token
     double yaw = 0.0;      // root Yrotation added to every frame, degrees
+    // The same clip turned +90° about X into a Z-up file (y -> z, z -> -y), as
+    // a Z-up tool writes it: every OFFSET and root position turned, and every
+    // rotation R written as its turned A R A^-1, Rz(a) Rx(b) Ry(c) becoming
+    // Ry(-a) Rx(b) Rz(c) (channels "Yrotation Xrotation Zrotation", values
+    // -a, b, c). Every world position is then exactly the Y-up one turned, and
+    // with up z every angle and key is the Y-up clip's.
+    bool z_up = false;
 };
 
 struct GeneratedClip {
@@ -97,16 +104,22 @@ inline GeneratedClip make_clip(const ClipSpec& spec) {
         close_until(t.parent);
         const std::string indent(open.size(), '\t');
         out += indent + (t.parent < 0 ? "ROOT " : "JOINT ") + t.name + "\n" + indent + "{\n";
-        std::snprintf(buf, sizeof buf, "%s\tOFFSET %g %g %g\n", indent.c_str(), t.x, t.y, t.z);
+        if (spec.z_up)
+            std::snprintf(buf, sizeof buf, "%s\tOFFSET %g %g %g\n", indent.c_str(), t.x, t.z == 0 ? 0.0 : -t.z, t.y);
+        else
+            std::snprintf(buf, sizeof buf, "%s\tOFFSET %g %g %g\n", indent.c_str(), t.x, t.y, t.z);
         out += buf;
+        const std::string rotations = spec.z_up ? "Yrotation Xrotation Zrotation" : "Zrotation Xrotation Yrotation";
         if (t.parent < 0) {
-            out += indent + "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+            out += indent + "\tCHANNELS 6 Xposition Yposition Zposition " + rotations + "\n";
             clip.channel_count += 6;
         } else {
-            out += indent + "\tCHANNELS 3 Zrotation Xrotation Yrotation\n";
+            out += indent + "\tCHANNELS 3 " + rotations + "\n";
             clip.channel_count += 3;
         }
-        if (t.end_site_after) out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + "\t\tOFFSET 0 0 3\n" + indent + "\t}\n";
+        if (t.end_site_after)
+            out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + (spec.z_up ? "\t\tOFFSET 0 -3 0\n" : "\t\tOFFSET 0 0 3\n") +
+                   indent + "\t}\n";
         open.push_back(j);
     }
     close_until(-1);
@@ -117,14 +130,24 @@ inline GeneratedClip make_clip(const ClipSpec& spec) {
     for (int f = 0; f < spec.frames; ++f) {
         std::vector<double> row;
         std::string line;
+        std::vector<double> y_up(static_cast<std::size_t>(clip.channel_count));
         for (int c = 0; c < clip.channel_count; ++c) {
-            double v;
             if (c < 3) {
-                v = (c == 1 ? 90.0 : 0.0) + spec.motion * (c == 2 ? 0.7 * f : 0.3 * std::sin(0.1 * f + c));
+                y_up[c] = (c == 1 ? 90.0 : 0.0) + spec.motion * (c == 2 ? 0.7 * f : 0.3 * std::sin(0.1 * f + c));
             } else {
                 const double phase = 0.37 * c + 1.3 * spec.seed;
-                v = spec.motion * 35.0 * std::sin(0.05 * f * (1 + c % 5) + phase);
-                if (c == 5) v += spec.yaw;
+                y_up[c] = spec.motion * 35.0 * std::sin(0.05 * f * (1 + c % 5) + phase);
+                if (c == 5) y_up[c] += spec.yaw;
+            }
+        }
+        for (int c = 0; c < clip.channel_count; ++c) {
+            double v = y_up[c];
+            if (spec.z_up) {
+                // Positions (x, y, z) -> (x, -z, y); rotations (a, b, c) -> (-a, b, c).
+                if (c == 1) v = -y_up[2];
+                if (c == 2) v = y_up[1];
+                if (c >= 3 && c % 3 == 0) v = -y_up[c];
+                if (v == 0) v = 0;  // no "-0" in the text
             }
             std::snprintf(buf, sizeof buf, "%.*g", spec.digits, v);
             const double parsed = std::strtod(buf, nullptr);

@@ -174,7 +174,7 @@ TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
     sql(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");
     const LoadRun run = load(q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 1);
-    EXPECT_EQ(run.err, "posesketch-load: database schema version 9, this posesketch reads version 3\n");
+    EXPECT_EQ(run.err, "posesketch-load: database schema version 9, this posesketch reads version 4\n");
 }
 
 // The tables depend on the files and their order only: any number of parser
