@@ -1,9 +1,12 @@
 // The rig mapping on real files: one file of every rig checked joint by joint,
-// a generated Mixamo rig, and every clip of the corpus mapped completely.
+// generated Mixamo and MakeHuman rigs, and every clip of the corpus mapped
+// completely.
 #include "rig_mapping.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,7 +16,9 @@
 
 #include "body_frame.h"
 #include "bvh_reader.h"
+#include "bvh_writer.h"
 #include "byte_source.h"
+#include "clip_pipeline.h"
 #include "kinematics.h"
 #include "test_data.h"
 
@@ -254,6 +259,160 @@ TEST(RigMappingCorpus, GeneratedMixamoRig) {
     EXPECT_NEAR(a.horizontal_deg[static_cast<int>(Bone::right_forearm)], 270.0, 1e-9);
     EXPECT_NEAR(a.vertical_deg[static_cast<int>(Bone::left_shin)], 180.0, 1e-9);
     EXPECT_NEAR(a.vertical_deg[static_cast<int>(Bone::torso)], 0.0, 1e-9);
+}
+
+// A Y-up rig written as BVH, ROOT with 6 channels, the other joints with
+// "Zrotation Xrotation Yrotation" whose values zxy(joint, frame) gives.
+struct RigJoint {
+    std::string name;
+    int parent;
+    glm::dvec3 offset;
+};
+
+std::string rig_bvh(const std::vector<RigJoint>& joints, int frames,
+                    const std::function<glm::dvec3(int joint, int frame)>& zxy) {
+    std::vector<std::vector<int>> children(joints.size());
+    for (std::size_t j = 1; j < joints.size(); ++j) children[joints[j].parent].push_back(static_cast<int>(j));
+    std::vector<int> order;  // file order: depth first, as the text nests them
+    std::string text = "HIERARCHY\n";
+    const std::function<void(int, int)> write = [&](int j, int depth) {
+        const std::string pad(depth, '\t');
+        const RigJoint& joint = joints[j];
+        text += pad + (j == 0 ? "ROOT " : "JOINT ") + joint.name + "\n" + pad + "{\n" + pad + "\tOFFSET " +
+                format_number(joint.offset.x) + " " + format_number(joint.offset.y) + " " +
+                format_number(joint.offset.z) + "\n" + pad + "\tCHANNELS " +
+                (j == 0 ? "6 Xposition Yposition Zposition " : "3 ") + "Zrotation Xrotation Yrotation\n";
+        order.push_back(j);
+        for (int c : children[j]) write(c, depth + 1);
+        text += pad + "}\n";
+    };
+    write(0, 0);
+    text += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+    for (int f = 0; f < frames; ++f) {
+        // The root walks along +Z; its position channels add to its OFFSET.
+        std::string row = "0 0 " + format_number(0.5 * f);
+        for (int j : order) {
+            const glm::dvec3 r = zxy(j, f);
+            row += " " + format_number(r.x) + " " + format_number(r.y) + " " + format_number(r.z);
+        }
+        text += row + "\n";
+    }
+    return text;
+}
+
+// MakeHuman's default rig, abridged: every limb bone split in two joints,
+// the neck in three. Standing in a T-pose, facing +Z.
+std::vector<RigJoint> makehuman_joints() {
+    std::vector<RigJoint> j = {{"root", -1, {0, 100, 0}},  {"spine05", 0, {0, 5, 0}}, {"spine04", 1, {0, 8, 0}},
+                               {"spine03", 2, {0, 8, 0}},   {"spine02", 3, {0, 8, 0}}, {"spine01", 4, {0, 8, 0}},
+                               {"neck01", 5, {0, 6, 0}},    {"neck02", 6, {0, 3, 0}},  {"neck03", 7, {0, 3, 0}},
+                               {"head", 8, {0, 4, 0}}};
+    for (const double x : {1.0, -1.0}) {
+        const std::string s = x > 0 ? ".L" : ".R";
+        auto add = [&](const std::string& name, const std::string& parent, glm::dvec3 offset) {
+            int p = 0;
+            for (std::size_t i = 0; i < j.size(); ++i)
+                if (j[i].name == parent) p = static_cast<int>(i);
+            j.push_back({name + s, p, offset});
+        };
+        add("clavicle", "spine01", {3 * x, 4, 0});
+        add("shoulder01", "clavicle" + s, {8 * x, 0, 0});
+        add("upperarm01", "shoulder01" + s, {4 * x, 0, 0});
+        add("upperarm02", "upperarm01" + s, {14 * x, 0, 0});
+        add("lowerarm01", "upperarm02" + s, {14 * x, 0, 0});
+        add("lowerarm02", "lowerarm01" + s, {12 * x, 0, 0});
+        add("wrist", "lowerarm02" + s, {12 * x, 0, 0});
+        add("finger2-1", "wrist" + s, {8 * x, 0, 0});
+        add("pelvis", "root", {9 * x, -4, 0});
+        add("upperleg01", "pelvis" + s, {0, -2, 0});
+        add("upperleg02", "upperleg01" + s, {0, -21, 0});
+        add("lowerleg01", "upperleg02" + s, {0, -21, 0});
+        add("lowerleg02", "lowerleg01" + s, {0, -20, 0});
+        add("foot", "lowerleg02" + s, {0, -20, 0});
+        add("toe1-1", "foot" + s, {0, -6, 12});
+    }
+    return j;
+}
+
+// Elbows and knees bend and unbend; the second joint of each split bone only
+// twists about the bone (X for the arms, Y for the legs), as such joints do.
+std::string makehuman_bvh(int frames) {
+    const std::vector<RigJoint> joints = makehuman_joints();
+    return rig_bvh(joints, frames, [&](int j, int f) {
+        const std::string& name = joints[j].name;
+        const double side = name.size() > 2 && name.substr(name.size() - 2) == ".R" ? -1.0 : 1.0;
+        const double wave = std::sin(0.1 * f);
+        auto is = [&](const char* stem) { return name.rfind(stem, 0) == 0; };
+        if (is("upperarm01")) return glm::dvec3(side * (-60 + 20 * std::sin(0.05 * f)), 0, 0);
+        if (is("upperarm02") || is("lowerarm02")) return glm::dvec3(0, 40 * std::sin(0.2 * f), 0);
+        if (is("lowerarm01")) return glm::dvec3(0, 0, -side * (20 + 50 * wave * wave));
+        if (is("upperleg01")) return glm::dvec3(0, -20 * wave, 0);
+        if (is("upperleg02") || is("lowerleg02")) return glm::dvec3(0, 0, 30 * std::sin(0.15 * f));
+        if (is("lowerleg01")) return glm::dvec3(0, 10 + 60 * wave * wave, 0);
+        return glm::dvec3(0.0);
+    });
+}
+
+class WarningSink final : public ClipSink {
+public:
+    RigMapping mapping;
+    std::vector<ClipWarning> warnings;
+    long frames = 0;
+    void begin_clip(const Skeleton&, const RigMapping& m, const MotionHeader&, UpAxis) override { mapping = m; }
+    void frame(long, const double*, const BoneFrame* features, const std::array<PartKey, kPartCount>*) override {
+        frames += features != nullptr;
+    }
+    void segment(const Segment&) override {}
+    void end_clip(const ClipSummary& summary) override { warnings = summary.warnings; }
+};
+
+TEST(RigMappingCorpus, GeneratedMakeHumanRig) {
+    const std::string text = makehuman_bvh(60);
+    MemorySource source(text);
+    BvhReader reader(source, "makehuman.bvh");
+    const Skeleton& s = reader.read_header();
+    const RigMapping m = map_rig(s);
+    EXPECT_TRUE(m.complete()) << m.missing_text();
+    expect_names(s, m,
+                 {{Role::pelvis, "root"},
+                  {Role::neck, "neck01"},
+                  {Role::head, "head"},
+                  {Role::right_shoulder, "upperarm01.R"},
+                  {Role::right_elbow, "lowerarm01.R"},
+                  {Role::right_wrist, "wrist.R"},
+                  {Role::left_shoulder, "upperarm01.L"},
+                  {Role::left_elbow, "lowerarm01.L"},
+                  {Role::left_wrist, "wrist.L"},
+                  {Role::right_hip, "upperleg01.R"},
+                  {Role::right_knee, "lowerleg01.R"},
+                  {Role::right_ankle, "foot.R"},
+                  {Role::left_hip, "upperleg01.L"},
+                  {Role::left_knee, "lowerleg01.L"},
+                  {Role::left_ankle, "foot.L"}},
+                 "makehuman");
+
+    // Imported, it is indexed every frame, with nothing to say.
+    MemorySource again(text);
+    WarningSink sink;
+    process_clip(again, "makehuman.bvh", {}, sink);
+    EXPECT_EQ(sink.frames, 60);
+    EXPECT_TRUE(sink.warnings.empty()) << warning_text("makehuman.bvh", sink.warnings.at(0));
+
+    // The literal rule's mapping (elbow = the wrist's parent, shoulder = its
+    // parent) makes the upper arm half of the forearm, in line with the other
+    // half in every frame: the check says so, naming the joints.
+    ClipOptions literal;
+    literal.role_overrides = {{Role::right_elbow, "lowerarm02.R"}, {Role::left_knee, "lowerleg02.L"}};
+    MemorySource once_more(text);
+    WarningSink literal_sink;
+    process_clip(once_more, "makehuman.bvh", literal, literal_sink);
+    ASSERT_EQ(literal_sink.warnings.size(), 2u);
+    EXPECT_EQ(literal_sink.warnings[0].kind, WarningKind::straight_limb);
+    EXPECT_EQ(warning_text("makehuman.bvh", literal_sink.warnings[0]),
+              "makehuman.bvh: warning: right arm: right_upper_arm and right_forearm in line (within 0.5°) in 60 of "
+              "60 frames, but no real elbow stays straight through a take: check the rig mapping (right_shoulder "
+              "'lowerarm01.R', right_elbow 'lowerarm02.R', right_wrist 'wrist.R') or give the roles");
+    EXPECT_EQ(literal_sink.warnings[1].message.substr(0, 9), "left leg:");
 }
 
 TEST(RigMappingCorpus, OverridesOnARealFile) {
