@@ -46,7 +46,8 @@ TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
     EXPECT_EQ(text("PRAGMA journal_mode"), "wal");
     EXPECT_EQ(text("PRAGMA page_size"), "8192");
     EXPECT_EQ(text("SELECT group_concat(name, ',') FROM parts"), "right_arm,left_arm,right_leg,left_leg,torso");
-    for (const char* table : {"skeletons", "joints", "clips", "frames", "frame_vectors", "frame_keys", "segments"})
+    for (const char* table :
+         {"skeletons", "joints", "clips", "clip_warnings", "frames", "frame_vectors", "frame_keys", "segments"})
         EXPECT_EQ(text((std::string("SELECT count(*) FROM sqlite_schema WHERE name = '") + table + "'").c_str()), "1")
             << table;
     // A second call finds it and leaves it alone.
@@ -90,6 +91,35 @@ TEST_F(DatabaseTest, OlderSchemaVersionSaysHowToMoveOn) {
                                                  "(import the clips again into a new database)");
         }
     }
+}
+
+// Version 3 had everything but clip_warnings: it is read as it is, and the
+// first writer adds the table, the very statement a new database runs.
+TEST_F(DatabaseTest, VersionThreeIsReadAsItIsAndUpgradedInPlace) {
+    ensure_schema(db_);
+    const std::string fresh = text("SELECT sql FROM sqlite_schema WHERE name = 'clip_warnings'");
+    EXPECT_EQ(fresh.rfind("CREATE TABLE clip_warnings(", 0), 0u) << fresh;
+    exec_sql(db_, "DROP TABLE clip_warnings; UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'; "
+                  "CREATE TABLE mine(x); INSERT INTO mine VALUES (42)");
+    EXPECT_NO_THROW(check_schema(db_));
+    EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "3");
+    ensure_schema(db_);
+    EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "4");
+    EXPECT_EQ(text("SELECT sql FROM sqlite_schema WHERE name = 'clip_warnings'"), fresh);
+    EXPECT_EQ(text("SELECT x FROM mine"), "42");
+    EXPECT_TRUE(sqlite3_get_autocommit(db_));
+    // A database that cannot be upgraded says why and stays version 3.
+    exec_sql(db_, "DROP TABLE clip_warnings; UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'; "
+                  "CREATE VIEW clip_warnings AS SELECT 1");
+    try {
+        ensure_schema(db_);
+        FAIL() << "no error";
+    } catch (const SchemaError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot upgrade the posesketch schema from version 3: "), std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "3");
+    EXPECT_TRUE(sqlite3_get_autocommit(db_));
 }
 
 TEST_F(DatabaseTest, NoSchemaIsSaidSo) {

@@ -153,12 +153,43 @@ TEST_F(IngestFunctionsTest, OptionsSetUpAxisNameAndRoles) {
                          "name IN ('Spine', 'Neck', 'Head')"),
               "Spine=neck Neck=head Head=");
 
-    for (const char* bad : {R"({"up": "x"})", R"({"colour": 1})", R"({"replace": "yes"})", "[1]", "not json",
-                            R"({"roles": {"wrist": "Hand"}})"}) {
+    for (const char* bad : {R"({"up": "x"})", R"({"up": 1})", R"({"colour": 1})", R"({"replace": "yes"})", "[1]",
+                            "not json", R"({"roles": {"wrist": "Hand"}})", R"({"max_joints": 0})",
+                            R"({"max_depth": "10"})", R"({"max_depth": 2.5})", R"({"max_joints": 10000000000})"}) {
         const Shell shell = sqlite(db_, {import_sql(dir_ / "a.bvh", bad)});
         EXPECT_NE(shell.status, 0) << bad;
         EXPECT_NE(shell.output.find("bvh_import options: "), std::string::npos) << bad << ": " << shell.output;
     }
+}
+
+TEST_F(IngestFunctionsTest, UpAxisIsToldFromTheSkeletonUnlessGiven) {
+    ClipSpec spec;
+    spec.z_up = true;
+    const fs::path z = clip("z.bvh", spec);
+    EXPECT_EQ(query(db_, import_sql(z)), "1");
+    EXPECT_EQ(query(db_, import_sql(clip("y.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1}), R"({"up": "auto"})")), "2");
+    EXPECT_EQ(query(db_, "SELECT group_concat(c.name || ':' || k.up_axis, ' ') FROM clips c JOIN skeletons k USING "
+                         "(skeleton_id)"),
+              "z:z y:y");
+    EXPECT_EQ(query(db_, "SELECT count(*) FROM clip_warnings"), "0");
+    // Forced against the skeleton: imported as asked, with the warning stored.
+    EXPECT_EQ(query(db_, "SELECT kind || ': ' || message FROM clip_warnings WHERE clip_id = (SELECT " +
+                             import_sql(z, R"({"up": "y", "replace": true})").substr(7) + ")"),
+              "up_axis: up axis y was given, but the skeleton stands along +Z (pelvis to head, rest pose); indexed "
+              "with y as given (leave the up axis to auto to use z)");
+    EXPECT_EQ(query(db_, "SELECT k.up_axis FROM clips c JOIN skeletons k USING (skeleton_id) WHERE c.name = 'z'"), "y");
+}
+
+TEST_F(IngestFunctionsTest, LimitsAreOptionsAndTheirErrorNamesTheLine) {
+    const fs::path path = clip("a.bvh", {});
+    const Shell shell = sqlite(db_, {import_sql(path, R"({"max_joints": 12})")});
+    EXPECT_NE(shell.status, 0);
+    EXPECT_NE(shell.output.find(path.string() + ":58: too many joints: joint 'Neck' is joint 13, over the limit "
+                                                "of 12 (End Sites count; raise it with the max_joints option, "
+                                                "--max-joints)"),
+              std::string::npos)
+        << shell.output;
+    EXPECT_EQ(query(db_, import_sql(path, R"({"max_joints": 25, "max_depth": 6})")), "1");
 }
 
 TEST_F(IngestFunctionsTest, ViewsDecodeTheStoredVectorsAndKeys) {

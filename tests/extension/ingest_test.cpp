@@ -15,6 +15,7 @@
 #include "database.h"
 #include "frame_encoding.h"
 #include "part_keys.h"
+#include "statement.h"
 #include "test_clips.h"
 #include "test_data.h"
 
@@ -420,11 +421,18 @@ TEST_F(IngestTest, QueuedParsingWritesTheSameRows) {
         spec.legs = i != 2;
         paths.push_back(clip("clip" + std::to_string(i) + ".bvh", spec));
     }
+    // One clip with warnings: a named End Site and a row more than announced.
+    std::string text = make_clip(ClipSpec{40, 1.0 / 30, 6, 1.0, 7}).text;
+    text.replace(text.find("End Site"), 8, "End Site Toe_end");
+    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
+    write_text(dir_ / "odd.bvh", text);
+    paths.push_back(dir_ / "odd.bvh");
     auto dump = [](const Db& db) {
         std::string out;
         for (const char* sql :
              {"SELECT * FROM clips", "SELECT * FROM skeletons", "SELECT * FROM joints", "SELECT clip_id, frame, hex(channels) FROM frames",
-              "SELECT clip_id, frame, hex(vectors) FROM frame_vectors", "SELECT * FROM frame_keys", "SELECT * FROM segments"})
+              "SELECT clip_id, frame, hex(vectors) FROM frame_vectors", "SELECT * FROM frame_keys", "SELECT * FROM segments",
+              "SELECT * FROM clip_warnings"})
             out += db.rows(sql);
         return out;
     };
@@ -451,6 +459,107 @@ TEST_F(IngestTest, QueuedParsingWritesTheSameRows) {
         EXPECT_TRUE(result.imported);
     }
     EXPECT_EQ(dump(queued), dump(*db_));
+    EXPECT_EQ(db_->number("SELECT count(*) FROM clip_warnings"), 2);
+}
+
+// A clip with a named End Site and one frame row too many, imported with an
+// up axis its skeleton disagrees with.
+std::string odd_clip_text(int* header_lines = nullptr) {
+    ClipSpec spec;
+    spec.frames = 5;
+    const GeneratedClip generated = make_clip(spec);
+    std::string text = generated.text;
+    text.replace(text.find("End Site"), 8, "End Site LeftToe_end");
+    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
+    if (header_lines) *header_lines = generated.header_lines;
+    return text;
+}
+
+TEST_F(IngestTest, WarningsAreStoredWithTheClipAndGoWithIt) {
+    int header_lines = 0;
+    const fs::path path = dir_ / "odd.bvh";
+    write_text(path, odd_clip_text(&header_lines));
+    IngestOptions forced;
+    forced.up = UpAxis::z;
+    const IngestResult result = import(path, forced);
+    EXPECT_TRUE(result.imported);
+    EXPECT_EQ(result.frame_count, 5);
+    ASSERT_EQ(result.warnings.size(), 3u);
+    // The End Site of LeftToeBase is on line 22 of the generated hierarchy.
+    EXPECT_EQ(db_->rows("SELECT clip_id, seq, kind, coalesce(line, 'NULL') FROM clip_warnings ORDER BY seq"),
+              "1|0|named_end_site|22\n1|1|extra_frame_row|" + std::to_string(header_lines + 6) + "\n1|2|up_axis|NULL\n");
+    EXPECT_EQ(db_->text("SELECT message FROM clip_warnings WHERE seq = 1"),
+              "one frame row more than the 5 announced by 'Frames:': the 5 announced frames are imported, this row "
+              "is ignored");
+    EXPECT_EQ(db_->text("SELECT up_axis FROM skeletons"), "z");
+
+    // Skipped (the same content): the stored warnings stay as they were.
+    EXPECT_FALSE(import(path).imported);
+    EXPECT_EQ(db_->number("SELECT count(*) FROM clip_warnings"), 3);
+    // Replaced, detecting the axis: the up-axis warning is gone with the old rows.
+    IngestOptions replace;
+    replace.replace = true;
+    EXPECT_EQ(import(path, replace).warnings.size(), 2u);
+    EXPECT_EQ(db_->rows("SELECT clip_id, seq, kind FROM clip_warnings ORDER BY seq"),
+              "1|0|named_end_site\n1|1|extra_frame_row\n");
+    EXPECT_EQ(db_->text("SELECT group_concat(up_axis) FROM skeletons"), "y");
+}
+
+TEST_F(IngestTest, UpAxisIsToldFromTheSkeletonAndStored) {
+    ClipSpec spec;
+    spec.frames = 30;
+    const IngestResult y = import(clip("y.bvh", spec));
+    spec.z_up = true;
+    const IngestResult z = import(clip("z.bvh", spec));
+    EXPECT_TRUE(y.warnings.empty());
+    EXPECT_TRUE(z.warnings.empty());
+    EXPECT_EQ(db_->rows("SELECT c.name, k.up_axis FROM clips c JOIN skeletons k USING (skeleton_id) ORDER BY clip_id"),
+              "y|y\nz|z\n");
+    // The Z-up file is the Y-up one turned: the same keys, frame by frame.
+    const std::string keys = "SELECT frame, right_arm, left_arm, right_leg, left_leg, torso FROM frame_keys WHERE clip_id = ";
+    EXPECT_EQ(db_->rows(keys + std::to_string(z.clip_id)), db_->rows(keys + std::to_string(y.clip_id)));
+}
+
+TEST_F(IngestTest, HierarchyPastTheLimitsFailsAtItsLineAndLeavesNothing) {
+    const fs::path path = clip("a.bvh", {});
+    IngestOptions options;
+    options.limits.max_depth = 3;
+    try {
+        import(path, options);
+        FAIL() << "no error";
+    } catch (const IngestError& e) {
+        // Hips > LeftUpLeg > LeftLeg > LeftFoot > LeftToeBase, opened on line 18.
+        EXPECT_EQ(std::string(e.what()), path.string() +
+                                             ":18: hierarchy too deep: joint 'LeftToeBase' is 4 levels below ROOT, "
+                                             "over the limit of 3 (raise it with the max_depth option, --max-depth)");
+    }
+    EXPECT_EQ(table_counts(*db_), "clips=0 skeletons=0 joints=0 frames=0 frame_vectors=0 frame_keys=0 segments=0 ");
+    // 20 joints and 5 End Sites; the hands' End Sites 6 levels down.
+    options.limits = {24, 6};
+    EXPECT_THROW(import(path, options), IngestError);
+    options.limits = {25, 5};
+    EXPECT_THROW(import(path, options), IngestError);
+    options.limits = {25, 6};
+    EXPECT_TRUE(import(path, options).imported);
+}
+
+// Version 3 is version 4 without clip_warnings: an import upgrades it in
+// place and keeps every clip.
+TEST_F(IngestTest, VersionThreeDatabaseIsUpgradedInPlace) {
+    import(clip("a.bvh", {}));
+    exec_sql(db_->get(), "DROP TABLE clip_warnings; UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'");
+    const std::string first_clip =
+        "SELECT (SELECT count(*) FROM frames WHERE clip_id = 1) || ' ' || (SELECT count(*) FROM frame_keys WHERE "
+        "clip_id = 1) || ' ' || (SELECT count(*) FROM segments WHERE clip_id = 1)";
+    const std::string before = db_->text(first_clip);
+    write_text(dir_ / "odd.bvh", odd_clip_text());
+    const IngestResult odd = import(dir_ / "odd.bvh");
+    EXPECT_TRUE(odd.imported);
+    EXPECT_EQ(db_->text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "4");
+    EXPECT_EQ(db_->number("SELECT count(*) FROM clips"), 2);
+    EXPECT_EQ(db_->number("SELECT count(*) FROM clip_warnings WHERE clip_id = " + std::to_string(odd.clip_id)), 2);
+    EXPECT_EQ(db_->text(first_clip), before);
+    EXPECT_EQ(before.substr(0, 6), "10 10 ");
 }
 
 }  // namespace

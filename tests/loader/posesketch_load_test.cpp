@@ -131,6 +131,11 @@ TEST_F(LoaderTest, UpAxisAndRolesApplyToTheRun) {
     write_text(dir_ / "roles.json", R"({"left_wrist": "LeftForeArm"})");
     const LoadRun run = load("--up z --roles " + q(dir_ / "roles.json") + " " + q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 0) << run.err;
+    // The clip is Y-up: --up z is obeyed, and said to disagree.
+    EXPECT_EQ(run.err, path.string() +
+                           ": warning: up axis z was given, but the skeleton stands along +Y (pelvis to head, rest "
+                           "pose); indexed with z as given (leave the up axis to auto to use y)\n");
+    EXPECT_EQ(run.out.rfind("imported 1, skipped 0, failed 0, warnings 1 (10 frames, ", 0), 0u) << run.out;
     EXPECT_EQ(sql(db_, "SELECT up_axis || ' ' || role_overrides FROM skeletons"), R"(z {"left_wrist":"LeftForeArm"})");
     EXPECT_EQ(sql(db_, "SELECT role FROM joints WHERE name = 'LeftForeArm'"), "left_wrist");
 
@@ -139,6 +144,78 @@ TEST_F(LoaderTest, UpAxisAndRolesApplyToTheRun) {
     EXPECT_EQ(bad.status, 1);
     EXPECT_EQ(bad.err.rfind("posesketch-load: ", 0), 0u) << bad.err;
     EXPECT_NE(bad.err.find("wrist"), std::string::npos) << bad.err;
+}
+
+TEST_F(LoaderTest, ZUpAndYUpFilesNeedNoUpOption) {
+    ClipSpec spec;
+    clip("y.bvh", spec);
+    spec.z_up = true;
+    clip("z.bvh", spec);
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.err, "");
+    EXPECT_EQ(run.out.rfind("imported 2, skipped 0, failed 0 (20 frames, ", 0), 0u) << run.out;
+    EXPECT_EQ(sql(db_, "SELECT group_concat(c.name || ':' || k.up_axis, ' ') FROM clips c JOIN skeletons k USING "
+                       "(skeleton_id)"),
+              "y:y z:z");
+    // --up y on the Z-up file: as asked, with a warning; --up auto is the default.
+    const LoadRun forced = load("--replace --up y " + q(db_) + " " + q(dir_ / "in" / "z.bvh"), dir_);
+    EXPECT_NE(forced.err.find("z.bvh: warning: up axis y was given, but the skeleton stands along +Z"), std::string::npos)
+        << forced.err;
+    const LoadRun automatic = load("--replace --up auto " + q(db_) + " " + q(dir_ / "in" / "z.bvh"), dir_);
+    EXPECT_EQ(automatic.err, "");
+    EXPECT_EQ(sql(db_, "SELECT k.up_axis FROM clips c JOIN skeletons k USING (skeleton_id) WHERE c.name = 'z'"), "z");
+}
+
+TEST_F(LoaderTest, WarningsArePrintedWithTheirLineAndCounted) {
+    ClipSpec spec;
+    spec.frames = 4;
+    const GeneratedClip generated = make_clip(spec);
+    std::string text = generated.text;
+    text.replace(text.find("End Site"), 8, "End Site4");
+    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
+    const fs::path odd = dir_ / "in" / "odd.bvh";
+    write_text(odd, text);
+    clip("plain.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 5});
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.err, odd.string() +
+                           ":22: warning: End Site followed by a name, '4': End Sites have no name in BVH, so it is "
+                           "ignored\n" +
+                           odd.string() + ":" + std::to_string(generated.header_lines + 5) +
+                           ": warning: one frame row more than the 4 announced by 'Frames:': the 4 announced frames "
+                           "are imported, this row is ignored\n");
+    EXPECT_EQ(run.out.rfind("imported 2, skipped 0, failed 0, warnings 2 (14 frames, ", 0), 0u) << run.out;
+    EXPECT_EQ(sql(db_, "SELECT group_concat(kind || '@' || line, ' ') FROM clip_warnings"),
+              "named_end_site@22 extra_frame_row@" + std::to_string(generated.header_lines + 5));
+    // Skipped files print nothing, and --quiet prints nothing at all.
+    const LoadRun again = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(again.err, "");
+    EXPECT_EQ(again.out.rfind("imported 0, skipped 2, failed 0 (0 frames, ", 0), 0u) << again.out;
+    const LoadRun quiet = load("--quiet --replace --jobs 2 " + q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(quiet.status, 0);
+    EXPECT_EQ(quiet.err + quiet.out, "");
+}
+
+TEST_F(LoaderTest, LimitsOnTheHierarchyAreFlags) {
+    const fs::path path = clip("a.bvh", {});
+    const LoadRun deep = load("--max-depth 3 " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(deep.status, 1);
+    EXPECT_EQ(deep.err, path.string() +
+                            ":18: hierarchy too deep: joint 'LeftToeBase' is 4 levels below ROOT, over the limit of 3 "
+                            "(raise it with the max_depth option, --max-depth)\n");
+    const LoadRun wide = load("--max-joints 24 " + q(db_) + " " + q(path), dir_);
+    EXPECT_EQ(wide.status, 1);
+    EXPECT_NE(wide.err.find(":112: too many joints: End Site of 'RightHand' is joint 25, over the limit of 24"),
+              std::string::npos)
+        << wide.err;
+    EXPECT_EQ(load("--max-joints 25 --max-depth 6 " + q(db_) + " " + q(path), dir_).status, 0);
+    for (const std::string& bad : {std::string("--max-joints 0"), std::string("--max-depth x"),
+                                   std::string("--max-depth"), std::string("--max-joints -5")}) {
+        const LoadRun run = load(bad + " " + q(db_) + " " + q(path), dir_);
+        EXPECT_EQ(run.status, 2) << bad;
+        EXPECT_NE(run.err.find("usage: posesketch-load"), std::string::npos) << bad << ": " << run.err;
+    }
 }
 
 TEST_F(LoaderTest, ReindexRebuildsWithoutFiles) {
@@ -175,6 +252,12 @@ TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
     const LoadRun run = load(q(db_) + " " + q(path), dir_);
     EXPECT_EQ(run.status, 1);
     EXPECT_EQ(run.err, "posesketch-load: database schema version 9, this posesketch reads version 4\n");
+    // Version 3 (no clip_warnings) is upgraded in place.
+    sql(db_, "UPDATE posesketch_meta SET value = 3 WHERE key = 'schema_version'; DROP TABLE clip_warnings");
+    const LoadRun upgraded = load(q(db_) + " " + q(clip("b.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 4})), dir_);
+    EXPECT_EQ(upgraded.status, 0) << upgraded.err;
+    EXPECT_EQ(sql(db_, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "4");
+    EXPECT_EQ(sql(db_, "SELECT count(*) FROM clips"), "2");
 }
 
 // The tables depend on the files and their order only: any number of parser
