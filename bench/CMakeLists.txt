@@ -10,3 +10,7 @@ set_target_properties(posesketch-bench-fragmentation PROPERTIES RUNTIME_OUTPUT_D
 
 add_subdirectory(quality)
 add_subdirectory(search)
+
+add_executable(posesketch-bench-deep-chain deep_chain.cpp)
+target_link_libraries(posesketch-bench-deep-chain PRIVATE posesketch_core)
+set_target_properties(posesketch-bench-deep-chain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
