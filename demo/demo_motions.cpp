@@ -76,16 +76,26 @@ PoseSpec standing(double t) {
     return p;
 }
 
-// Arms straight out to the sides, horizontal; only breathing and the head move.
+// Arms out to the sides, horizontal; only breathing and the head move. As a
+// person holds a T-pose, the elbows and knees are a few degrees off straight
+// (no real one stays locked through a take, and an import says so of a limb
+// that does): each forearm 3° forward of its upper arm, each shin 2° behind
+// its thigh's line. The bones keep the cells a locked T-pose had (the left
+// arm just behind the shoulder line, the right just in front, the legs just
+// forward and to the left), and seen from the front the arms are still level
+// and the legs straight.
 PoseSpec t_pose(double t) {
     PoseSpec p = upright();
     const double breath = std::sin(kTwoPi * t / 3.0);
     p.root_position = {0.0, kStandingHipsHeight, 0.0};
     p.chest = rot_x(0.8 * breath);
     p.head = rot_y(5.0 * breath);
-    p.left_upper_arm = p.left_forearm = direction_deg(90, 90);
-    p.right_upper_arm = p.right_forearm = direction_deg(270, 90);
-    p.left_thigh = p.left_shin = p.right_thigh = p.right_shin = glm::dvec3(0, -1, 0);
+    p.left_upper_arm = direction_deg(94, 91);
+    p.left_forearm = direction_deg(91, 91);
+    p.right_upper_arm = direction_deg(271, 91);
+    p.right_forearm = direction_deg(274, 91);
+    p.left_thigh = p.right_thigh = direction_deg(2, 177);
+    p.left_shin = p.right_shin = direction_deg(2, 179);
     p.left_foot = p.right_foot = flat_foot();
     return p;
 }

@@ -18,6 +18,7 @@
 #include "body_frame.h"
 #include "bvh_reader.h"
 #include "byte_source.h"
+#include "clip_pipeline.h"
 #include "kinematics.h"
 #include "rig_mapping.h"
 #include "roles.h"
@@ -208,28 +209,48 @@ TEST_F(DemoClipsTest, MotionIsSmoothAndStaysAboveTheGround) {
     }
 }
 
-TEST_F(DemoClipsTest, TPoseHoldsBothArmsHorizontalToTheSides) {
+// What an import checks of a take (the up axis, limbs straight all along)
+// finds nothing to say of the demo's own clips.
+TEST_F(DemoClipsTest, ImportWarnsOfNothing) {
+    for (const std::string& name : kClipNames) {
+        FileSource source((*dir_ / (name + ".bvh")).string());
+        struct Discard final : ClipSink {
+            ClipSummary summary;
+            UpAxis up = UpAxis::z;
+            void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&, UpAxis u) override { up = u; }
+            void frame(long, const double*, const BoneFrame*, const std::array<PartKey, kPartCount>*) override {}
+            void segment(const Segment&) override {}
+            void end_clip(const ClipSummary& s) override { summary = s; }
+        } sink;
+        process_clip(source, name + ".bvh", {}, sink);
+        EXPECT_EQ(sink.up, UpAxis::y) << name;
+        for (const ClipWarning& w : sink.summary.warnings) ADD_FAILURE() << warning_text(name + ".bvh", w);
+    }
+}
+
+TEST_F(DemoClipsTest, TPoseHoldsBothArmsOutToTheSides) {
     const SolvedClip& c = clip("t_pose");
     ASSERT_GT(c.frames(), 0);
     for (long f = 0; f < c.frames(); ++f) {
         // Hand-worked: facing +Z with Y up, the performer's left is +X.
         const glm::dvec3 ls = c.at(f, Role::left_shoulder), le = c.at(f, Role::left_elbow);
         const glm::dvec3 rs = c.at(f, Role::right_shoulder), re = c.at(f, Role::right_elbow);
-        EXPECT_NEAR(le.y, ls.y, 0.05) << f;
-        EXPECT_NEAR(re.y, rs.y, 0.05) << f;
+        // Level within a centimetre: 1° below the horizontal.
+        EXPECT_NEAR(le.y, ls.y, 1.0) << f;
+        EXPECT_NEAR(re.y, rs.y, 1.0) << f;
         EXPECT_GT(le.x - ls.x, 25.0) << f;
         EXPECT_LT(re.x - rs.x, -25.0) << f;
-        EXPECT_NEAR(c.at(f, Role::left_wrist).y, ls.y, 0.05) << f;
-        for (Bone b : {Bone::left_upper_arm, Bone::left_forearm}) {
-            EXPECT_NEAR(c.phi(f, b), 90.0, 0.5) << f;
-            EXPECT_NEAR(c.theta(f, b), 90.0, 0.5) << f;
-        }
-        for (Bone b : {Bone::right_upper_arm, Bone::right_forearm}) {
-            EXPECT_NEAR(c.phi(f, b), 90.0, 0.5) << f;
-            EXPECT_NEAR(c.theta(f, b), 270.0, 0.5) << f;
-        }
-        EXPECT_GT(c.phi(f, Bone::left_thigh), 175.0) << f;
-        EXPECT_GT(c.phi(f, Bone::right_shin), 175.0) << f;
+        EXPECT_NEAR(c.at(f, Role::left_wrist).y, ls.y, 1.5) << f;
+        for (Bone b : {Bone::left_upper_arm, Bone::left_forearm, Bone::right_upper_arm, Bone::right_forearm})
+            EXPECT_NEAR(c.phi(f, b), 91.0, 0.2) << f;
+        // The elbows 3° off straight, the forearms forward of the upper arms.
+        EXPECT_NEAR(c.theta(f, Bone::left_upper_arm), 94.0, 0.5) << f;
+        EXPECT_NEAR(c.theta(f, Bone::left_forearm), 91.0, 0.5) << f;
+        EXPECT_NEAR(c.theta(f, Bone::right_upper_arm), 271.0, 0.5) << f;
+        EXPECT_NEAR(c.theta(f, Bone::right_forearm), 274.0, 0.5) << f;
+        // The knees 2° off straight: the thighs 3° forward, the shins 1°.
+        for (Bone b : {Bone::left_thigh, Bone::right_thigh}) EXPECT_NEAR(c.phi(f, b), 177.0, 0.1) << f;
+        for (Bone b : {Bone::left_shin, Bone::right_shin}) EXPECT_NEAR(c.phi(f, b), 179.0, 0.1) << f;
     }
 }
 
