@@ -81,7 +81,7 @@ fi
 echo
 [[ $raised_status == 0 ]] || die "the deep chain did not import (exit $raised_status): $(cat "$TMP/err.txt")"
 [[ $default_status == 1 ]] || die "the default limits did not refuse the deep chain (exit $default_status)"
-if [[ $(calc "$raised_s > $BOUND_S") != 0.000000 ]]; then
+if awk "BEGIN { exit !($raised_s > $BOUND_S) }"; then
   die "the $DEEP-joint chain took $raised_s s, over the bound of $BOUND_S s"
 fi
 echo "Bound: the $DEEP-joint chain imports in $(printf '%.2f' "$raised_s") s, within $BOUND_S s."
