@@ -355,14 +355,12 @@ TEST(ClipPipelineUpAxis, AnUnmappedRigKeepsTheRestPosesAxisWithoutAWord) {
 TEST(ClipPipelineWarnings, TheReadersAndThePipelinesInOneList) {
     ClipSpec spec;
     spec.frames = 3;
-    GeneratedClip clip = make_clip(spec);
-    std::string text = clip.text;
-    text.replace(text.find("End Site"), 8, "End Site Toe_end");
-    const std::string last_row = text.substr(text.rfind('\n', text.size() - 2) + 1);
-    text += last_row;  // one row more than Frames: 3
+    spec.end_site_name = "Toe_end";
+    spec.extra_row = true;
+    const GeneratedClip clip = make_clip(spec);
     ClipOptions options;
     options.up = UpAxis::z;
-    const Recorded r = run(text, options);
+    const Recorded r = run(clip.text, options);
     EXPECT_EQ(r.summary.frame_count, 3);
     ASSERT_EQ(r.summary.warnings.size(), 3u);
     EXPECT_EQ(r.summary.warnings[0].kind, WarningKind::named_end_site);

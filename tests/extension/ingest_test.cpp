@@ -422,11 +422,10 @@ TEST_F(IngestTest, QueuedParsingWritesTheSameRows) {
         paths.push_back(clip("clip" + std::to_string(i) + ".bvh", spec));
     }
     // One clip with warnings: a named End Site and a row more than announced.
-    std::string text = make_clip(ClipSpec{40, 1.0 / 30, 6, 1.0, 7}).text;
-    text.replace(text.find("End Site"), 8, "End Site Toe_end");
-    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
-    write_text(dir_ / "odd.bvh", text);
-    paths.push_back(dir_ / "odd.bvh");
+    ClipSpec odd{40, 1.0 / 30, 6, 1.0, 7};
+    odd.end_site_name = "Toe_end";
+    odd.extra_row = true;
+    paths.push_back(clip("odd.bvh", odd));
     auto dump = [](const Db& db) {
         std::string out;
         for (const char* sql :
@@ -462,23 +461,18 @@ TEST_F(IngestTest, QueuedParsingWritesTheSameRows) {
     EXPECT_EQ(db_->number("SELECT count(*) FROM clip_warnings"), 2);
 }
 
-// A clip with a named End Site and one frame row too many, imported with an
-// up axis its skeleton disagrees with.
-std::string odd_clip_text(int* header_lines = nullptr) {
+// A clip with a named End Site and one frame row too many.
+ClipSpec odd_clip() {
     ClipSpec spec;
     spec.frames = 5;
-    const GeneratedClip generated = make_clip(spec);
-    std::string text = generated.text;
-    text.replace(text.find("End Site"), 8, "End Site LeftToe_end");
-    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
-    if (header_lines) *header_lines = generated.header_lines;
-    return text;
+    spec.end_site_name = "LeftToe_end";
+    spec.extra_row = true;
+    return spec;
 }
 
 TEST_F(IngestTest, WarningsAreStoredWithTheClipAndGoWithIt) {
-    int header_lines = 0;
-    const fs::path path = dir_ / "odd.bvh";
-    write_text(path, odd_clip_text(&header_lines));
+    const int header_lines = make_clip(odd_clip()).header_lines;
+    const fs::path path = clip("odd.bvh", odd_clip());
     IngestOptions forced;
     forced.up = UpAxis::z;
     const IngestResult result = import(path, forced);
@@ -552,8 +546,7 @@ TEST_F(IngestTest, VersionThreeDatabaseIsUpgradedInPlace) {
         "SELECT (SELECT count(*) FROM frames WHERE clip_id = 1) || ' ' || (SELECT count(*) FROM frame_keys WHERE "
         "clip_id = 1) || ' ' || (SELECT count(*) FROM segments WHERE clip_id = 1)";
     const std::string before = db_->text(first_clip);
-    write_text(dir_ / "odd.bvh", odd_clip_text());
-    const IngestResult odd = import(dir_ / "odd.bvh");
+    const IngestResult odd = import(clip("odd.bvh", odd_clip()));
     EXPECT_TRUE(odd.imported);
     EXPECT_EQ(db_->text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), "4");
     EXPECT_EQ(db_->number("SELECT count(*) FROM clips"), 2);

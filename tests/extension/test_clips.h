@@ -66,6 +66,11 @@ struct ClipSpec {
     // -a, b, c). Every world position is then exactly the Y-up one turned, and
     // with up z every angle and key is the Y-up clip's.
     bool z_up = false;
+    // Oddities an import accepts with a warning: a name after the first End
+    // Site ("End Site <name>"), and one row more than Frames: says (a copy of
+    // the last, on line header_lines + frames + 1).
+    std::string end_site_name;
+    bool extra_row = false;
 };
 
 struct GeneratedClip {
@@ -117,9 +122,13 @@ inline GeneratedClip make_clip(const ClipSpec& spec) {
             out += indent + "\tCHANNELS 3 " + rotations + "\n";
             clip.channel_count += 3;
         }
-        if (t.end_site_after)
-            out += indent + "\tEnd Site\n" + indent + "\t{\n" + indent + (spec.z_up ? "\t\tOFFSET 0 -3 0\n" : "\t\tOFFSET 0 0 3\n") +
+        if (t.end_site_after) {
+            const std::string name = spec.end_site_name.empty() || out.find("End Site") != std::string::npos
+                                         ? std::string()
+                                         : " " + spec.end_site_name;
+            out += indent + "\tEnd Site" + name + "\n" + indent + "\t{\n" + indent + (spec.z_up ? "\t\tOFFSET 0 -3 0\n" : "\t\tOFFSET 0 0 3\n") +
                    indent + "\t}\n";
+        }
         open.push_back(j);
     }
     close_until(-1);
@@ -157,6 +166,7 @@ inline GeneratedClip make_clip(const ClipSpec& spec) {
         }
         out += line + "\n";
         clip.values.push_back(row);
+        if (spec.extra_row && f == spec.frames - 1) out += line + "\n";
     }
     return clip;
 }

@@ -170,12 +170,10 @@ TEST_F(LoaderTest, ZUpAndYUpFilesNeedNoUpOption) {
 TEST_F(LoaderTest, WarningsArePrintedWithTheirLineAndCounted) {
     ClipSpec spec;
     spec.frames = 4;
+    spec.end_site_name = "4";
+    spec.extra_row = true;
     const GeneratedClip generated = make_clip(spec);
-    std::string text = generated.text;
-    text.replace(text.find("End Site"), 8, "End Site4");
-    text += text.substr(text.rfind('\n', text.size() - 2) + 1);
-    const fs::path odd = dir_ / "in" / "odd.bvh";
-    write_text(odd, text);
+    const fs::path odd = clip("odd.bvh", spec);
     clip("plain.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 5});
     const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
     EXPECT_EQ(run.status, 0) << run.err;
