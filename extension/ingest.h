@@ -11,9 +11,11 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "clip_pipeline.h"
 #include "clip_queue.h"
@@ -24,10 +26,11 @@
 namespace posesketch {
 
 struct IngestOptions {
-    UpAxis up = UpAxis::y;
+    std::optional<UpAxis> up;  // forced; nullopt ("auto"): told from the skeleton
     RoleOverrides roles;
     bool replace = false;
     std::string name;  // the clip's name; empty: the file name without ".bvh"
+    BvhLimits limits;
 };
 
 // The clip that already holds a skipped file's content, as it was imported.
@@ -44,7 +47,8 @@ struct IngestResult {
     long frame_count = 0;
     bool indexed = false;
     std::string missing_roles;  // "left_knee, left_ankle" when not indexed
-    ExistingClip existing;      // when skipped: the clip that holds the content
+    std::vector<ClipWarning> warnings;  // of an imported clip, as stored in clip_warnings
+    ExistingClip existing;              // when skipped: the clip that holds the content
 };
 
 // Every failure to ingest one file; what() reads "path:line: reason" for

@@ -74,24 +74,25 @@ int run_reindex(sqlite3* db, const LoaderOptions& options) {
 
 // Why a skipped file was skipped, when that is not plain: its content came
 // from another path (a duplicate under a new name), or was imported with
-// another up axis or other role overrides than this run's, which only
-// --replace applies. Empty when it is the same file imported again as it was.
+// another up axis (when this run forces one) or other role overrides than
+// this run's, which only --replace applies. Empty when it is the same file
+// imported again as it was.
 std::string skip_note(const std::string& path, const IngestResult& result, const IngestOptions& ingest) {
     const ExistingClip& old = result.existing;
     const std::string roles = role_overrides_to_json(ingest.roles);
     const bool other_path = old.source_path != path;
-    const bool other_settings = old.up != ingest.up || old.role_overrides_json != roles;
+    const bool other_settings = (ingest.up && *ingest.up != old.up) || old.role_overrides_json != roles;
     if (!other_path && !other_settings) return {};
     std::string note = path + ": skipped: its content is already clip " + std::to_string(result.clip_id) + " '" +
                        old.name + "'";
     if (other_path) note += " (from " + (old.source_path.empty() ? std::string("a BLOB") : old.source_path) + ")";
     if (other_settings) {
-        const auto settings = [](UpAxis up, const std::string& roles_json) {
-            return "--up " + std::string(up_axis_name(up)) +
-                   (roles_json == "{}" ? std::string(" and no role overrides") : " and roles " + roles_json);
+        const auto with_roles = [](const std::string& roles_json) {
+            return roles_json == "{}" ? std::string(" and no role overrides") : " and roles " + roles_json;
         };
-        note += ", imported with " + settings(old.up, old.role_overrides_json) + "; --replace imports it again with " +
-                settings(ingest.up, roles);
+        note += ", imported with up axis " + std::string(up_axis_name(old.up)) + with_roles(old.role_overrides_json) +
+                "; --replace imports it again with --up " +
+                (ingest.up ? std::string(up_axis_name(*ingest.up)) : std::string("auto")) + with_roles(roles);
     }
     return note;
 }
@@ -99,6 +100,7 @@ std::string skip_note(const std::string& path, const IngestResult& result, const
 int run_import(sqlite3* db, const LoaderOptions& options) {
     IngestOptions ingest;
     ingest.up = options.up;
+    ingest.limits = options.limits;
     ingest.replace = options.replace;
     if (!options.roles_file.empty()) ingest.roles = read_role_overrides(read_text_file(options.roles_file));
 
@@ -117,16 +119,22 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
         if (!result) {
             progress.clear();
             std::fprintf(stderr, "%s\n", error.c_str());
-        } else if (result->imported && !result->indexed && !options.quiet) {
-            progress.clear();
-            std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
-        } else if (!result->imported && !options.quiet) {
-            const std::string note = skip_note(path, *result, ingest);
+            return;
+        }
+        if (!result->imported) {
+            const std::string note = options.quiet ? std::string() : skip_note(path, *result, ingest);
             if (!note.empty()) {
                 progress.clear();
                 std::fprintf(stderr, "%s\n", note.c_str());
             }
+            return;
         }
+        if (options.quiet || (result->warnings.empty() && result->indexed)) return;
+        progress.clear();
+        for (const ClipWarning& warning : result->warnings)
+            std::fprintf(stderr, "%s\n", warning_text(path, warning).c_str());
+        if (!result->indexed)
+            std::fprintf(stderr, "%s: not indexed: no joint for %s\n", path.c_str(), result->missing_roles.c_str());
     };
     callbacks.progress = [&](long files_done, long frames) { progress.update(files_done, frames); };
 
@@ -143,9 +151,13 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     totals.failed += static_cast<long>(list.errors.size());
+    // The warnings' count only when there are some, so that a clean run's
+    // summary reads as it always has.
+    const std::string warned = totals.warnings ? ", warnings " + std::to_string(totals.warnings) : std::string();
     if (!options.quiet)
-        std::printf("imported %ld, skipped %ld, failed %ld (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
-                    totals.skipped, totals.failed, totals.frames, seconds, seconds > 0 ? totals.frames / seconds : 0.0);
+        std::printf("imported %ld, skipped %ld, failed %ld%s (%ld frames, %.2f s, %.0f frames/s)\n", totals.imported,
+                    totals.skipped, totals.failed, warned.c_str(), totals.frames, seconds,
+                    seconds > 0 ? totals.frames / seconds : 0.0);
     if (totals.failed > 0) return kExitFailed;
     if (list.files.empty()) {
         std::fprintf(stderr, "posesketch-load: nothing to import: no *.bvh file in the paths given\n");

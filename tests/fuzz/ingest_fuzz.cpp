@@ -44,8 +44,10 @@ int ingest(const std::uint8_t* data, std::size_t size) {
     const std::string_view bvh(reinterpret_cast<const char*>(data), size);
     IngestOptions options;
     options.name = "fuzz";
-    // The last byte picks the up axis, so that both conventions are fuzzed.
-    options.up = size > 0 && (data[size - 1] & 1) ? UpAxis::z : UpAxis::y;
+    // The last byte picks the up axis (told from the skeleton, or forced to
+    // either convention), so that all three ways are fuzzed.
+    const int pick = size > 0 ? data[size - 1] % 3 : 0;
+    if (pick) options.up = pick == 1 ? UpAxis::y : UpAxis::z;
     exec_sql(db, "SAVEPOINT fuzz");
     try {
         const IngestResult result = ingester.ingest_bytes(bvh, options);

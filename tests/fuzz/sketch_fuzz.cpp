@@ -31,7 +31,7 @@ public:
     }
     SegmentIndex index;
 
-    void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&) override {}
+    void begin_clip(const Skeleton&, const RigMapping&, const MotionHeader&, UpAxis) override {}
     void frame(long, const double*, const BoneFrame* features, const std::array<PartKey, kPartCount>*) override {
         if (!features) std::abort();
         frames_.push_back(*features);
