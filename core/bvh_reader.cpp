@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <system_error>
 #include <unordered_map>
 
@@ -173,17 +174,6 @@ public:
 private:
     std::string_view rest_;
 };
-
-bool channel_from_name(std::string_view word, Channel& out) {
-    static const Channel all[] = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
-                                  Channel::Xrotation, Channel::Yrotation, Channel::Zrotation};
-    for (Channel c : all)
-        if (iequals(word, channel_name(c))) {
-            out = c;
-            return true;
-        }
-    return false;
-}
 
 }  // namespace
 
@@ -449,10 +439,11 @@ struct BvhReader::Impl {
         long listed = 0;
         while (words.peek(w) && w != "{" && w != "}") {
             words.next(w);
-            Channel c;
-            if (!channel_from_name(w, c))
+            const std::optional<Channel> named = channel_from_name(w);
+            if (!named)
                 fail(at, "unknown channel " + quote(w) +
                              ", expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation");
+            const Channel c = *named;
             for (Channel seen : joint.channels)
                 if (seen == c) fail(at, "channel " + std::string(channel_name(c)) + " listed twice in joint " +
                                             quote(joint.name));

@@ -17,6 +17,20 @@ const char* channel_name(Channel c) {
     return "?";
 }
 
+std::optional<Channel> channel_from_name(std::string_view name) {
+    static const Channel all[] = {Channel::Xposition, Channel::Yposition, Channel::Zposition,
+                                  Channel::Xrotation, Channel::Yrotation, Channel::Zrotation};
+    const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
+    for (Channel c : all) {
+        const std::string_view spelled = channel_name(c);
+        if (spelled.size() != name.size()) continue;
+        bool same = true;
+        for (std::size_t i = 0; i < name.size() && same; ++i) same = lower(name[i]) == lower(spelled[i]);
+        if (same) return c;
+    }
+    return std::nullopt;
+}
+
 bool is_rotation(Channel c) {
     return c == Channel::Xrotation || c == Channel::Yrotation || c == Channel::Zrotation;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +17,9 @@ enum class Channel : std::uint8_t { Xposition, Yposition, Zposition, Xrotation, 
 
 // "Xposition" ... "Zrotation", the spelling BVH files use.
 const char* channel_name(Channel c);
+// The channel a name spells, in any letter case (files write "XROTATION"
+// too); nullopt for anything else.
+std::optional<Channel> channel_from_name(std::string_view name);
 bool is_rotation(Channel c);
 // 0, 1, 2 for X, Y, Z.
 int channel_axis(Channel c);

@@ -35,6 +35,15 @@ TEST(Channel, NamesAxesAndKinds) {
     EXPECT_FALSE(is_rotation(Channel::Zposition));
 }
 
+TEST(Channel, FromItsNameInAnyCase) {
+    EXPECT_EQ(channel_from_name("Xposition"), Channel::Xposition);
+    EXPECT_EQ(channel_from_name("ZROTATION"), Channel::Zrotation);
+    EXPECT_EQ(channel_from_name("yrotation"), Channel::Yrotation);
+    EXPECT_FALSE(channel_from_name("Xrot"));
+    EXPECT_FALSE(channel_from_name(""));
+    EXPECT_FALSE(channel_from_name("Xrotation "));
+}
+
 TEST(Skeleton, FindAndChannelList) {
     Skeleton s = read_skeleton(kRig);
     ASSERT_EQ(s.joints.size(), 5u);
