@@ -15,15 +15,7 @@ namespace {
 constexpr long kMaxLimit = 100000;
 constexpr double kMaxToleranceDeg = 45.0;
 
-std::string describe(const nlohmann::json& v) {
-    if (v.is_null()) return "null";
-    if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
-    if (v.is_number()) return v.dump();
-    if (v.is_string()) return "a string";
-    if (v.is_array()) return "an array";
-    if (v.is_object()) return "an object";
-    return v.type_name();
-}
+std::string describe(const nlohmann::json& v) { return describe_json_value(v); }
 
 // Accepts 20 and 20.0 alike (JavaScript clients send either), nothing else.
 long read_whole_number(const nlohmann::json& v, const char* name, long lo, long hi) {
