@@ -12,5 +12,6 @@ extern "C" __attribute__((visibility("default"))) int sqlite3_posesketch_init(
     (void)error_message;
     int rc = posesketch::register_ingest_functions(db);
     if (rc == SQLITE_OK) rc = posesketch::register_sketch_search(db);
+    if (rc == SQLITE_OK) rc = posesketch::register_export_functions(db);
     return rc;
 }

@@ -10,4 +10,5 @@ namespace posesketch {
 // Registered by entry_point.cpp, defined by the files that own each feature.
 int register_ingest_functions(sqlite3* db);   // bvh_import, posesketch_reindex, decoders
 int register_sketch_search(sqlite3* db);      // the sketch_search table-valued function
+int register_export_functions(sqlite3* db);   // bvh_export
 }  // namespace posesketch

@@ -18,11 +18,33 @@ int parse_jobs(const std::string& text) {
     return jobs;
 }
 
+// A whole number for an --export argument, or a usage error naming it.
+long long parse_export_number(const std::string& text, const char* what) {
+    long long n = -1;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), n);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size() || n < 0)
+        throw UsageError(std::string("--export: ") + what + " must be a whole number, got '" + text + "'");
+    return n;
+}
+
+void read_export_arguments(const std::vector<std::string>& positional, LoaderOptions& options) {
+    if (positional.size() != 3 && positional.size() != 5)
+        throw UsageError("--export takes DB CLIP_ID OUT.bvh or DB CLIP_ID FIRST LAST OUT.bvh");
+    options.database = positional[0];
+    options.export_clip_id = parse_export_number(positional[1], "CLIP_ID");
+    if (positional.size() == 5) {
+        options.export_first = static_cast<long>(parse_export_number(positional[2], "FIRST"));
+        options.export_last = static_cast<long>(parse_export_number(positional[3], "LAST"));
+    }
+    options.export_path = positional.back();
+}
+
 }  // namespace
 
 const char* loader_usage() {
     return "usage: posesketch-load [options] DB PATH...\n"
            "       posesketch-load --reindex JSON DB\n"
+           "       posesketch-load --export DB CLIP_ID [FIRST LAST] OUT.bvh\n"
            "Imports BVH files (directories are searched recursively for *.bvh) into the\n"
            "posesketch database DB, creating it if needed. Files already imported (same\n"
            "content) are skipped.\n"
@@ -33,6 +55,9 @@ const char* loader_usage() {
            "  --roles FILE     JSON {\"role\": \"joint name\"} overriding the rig mapping\n"
            "  --reindex JSON   rebuild the index with new settings, e.g.\n"
            "                   '{\"torso\": {\"vertical_deg\": 30}}' (no files needed)\n"
+           "  --export         write clip CLIP_ID (or its frames FIRST to LAST, 0-based,\n"
+           "                   inclusive) as BVH to OUT.bvh, '-' for standard output:\n"
+           "                   the hierarchy as imported and the stored values, exactly\n"
            "  --quiet          print only errors\n"
            "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
            "(each failure is printed as path:line: reason), 2 for a bad command line.\n";
@@ -69,6 +94,8 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             options.up = *axis;
         } else if (arg == "--roles") {
             options.roles_file = value("--roles");
+        } else if (arg == "--export") {
+            options.export_clip = true;
         } else if (arg == "--reindex") {
             options.reindex = true;
             options.reindex_json = value("--reindex");
@@ -77,6 +104,12 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
         }
     }
     if (options.help) return options;
+    if (options.export_clip && (options.reindex || options.replace || !options.roles_file.empty()))
+        throw UsageError("--export reads a database; it takes no import or --reindex options");
+    if (options.export_clip) {
+        read_export_arguments(positional, options);
+        return options;
+    }
     if (positional.empty()) throw UsageError("missing DB");
     options.database = positional.front();
     options.paths.assign(positional.begin() + 1, positional.end());

@@ -1,6 +1,8 @@
 // The command line of posesketch-load.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,6 +20,12 @@ struct LoaderOptions {
     std::string roles_file;          // JSON {role: joint name}, empty for none
     std::string reindex_json;        // non-empty: re-index instead of importing
     bool reindex = false;
+    // --export DB CLIP_ID [FIRST LAST] OUT: write a clip (or frames FIRST to
+    // LAST) as BVH to OUT ("-": standard output) instead of importing.
+    bool export_clip = false;
+    std::int64_t export_clip_id = 0;
+    std::optional<long> export_first, export_last;
+    std::string export_path;
     bool quiet = false;
     bool help = false;
 };

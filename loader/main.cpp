@@ -1,8 +1,11 @@
 // posesketch-load: imports BVH files into a posesketch database through the
-// same code as SQL's bvh_import(), or re-indexes a database.
+// same code as SQL's bvh_import(), re-indexes a database, or exports a clip
+// through the same code as SQL's bvh_export().
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 
@@ -10,6 +13,7 @@
 
 #include "background_checkpoint.h"
 #include "batch_import.h"
+#include "bvh_export.h"
 #include "database.h"
 #include "file_list.h"
 #include "loader_options.h"
@@ -28,8 +32,8 @@ constexpr int kExitUsage = 2;
 
 class Connection {
 public:
-    explicit Connection(const std::string& path) {
-        const int rc = sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+    Connection(const std::string& path, int flags) {
+        const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
         if (rc != SQLITE_OK) throw_sqlite_error(db_, rc, path);
     }
     ~Connection() { sqlite3_close(db_); }
@@ -110,6 +114,40 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
     return totals.failed > 0 ? kExitFailed : 0;
 }
 
+// Written beside OUT and renamed into place, so that a failure never leaves
+// a partial file under the name asked for.
+int run_export(sqlite3* db, const LoaderOptions& options) {
+    std::optional<FrameRange> range;
+    if (options.export_first) range = FrameRange{*options.export_first, *options.export_last};
+    // One read transaction: the clip's rows are read from one snapshot.
+    exec_sql(db, "BEGIN");
+    long frames = 0;
+    if (options.export_path == "-") {
+        frames = write_clip_bvh(db, options.export_clip_id, range, std::cout);
+        std::cout.flush();
+        if (!std::cout) throw std::runtime_error("cannot write to standard output");
+    } else {
+        const std::filesystem::path partial = options.export_path + ".partial";
+        try {
+            std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+            if (!out) throw std::runtime_error(partial.string() + ": cannot open for writing");
+            frames = write_clip_bvh(db, options.export_clip_id, range, out);
+            out.close();
+            if (!out) throw std::runtime_error(partial.string() + ": write failed");
+            std::filesystem::rename(partial, options.export_path);
+        } catch (...) {
+            std::error_code ignored;
+            std::filesystem::remove(partial, ignored);
+            throw;
+        }
+    }
+    exec_sql(db, "COMMIT");
+    if (!options.quiet && options.export_path != "-")
+        std::printf("exported clip %lld, %ld frames, to %s\n", static_cast<long long>(options.export_clip_id), frames,
+                    options.export_path.c_str());
+    return 0;
+}
+
 int run(int argc, const char* const* argv) {
     LoaderOptions options;
     try {
@@ -123,7 +161,12 @@ int run(int argc, const char* const* argv) {
         return 0;
     }
     try {
-        Connection connection(options.database);
+        if (options.export_clip) {
+            // Read-only: a mistyped DB is an error, not a new empty database.
+            Connection connection(options.database, SQLITE_OPEN_READONLY);
+            return run_export(connection.get(), options);
+        }
+        Connection connection(options.database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
         open_for_import(connection.get());
         return options.reindex ? run_reindex(connection.get(), options) : run_import(connection.get(), options);
     } catch (const std::exception& e) {

@@ -155,6 +155,65 @@ TEST_F(LoaderTest, ReindexRebuildsWithoutFiles) {
     EXPECT_EQ(load("--reindex '{}' " + q(db_) + " " + q(dir_ / "in"), dir_).status, 2);
 }
 
+// The same text as SQL's bvh_export(), written through the same code.
+std::string sql_export(const fs::path& db, const std::string& args, const fs::path& out) {
+    std::string output;
+    run_command(extension_host_prefix() + "sqlite3 " + q(db) + " " + shell_quote(".load " + extension_path().string()) +
+                    " " + shell_quote("SELECT writefile('" + out.string() + "', bvh_export(" + args + "))"),
+                &output);
+    return file_bytes(out);
+}
+
+TEST_F(LoaderTest, ExportWritesAClipOrARangeAsBvhExportDoes) {
+    clip("a.bvh", ClipSpec{30, 1.0 / 30, 6, 1.0, 1});
+    ASSERT_EQ(load(q(db_) + " " + q(dir_ / "in"), dir_).status, 0);
+    const fs::path whole = dir_ / "whole.bvh", range = dir_ / "range.bvh";
+    LoadRun run = load("--export " + q(db_) + " 1 " + q(whole), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out, "exported clip 1, 30 frames, to " + whole.string() + "\n");
+    EXPECT_EQ(file_bytes(whole), sql_export(db_, "1", dir_ / "sql-whole.bvh"));
+    run = load("--quiet --export " + q(db_) + " 1 4 9 " + q(range), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out, "");
+    EXPECT_EQ(file_bytes(range), sql_export(db_, "1, 4, 9", dir_ / "sql-range.bvh"));
+    EXPECT_NE(file_bytes(range).find("\nFrames: 6\n"), std::string::npos);
+    run = load("--export " + q(db_) + " 1 4 9 -", dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out, file_bytes(range));  // to standard output, nothing else said there
+    // Imported into a new database, it stores the same values.
+    const LoadRun again = load(q(dir_ / "again.db") + " " + q(whole), dir_);
+    EXPECT_EQ(again.status, 0) << again.err;
+    EXPECT_EQ(sql(dir_ / "again.db", "SELECT group_concat(hex(channels), ',') FROM frames"),
+              sql(db_, "SELECT group_concat(hex(channels), ',') FROM frames"));
+}
+
+TEST_F(LoaderTest, ExportFailuresSayWhyAndLeaveNoFile) {
+    clip("a.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 1});
+    ASSERT_EQ(load(q(db_) + " " + q(dir_ / "in"), dir_).status, 0);
+    const fs::path out = dir_ / "out.bvh";
+    LoadRun run = load("--export " + q(db_) + " 7 " + q(out), dir_);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(run.err, "posesketch-load: no clip 7 in this database\n");
+    run = load("--export " + q(db_) + " 1 5 10 " + q(out), dir_);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(run.err, "posesketch-load: frame 10 is outside clip 1 ('a'), whose frames are 0 to 9\n");
+    run = load("--export " + q(db_) + " 1 6 5 " + q(out), dir_);
+    EXPECT_EQ(run.err, "posesketch-load: first frame 6 is after last frame 5\n");
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(dir_ / "out.bvh.partial"));
+    // A database that is not there is not made.
+    run = load("--export " + q(dir_ / "nothing.db") + " 1 " + q(out), dir_);
+    EXPECT_EQ(run.status, 1);
+    EXPECT_EQ(run.err.rfind("posesketch-load: ", 0), 0u) << run.err;
+    EXPECT_FALSE(fs::exists(dir_ / "nothing.db"));
+    for (const std::string& args : {std::string("--export db.db 1"), std::string("--export db.db x out.bvh"),
+                                   std::string("--export db.db 1 2 out.bvh"), std::string("--export --replace db.db 1 o.bvh")}) {
+        const LoadRun usage = load(args, dir_);
+        EXPECT_EQ(usage.status, 2) << args;
+        EXPECT_NE(usage.err.find("--export"), std::string::npos) << args << ": " << usage.err;
+    }
+}
+
 TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
     for (const std::string& args : {std::string(""), std::string("--jobs x db.db a.bvh"), std::string("--up w db.db a.bvh"),
                                    std::string("--frobnicate db.db a.bvh"), std::string("db.db"),

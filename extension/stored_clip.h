@@ -1,0 +1,74 @@
+// A clip read back from the database: its skeleton as imported (names,
+// offsets, channel lists and orders, End Sites), the rig mapping and up axis
+// it was indexed with, and its frames' stored channel values and features.
+// What bvh_export writes out and the picture functions draw.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "body_frame.h"
+#include "figure_pose.h"
+#include "kinematics.h"
+#include "rig_mapping.h"
+#include "skeleton.h"
+#include "sqlite_api.h"
+#include "statement.h"
+
+namespace posesketch {
+
+// A request the database cannot answer as asked: an unknown clip, a frame
+// outside it, a skeleton without the roles a figure needs. what() is the
+// message for the user, without the function's name.
+class ClipRequestError : public std::invalid_argument {
+public:
+    using std::invalid_argument::invalid_argument;
+};
+
+struct StoredClip {
+    std::int64_t clip_id = 0;
+    std::string name;
+    long frame_count = 0;
+    double frame_time = 0.0;
+    std::int64_t skeleton_id = 0;
+    Skeleton skeleton;
+    RigMapping mapping;  // as stored in joints.role
+    UpAxis up = UpAxis::y;
+    bool indexed = false;
+    std::string missing_roles;  // "left_knee,left_ankle" when not indexed
+
+    // "clip 7 ('walk')", for messages.
+    std::string label() const;
+    // Throws ClipRequestError unless 0 <= frame < frame_count.
+    void check_frame(long frame) const;
+    // Throws ClipRequestError unless first <= last, both inside the clip.
+    void check_range(long first, long last) const;
+    // Throws ClipRequestError when the skeleton is not indexed: `what` needs
+    // every role ("has no figure to draw").
+    void require_indexed(const std::string& what) const;
+};
+
+// Throws ClipRequestError for a clip the database does not have,
+// SchemaError without a posesketch schema, std::runtime_error for a
+// skeleton whose stored rows are damaged.
+StoredClip load_clip(sqlite3* db, std::int64_t clip_id);
+
+// The figure of one frame of an indexed clip, from its stored channel values
+// (kinematics) and its stored features. Uses scratch space: one per thread.
+class FigureReader {
+public:
+    FigureReader(sqlite3* db, const StoredClip& clip);
+
+    // Call with a frame checked to be inside the clip.
+    FigurePose figure(long frame);
+
+private:
+    const StoredClip& clip_;
+    ForwardKinematics kinematics_;
+    Statement frame_;
+    std::vector<glm::dvec3> world_;
+};
+
+}  // namespace posesketch
