@@ -16,6 +16,7 @@
 #include "sketch.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -240,6 +241,31 @@ Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions&
             "least one part: " + parts + ")");
     }
     return sketch;
+}
+
+std::string sketch_to_json(const Sketch& sketch) {
+    std::string json = "{";
+    char text[32];
+    const auto number = [&](double v) {
+        if (!std::isfinite(v)) throw std::invalid_argument("a sketch coordinate is not a finite number");
+        // + 0.0 writes -0 as 0: the parser reads "-0" as the integer 0 anyway.
+        const auto written = std::to_chars(text, text + sizeof text, v + 0.0);
+        json.append(text, written.ptr);
+    };
+    for (int r = 0; r < kRoleCount; ++r) {
+        const auto& joint = sketch.joints[r];
+        if (!joint) continue;
+        if (json.size() > 1) json += ',';
+        json += '"';
+        json += role_name(static_cast<Role>(r));
+        json += "\":[";
+        number(joint->x);
+        json += ',';
+        number(joint->y);
+        json += ']';
+    }
+    json += '}';
+    return json;
 }
 
 std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCells& cells,

@@ -39,6 +39,13 @@ struct SketchParseOptions {
 // length, nothing to match (no part fully drawn).
 Sketch parse_sketch_json(const std::string& json_text, const SketchParseOptions& options = {});
 
+// The JSON parse_sketch_json reads back to exactly this sketch: the drawn
+// joints in role order, {"pelvis":[x,y],...}, y up, each number in its
+// shortest round-trip form (-0 as 0, which no bone direction tells apart
+// from it). Throws std::invalid_argument for a coordinate
+// that is not finite.
+std::string sketch_to_json(const Sketch& sketch);
+
 // A part has (cells of bone 1) x (cells of bone 2) candidate keys, one lookup
 // each; beyond this many the index's cells are too fine for the tolerance.
 constexpr std::size_t kMaxCandidateKeys = 250000;

@@ -11,4 +11,5 @@ namespace posesketch {
 int register_ingest_functions(sqlite3* db);   // bvh_import, posesketch_reindex, decoders
 int register_sketch_search(sqlite3* db);      // the sketch_search table-valued function
 int register_export_functions(sqlite3* db);   // bvh_export
+int register_picture_functions(sqlite3* db);  // pose_svg, sketch_svg, motion_svg, pose_sketch
 }  // namespace posesketch

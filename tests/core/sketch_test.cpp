@@ -51,6 +51,32 @@ TEST(ParseSketch, ReadsEveryJointAndConstrainsEveryPart) {
     EXPECT_DOUBLE_EQ(s.bone(Bone::head)->y, 20.0);
 }
 
+TEST(SketchToJson, ReadsBackToExactlyTheSameSketch) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g(0.0, 50.0);
+    for (int i = 0; i < 200; ++i) {
+        Sketch s;
+        for (int r = 0; r < kRoleCount; ++r)
+            if (i % 3 || r != static_cast<int>(Role::head)) s.joints[r] = glm::dvec2(g(rng), i == 0 ? -0.0 : g(rng));
+        const Sketch back = parse_sketch_json(sketch_to_json(s));
+        for (int r = 0; r < kRoleCount; ++r) {
+            ASSERT_EQ(back.joints[r].has_value(), s.joints[r].has_value());
+            if (!s.joints[r]) continue;
+            EXPECT_EQ(back.joints[r]->x, s.joints[r]->x);
+            EXPECT_EQ(back.joints[r]->y, s.joints[r]->y);
+        }
+    }
+}
+
+TEST(SketchToJson, WritesTheJointsInRoleOrder) {
+    Sketch s;
+    s.joints[static_cast<int>(Role::head)] = glm::dvec2(0, 1.5);
+    s.joints[static_cast<int>(Role::pelvis)] = glm::dvec2(0.25, -0.0);
+    EXPECT_EQ(sketch_to_json(s), R"({"pelvis":[0.25,0],"head":[0,1.5]})");
+    s.joints[0] = glm::dvec2(NAN, 0);
+    EXPECT_THROW(sketch_to_json(s), std::invalid_argument);
+}
+
 TEST(ParseSketch, CanvasCoordinatesFlipY) {
     const Sketch s = parse_sketch_json(R"({"pelvis": [0, 100], "neck": [0, 50], "head": [0, 30]})",
                                        SketchParseOptions{true});
