@@ -51,8 +51,10 @@ constexpr std::array<Stroke, kBoneCount + 4> kStrokes = {{
 }};
 
 // The look, chosen on rendered pictures: colours apart for readers who
-// confuse red and green too (orange and blue), a grey body, a drawing in
-// green and dashed so that the pose stays visible under it.
+// confuse red and green too (orange and blue), a grey body, a head ring with
+// a light fill that hides little of what is behind it (the view from above),
+// a drawing in broad translucent green (the group, not each line, so that
+// joints do not darken where lines overlap), a highlighter over the pose.
 constexpr const char* kBackground = "#f8f9fa";
 constexpr const char* kRightColour = "#e8590c";
 constexpr const char* kLeftColour = "#1971c2";
@@ -62,6 +64,15 @@ constexpr const char* kLabelColour = "#343a40";
 constexpr double kLineWidth = 0.022;   // of the picture's height
 constexpr double kMargin = 0.07;       // of the picture's height, on every side
 constexpr double kHeadOfTorso = 0.2;   // head circle radius, of the pelvis-to-neck length
+constexpr const char* kHeadFill = "#dee2e6";
+constexpr double kHeadFillOpacity = 0.6;
+// A line behind the pelvis fades, to at most kFarthestOpacity, by
+// kFadePerExtent of opacity for each figure's extent it lies behind: the
+// nearer of two crossing limbs reads as near even in the front view.
+constexpr double kFadePerExtent = 2.5;
+constexpr double kFarthestOpacity = 0.35;
+constexpr double kOverlayOpacity = 0.55;
+constexpr double kOverlayWidth = 1.7;  // of a pose's line
 
 const char* side_colour(Side s) {
     switch (s) {
@@ -78,7 +89,8 @@ bool has(const Sketch& s, Role r) { return s.joints[static_cast<int>(r)].has_val
 // A figure on the picture plane, in its own units, y up.
 struct PlacedFigure {
     Sketch joints;
-    std::optional<std::array<double, kRoleCount>> depth;  // poses only: painter's order
+    std::optional<std::array<double, kRoleCount>> depth;  // poses only: painter's order, from the pelvis
+    double extent = 0.0;  // poses: the largest distance between two joints, for fading far lines
     std::optional<glm::dvec2> head_centre;
     double head_radius = 0.0;
     double head_depth = 0.0;
@@ -153,6 +165,10 @@ void open_svg(std::string& svg, double width, double height, const std::string& 
 
 enum class Look { pose, drawing, overlay };
 
+std::string opacity_attribute(const char* name, double opacity) {
+    return opacity < 1.0 ? std::string(" ") + name + "=\"" + number(opacity) + "\"" : std::string();
+}
+
 void draw_figure(std::string& svg, const PlacedFigure& figure, const Transform& to_px, double line_width, Look look) {
     struct Item {
         double depth;
@@ -170,22 +186,24 @@ void draw_figure(std::string& svg, const PlacedFigure& figure, const Transform& 
     if (figure.head_centre) items.push_back({figure.depth ? figure.head_depth : 0.0, -1});
     // Far to near; a drawing has no depth and keeps the strokes' order, head last.
     std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth < b.depth; });
+    const auto fade = [&](double depth) {
+        if (!figure.depth || !(figure.extent > 0.0) || depth >= 0.0) return 1.0;
+        return std::max(kFarthestOpacity, 1.0 + kFadePerExtent * depth / figure.extent);
+    };
 
     const bool overlay = look == Look::overlay;
-    const std::string width = number(overlay ? line_width * 0.6 : line_width);
-    const std::string dash = overlay ? " stroke-dasharray=\"" + number(line_width * 1.2) + " " +
-                                           number(line_width * 0.9) + "\""
-                                     : "";
+    const std::string width = number(overlay ? line_width * kOverlayWidth : line_width);
     for (const Item& item : items) {
         if (item.stroke < 0) {
             const glm::dvec2 c = to_px(*figure.head_centre);
             svg += "<circle class=\"head\" cx=\"" + number(c.x) + "\" cy=\"" + number(c.y) + "\" r=\"" +
                    number(figure.head_radius * to_px.scale) + "\"";
             if (overlay)
-                svg += " fill=\"none\" stroke=\"" + std::string(kSketchColour) + "\" stroke-width=\"" + width + "\"" +
-                       dash + "/>\n";
+                svg += " fill=\"none\" stroke=\"" + std::string(kSketchColour) + "\" stroke-width=\"" + width + "\"/>\n";
             else
-                svg += " fill=\"" + std::string(kCentreColour) + "\"/>\n";
+                svg += " fill=\"" + std::string(kHeadFill) + "\" fill-opacity=\"" + number(kHeadFillOpacity) +
+                       "\" stroke=\"" + kCentreColour + "\" stroke-width=\"" + width + "\"" +
+                       opacity_attribute("stroke-opacity", fade(item.depth)) + "/>\n";
             continue;
         }
         const Stroke& stroke = kStrokes[item.stroke];
@@ -200,7 +218,8 @@ void draw_figure(std::string& svg, const PlacedFigure& figure, const Transform& 
         svg += " x1=\"" + number(a.x) + "\" y1=\"" + number(a.y) + "\" x2=\"" + number(b.x) + "\" y2=\"" +
                number(b.y) + "\"";
         svg += std::string(" stroke=\"") + (overlay ? kSketchColour : side_colour(stroke.side)) + "\" stroke-width=\"" +
-               width + "\" stroke-linecap=\"round\"" + dash + "/>\n";
+               width + "\" stroke-linecap=\"round\"" +
+               opacity_attribute("stroke-opacity", overlay ? 1.0 : fade(item.depth)) + "/>\n";
     }
 }
 
@@ -246,6 +265,8 @@ PlacedFigure place_pose(const FigurePose& pose, const View& view) {
     PlacedFigure figure;
     figure.joints = projected.joints;
     figure.depth = projected.depth;
+    for (const glm::dvec3& a : pose.joints)
+        for (const glm::dvec3& b : pose.joints) figure.extent = std::max(figure.extent, glm::length(a - b));
     place_pose_head(pose, ViewPlane(pose.front, pose.up, view), figure);
     return figure;
 }
@@ -307,7 +328,8 @@ std::string pose_svg(const FigurePose& pose, long frame, const View& view, int s
     draw_figure(svg, figure, to_px, kLineWidth * h, Look::pose);
     svg += "</g>\n";
     if (drawing) {
-        svg += "<g class=\"sketch\">\n";
+        // Translucent as a whole, so that its lines do not darken where they overlap.
+        svg += "<g class=\"sketch\" opacity=\"" + number(kOverlayOpacity) + "\">\n";
         draw_figure(svg, *drawing, to_px, kLineWidth * h, Look::overlay);
         svg += "</g>\n";
     }

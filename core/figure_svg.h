@@ -3,11 +3,12 @@
 //
 // One look for all of them, so that a query and its results read alike: the
 // performer's right limbs in one colour, the left in another, the body's
-// centre line and the lines to the hips and shoulders in grey, the head a
-// filled circle, a drawing laid over a pose dashed in a third colour. A
-// pose's lines are drawn far to near (by their depth in the view), so the
-// nearer limb covers the farther. Pictures are scaled to fit, y up the page,
-// on a light background.
+// centre line in grey, the lines from the pelvis to the hips and from the
+// neck to the shoulders in their side's colour, the head a ring, a drawing
+// laid over a pose in a third colour, broad and translucent. A pose's lines
+// are drawn far to near (by their depth in the view), so the nearer limb
+// covers the farther, and a line behind the body fades with its distance.
+// Pictures are scaled to fit, y up the page, on a light background.
 //
 // The lines carry what tests and pages need to read them: class "bone" with
 // data-bone (bones.name), data-from and data-to (the role names of its

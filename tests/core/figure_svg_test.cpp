@@ -160,6 +160,18 @@ TEST(PoseSvg, NearerLimbsAreDrawnOverFartherOnes) {
     }
 }
 
+// Behind the pelvis a line fades with its distance; in front it does not.
+TEST(PoseSvg, LinesBehindTheBodyFade) {
+    const SvgPicture front = read_svg(pose_svg(standing(), 0, View::front(), 240, nullptr, "t"));
+    const SvgPicture back = read_svg(pose_svg(standing(), 0, View{false, 180}, 240, nullptr, "t"));
+    const auto* reach_front = SvgPicture::find(only_group(front, "pose"), "right_elbow", "right_wrist");
+    const auto* reach_back = SvgPicture::find(only_group(back, "pose"), "right_elbow", "right_wrist");
+    EXPECT_EQ(reach_front->opacity, 1.0);  // the right arm reaches toward the viewer
+    EXPECT_LT(reach_back->opacity, 0.8);   // seen from behind it reaches away
+    EXPECT_GE(reach_back->opacity, 0.35);
+    EXPECT_EQ(SvgPicture::find(only_group(back, "pose"), "left_elbow", "left_wrist")->opacity, 1.0);  // level with the pelvis
+}
+
 Sketch drawing_of(const std::map<Role, glm::dvec2>& joints) {
     Sketch s;
     for (const auto& [role, p] : joints) s.joints[static_cast<int>(role)] = p;
@@ -199,10 +211,10 @@ TEST(PoseSvg, ADrawingIsLaidOnAtThePelvisAndAtThePosesSize) {
     for (int r = 0; r < kRoleCount; ++r)
         if (drawing.joints[r]) drawn[role_name(static_cast<Role>(r))] = {drawing.joints[r]->x, drawing.joints[r]->y};
     EXPECT_LT(testing::fit_picture(drawn, sketch_joints).worst, 0.01);
-    for (const auto& line : sketch.lines) {
-        EXPECT_FALSE(line.dash.empty());
-        EXPECT_NE(line.stroke, pose.lines[0].stroke);
-    }
+    std::set<std::string> pose_colours;
+    for (const auto& line : pose.lines) pose_colours.insert(line.stroke);
+    EXPECT_LT(std::stod(sketch.attributes.at("opacity")), 1.0);  // the pose shows through
+    for (const auto& line : sketch.lines) EXPECT_EQ(pose_colours.count(line.stroke), 0u) << line.stroke;  // a third colour
 }
 
 TEST(PoseSvg, ADrawingWithoutAPelvisIsLaidOnAtItsJointsMiddle) {
@@ -242,7 +254,7 @@ TEST(SketchSvg, DrawsTheDrawnBonesOnlyInTheSameLook) {
     const SvgPicture pose = read_svg(pose_svg(standing(), 0, View::front(), 200, nullptr, "t"));
     EXPECT_EQ(SvgPicture::find(sketch, "right_elbow", "right_wrist")->stroke,
               SvgPicture::find(only_group(pose, "pose"), "right_elbow", "right_wrist")->stroke);
-    EXPECT_TRUE(SvgPicture::find(sketch, "right_elbow", "right_wrist")->dash.empty());
+    EXPECT_EQ(SvgPicture::find(sketch, "right_elbow", "right_wrist")->opacity, 1.0);
 }
 
 TEST(MotionSvg, PosesSideBySideAtOneScaleEachLabelledWithItsFrame) {

@@ -69,7 +69,7 @@ SvgPicture read_svg(const std::string& text) {
                 line.x1 = number(c, "x1"), line.y1 = number(c, "y1");
                 line.x2 = number(c, "x2"), line.y2 = number(c, "y2");
                 line.stroke = attribute(c, "stroke");
-                line.dash = attribute(c, "stroke-dasharray");
+                line.opacity = c->Attribute("stroke-opacity") ? number(c, "stroke-opacity") : 1.0;
                 group.lines.push_back(line);
             } else if (child == "circle") {
                 group.circles.push_back({attribute(c, "class"), number(c, "cx"), number(c, "cy"), number(c, "r")});

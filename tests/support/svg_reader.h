@@ -15,7 +15,7 @@ struct SvgLine {
     std::string bone, from, to;  // data-bone (bones only), data-from, data-to
     double x1, y1, x2, y2;
     std::string stroke;
-    std::string dash;  // stroke-dasharray, empty when solid
+    double opacity;    // stroke-opacity, 1 when not given
 };
 
 struct SvgCircle {
