@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../extension/test_clips.h"
+#include "demo_database.h"
 #include "sql_connection.h"
 #include "test_data.h"
 
@@ -88,17 +89,8 @@ TEST(PictureScreenshot, ChromiumRendersAPageOfPictures) {
     if (!fs::exists(chromium()))
         GTEST_SKIP() << chromium() << " is not installed (scripts/test.sh installs Debian's chromium); skipping";
     const fs::path dir = fresh_temp_dir("screenshot");
-    std::string output;
-    ASSERT_EQ(run_command(shell_quote((build_dir() / "posesketch-demo-clips").string()) + " " + shell_quote((dir / "clips").string()),
-                          &output),
-              0)
-        << output;
-    const fs::path db_path = dir / "demo.db";
-    ASSERT_EQ(run_command(shell_quote(loader_path().string()) + " --quiet " + shell_quote(db_path.string()) + " " +
-                              shell_quote((dir / "clips").string()),
-                          &output),
-              0)
-        << output;
+    const fs::path db_path = make_demo_database(dir);
+    ASSERT_FALSE(db_path.empty());
     const fs::path artifacts = build_dir() / "test-artifacts";
     fs::create_directories(artifacts);
     const fs::path html = artifacts / "pictures.html", png = artifacts / "pictures.png";
@@ -114,7 +106,7 @@ TEST(PictureScreenshot, ChromiumRendersAPageOfPictures) {
         " --disable-component-update --disable-sync --hide-scrollbars --user-data-dir=" +
         shell_quote((dir / "profile").string()) + " --window-size=" + std::to_string(kWidth) + "," + std::to_string(kHeight) +
         " --screenshot=" + shell_quote(png.string()) + " " + shell_quote("file://" + html.string());
-    output.clear();
+    std::string output;
     const int status = run_command(command, &output);
     ASSERT_EQ(status, 0) << command << "\n" << output;
     const std::string bytes = read_file(png);
