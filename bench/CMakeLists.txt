@@ -10,3 +10,4 @@ set_target_properties(posesketch-bench-fragmentation PROPERTIES RUNTIME_OUTPUT_D
 
 add_subdirectory(quality)
 add_subdirectory(search)
+add_subdirectory(pictures)

@@ -1,5 +1,6 @@
 #include "bvh_export.h"
 
+#include <memory>
 #include <sstream>
 
 #include "bvh_writer.h"
@@ -12,7 +13,11 @@
 namespace posesketch {
 
 long write_clip_bvh(sqlite3* db, std::int64_t clip_id, const std::optional<FrameRange>& range, std::ostream& out) {
-    const StoredClip clip = load_clip(db, clip_id);
+    return write_clip_bvh(db, load_clip(db, clip_id), range, out);
+}
+
+long write_clip_bvh(sqlite3* db, const StoredClip& clip, const std::optional<FrameRange>& range, std::ostream& out) {
+    const std::int64_t clip_id = clip.clip_id;
     long first = 0, last = clip.frame_count - 1;
     if (range) {
         clip.check_range(range->first, range->last);
@@ -64,7 +69,9 @@ void bvh_export(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
         std::optional<FrameRange> range;
         if (argc == 3) range = FrameRange{*first, *last};
         std::ostringstream text;
-        write_clip_bvh(sqlite3_context_db_handle(ctx), *clip_id, range, text);
+        sqlite3* db = sqlite3_context_db_handle(ctx);
+        const std::shared_ptr<const StoredClip> clip = clip_cache(ctx).clip(db, *clip_id);
+        write_clip_bvh(db, *clip, range, text);
         result_text(ctx, text.str());
     });
 }
@@ -74,8 +81,9 @@ void bvh_export(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
 int register_export_functions(sqlite3* db) {
     // It reads the posesketch tables only: safe wherever SQL may appear.
     const int flags = SQLITE_UTF8 | SQLITE_INNOCUOUS;
-    int rc = sqlite3_create_function_v2(db, kName, 1, flags, nullptr, bvh_export, nullptr, nullptr, nullptr);
-    if (rc == SQLITE_OK) rc = sqlite3_create_function_v2(db, kName, 3, flags, nullptr, bvh_export, nullptr, nullptr, nullptr);
+    const auto cache = std::make_shared<ClipCache>();
+    int rc = create_clip_function(db, kName, 1, flags, bvh_export, cache);
+    if (rc == SQLITE_OK) rc = create_clip_function(db, kName, 3, flags, bvh_export, cache);
     return rc;
 }
 

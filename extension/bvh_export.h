@@ -23,6 +23,9 @@ struct FrameRange {
 // unknown clip or a range outside it, std::runtime_error for stored rows
 // that are missing or damaged; out then holds a partial text.
 long write_clip_bvh(sqlite3* db, std::int64_t clip_id, const std::optional<FrameRange>& range, std::ostream& out);
+// The same for a clip already read.
+struct StoredClip;
+long write_clip_bvh(sqlite3* db, const StoredClip& clip, const std::optional<FrameRange>& range, std::ostream& out);
 
 // bvh_export(clip_id [, first_frame, last_frame]).
 int register_export_functions(sqlite3* db);

@@ -5,6 +5,7 @@
 // figure_svg.h). A NULL clip, frame or drawing gives NULL; NULL options are
 // the defaults; anything else wrong is an error naming it.
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,8 @@ void pose_svg_function(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
         const PictureOptions options = options_argument(argc, 2, argv, kind);
         if (!clip_id || !frame) return sqlite3_result_null(ctx);
         sqlite3* db = sqlite3_context_db_handle(ctx);
-        const StoredClip clip = load_clip(db, *clip_id);
+        const std::shared_ptr<const StoredClip> stored = clip_cache(ctx).clip(db, *clip_id);
+        const StoredClip& clip = *stored;
         clip.check_frame(*frame);
         clip.require_indexed(kHasNoFigure);
         FigureReader reader(db, clip);
@@ -81,7 +83,8 @@ void motion_svg_function(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
         const PictureOptions options = options_argument(argc, 3, argv, kind);
         if (!clip_id || !first || !last) return sqlite3_result_null(ctx);
         sqlite3* db = sqlite3_context_db_handle(ctx);
-        const StoredClip clip = load_clip(db, *clip_id);
+        const std::shared_ptr<const StoredClip> stored = clip_cache(ctx).clip(db, *clip_id);
+        const StoredClip& clip = *stored;
         clip.check_range(*first, *last);
         clip.require_indexed(kHasNoFigure);
         FigureReader reader(db, clip);
@@ -101,7 +104,8 @@ void pose_sketch_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
         const auto frame = frame_argument(argv[1], "frame");
         if (!clip_id || !frame) return sqlite3_result_null(ctx);
         sqlite3* db = sqlite3_context_db_handle(ctx);
-        const StoredClip clip = load_clip(db, *clip_id);
+        const std::shared_ptr<const StoredClip> stored = clip_cache(ctx).clip(db, *clip_id);
+        const StoredClip& clip = *stored;
         clip.check_frame(*frame);
         clip.require_indexed("has no figure to make a drawing of");
         FigureReader reader(db, clip);
@@ -127,9 +131,10 @@ int register_picture_functions(sqlite3* db) {
         {"motion_svg", 3, reads, motion_svg_function},   {"motion_svg", 4, reads, motion_svg_function},
         {kPoseSketch, 2, reads, pose_sketch_function},
     };
+    // One cache of clips for all of them: a page draws and searches the same clips.
+    const auto cache = std::make_shared<ClipCache>();
     for (const Registration& r : functions) {
-        const int rc = sqlite3_create_function_v2(db, r.name, r.args, r.flags, nullptr, r.function, nullptr, nullptr,
-                                                  nullptr);
+        const int rc = create_clip_function(db, r.name, r.args, r.flags, r.function, cache);
         if (rc != SQLITE_OK) return rc;
     }
     return SQLITE_OK;

@@ -47,18 +47,14 @@ void SegmentIndexCache::acquire() {
     }
     if (!snapshot_->step()) throw std::logic_error("segment index snapshot statement returned no row");
     try {
-        Stamp now;
         // Without a data version nothing tells a change: the cache is never trusted.
-        const bool versioned =
-            sqlite3_file_control(db_, "main", SQLITE_FCNTL_DATA_VERSION, &now.data_version) == SQLITE_OK;
-        if (!sqlite3_get_autocommit(db_)) now.changes = sqlite3_total_changes64(db_);
-        if (index_ && versioned && stamp_ && *stamp_ == now) return;
+        const std::optional<DatabaseStamp> now = DatabaseStamp::now(db_);
+        if (index_ && now && stamp_ && *stamp_ == *now) return;
         check_schema(db_);
         IndexConfig config = read_index_config(db_);
         index_ = load_segment_index(db_);
         config_ = config;
-        if (versioned) stamp_ = now;
-        else stamp_.reset();
+        stamp_ = now;
         ++generation_;
         ++loads_;
     } catch (...) {

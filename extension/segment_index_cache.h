@@ -2,13 +2,9 @@
 // sketch_search (core/segment_index.h), read once and reused until the
 // database changes.
 //
-// A change is seen through the pager's data version (SQLITE_FCNTL_DATA_VERSION),
-// which moves on every commit to the main database, by this connection or any
-// other, in this process or another; inside an open transaction, through this
-// connection's change count as well, since its uncommitted writes do not move
-// the data version. Both are read while a statement holds the read
-// transaction the search then runs in, so the segments read belong to the
-// same snapshot as the stamp checked.
+// A change is seen through the database's stamp (database_stamp.h), read
+// while a statement holds the read transaction the search then runs in, so
+// that the segments read belong to the same snapshot as the stamp checked.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "database_stamp.h"
 #include "index_config.h"
 #include "segment_index.h"
 #include "sqlite_api.h"
@@ -45,15 +42,9 @@ public:
     std::uint64_t loads() const { return loads_; }
 
 private:
-    struct Stamp {
-        unsigned data_version = 0;
-        std::int64_t changes = -1;  // own change count, inside a transaction only
-        bool operator==(const Stamp& o) const { return data_version == o.data_version && changes == o.changes; }
-    };
-
     sqlite3* db_;
     std::optional<Statement> snapshot_;
-    std::optional<Stamp> stamp_;
+    std::optional<DatabaseStamp> stamp_;
     std::shared_ptr<const SegmentIndex> index_;
     IndexConfig config_;
     std::uint64_t generation_ = 0;

@@ -122,6 +122,32 @@ StoredClip load_clip(sqlite3* db, std::int64_t clip_id) {
     return clip;
 }
 
+std::shared_ptr<const StoredClip> ClipCache::clip(sqlite3* db, std::int64_t clip_id) {
+    const std::optional<DatabaseStamp> now = DatabaseStamp::now(db);
+    if (!now || !stamp_ || !(*now == *stamp_) || clips_.size() >= kMostClips) clips_.clear();
+    stamp_ = now;
+    const auto found = clips_.find(clip_id);
+    if (found != clips_.end()) return found->second;
+    auto clip = std::make_shared<const StoredClip>(load_clip(db, clip_id));
+    if (now) clips_.emplace(clip_id, clip);
+    return clip;
+}
+
+namespace {
+
+void delete_cache_handle(void* handle) { delete static_cast<std::shared_ptr<ClipCache>*>(handle); }
+
+}  // namespace
+
+int create_clip_function(sqlite3* db, const char* name, int args, int flags, ScalarFunction function,
+                         const std::shared_ptr<ClipCache>& cache) {
+    // SQLite calls the destructor itself when the registration fails.
+    return sqlite3_create_function_v2(db, name, args, flags, new std::shared_ptr<ClipCache>(cache), function, nullptr,
+                                      nullptr, delete_cache_handle);
+}
+
+ClipCache& clip_cache(sqlite3_context* ctx) { return **static_cast<std::shared_ptr<ClipCache>*>(sqlite3_user_data(ctx)); }
+
 FigureReader::FigureReader(sqlite3* db, const StoredClip& clip)
     : clip_(clip),
       kinematics_(clip.skeleton),

@@ -5,11 +5,15 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "body_frame.h"
+#include "database_stamp.h"
 #include "figure_pose.h"
 #include "kinematics.h"
 #include "rig_mapping.h"
@@ -54,6 +58,30 @@ struct StoredClip {
 // SchemaError without a posesketch schema, std::runtime_error for a
 // skeleton whose stored rows are damaged.
 StoredClip load_clip(sqlite3* db, std::int64_t clip_id);
+
+// The clips a connection's functions have read, kept while the database does
+// not change (database_stamp.h), so that a page drawing many results of one
+// search reads each skeleton once. Call from inside a statement, whose read
+// transaction the clip then belongs to.
+class ClipCache {
+public:
+    // load_clip's clip, from the cache when the database has not changed.
+    std::shared_ptr<const StoredClip> clip(sqlite3* db, std::int64_t clip_id);
+
+private:
+    // Then it starts again: about 10 KB a clip of a hundred joints.
+    static constexpr std::size_t kMostClips = 1024;
+    std::optional<DatabaseStamp> stamp_;
+    std::unordered_map<std::int64_t, std::shared_ptr<const StoredClip>> clips_;
+};
+
+// Registers a scalar function whose calls share `cache` (one per connection:
+// sqlite3_user_data holds it until the function goes).
+using ScalarFunction = void (*)(sqlite3_context*, int, sqlite3_value**);
+int create_clip_function(sqlite3* db, const char* name, int args, int flags, ScalarFunction function,
+                         const std::shared_ptr<ClipCache>& cache);
+// The cache of a function registered so.
+ClipCache& clip_cache(sqlite3_context* ctx);
 
 // The figure of one frame of an indexed clip, from its stored channel values
 // (kinematics) and its stored features. Uses scratch space: one per thread.

@@ -158,6 +158,29 @@ TEST_F(BvhExport, WrongCallsAreErrorsNamingTheProblemAndNullGivesNull) {
     EXPECT_EQ(db.value("SELECT length(bvh_export(1.0, 0.0, 1.0)) > 0"), "1");  // whole reals are integers
 }
 
+// A connection keeps the skeletons it has read only while the database does
+// not change: a change by another connection, or its own inside a
+// transaction, is read again.
+TEST_F(BvhExport, AChangedSkeletonIsReadAgain) {
+    const SqlConnection db(source_);
+    const std::string joint = "UPDATE joints SET offset_x = ? WHERE joint_index = 1 AND skeleton_id = (SELECT skeleton_id FROM clips WHERE clip_id = 1)";
+    EXPECT_EQ(db.value("SELECT instr(bvh_export(1, 0, 0), 'OFFSET 123 ')"), "0");
+    {
+        const SqlConnection other(source_);
+        other.rows(joint, {"123"});
+    }
+    EXPECT_NE(db.value("SELECT instr(bvh_export(1, 0, 0), 'OFFSET 123 ')"), "0");
+    db.rows("BEGIN");
+    db.rows(joint, {"456"});
+    EXPECT_NE(db.value("SELECT instr(bvh_export(1, 0, 0), 'OFFSET 456 ')"), "0");
+    db.rows("ROLLBACK");
+    EXPECT_NE(db.value("SELECT instr(bvh_export(1, 0, 0), 'OFFSET 123 ')"), "0");
+    // A clip asked for before it exists is found once it does.
+    EXPECT_EQ(db.error("SELECT pose_svg(5, 0)"), "pose_svg: no clip 5 in this database");
+    EXPECT_EQ(db.value("SELECT bvh_import(?)", {write_clip(dir_ / "late.bvh", {8, 1.0 / 30, 6, 1.0, 9}).string()}), "5");
+    EXPECT_EQ(db.value("SELECT pose_svg(5, 0) LIKE '<svg %'"), "1");
+}
+
 TEST_F(BvhExport, ADatabaseWithoutThePosesketchTablesSaysSo) {
     const SqlConnection db(dir_ / "empty.db");
     EXPECT_EQ(db.error("SELECT bvh_export(1)"),
