@@ -16,7 +16,8 @@ ClipTables clip_tables(const SqlConnection& db, std::int64_t clip_id, long first
     const std::string id = std::to_string(clip_id);
     const bool range = last >= first;
     // Frames renumbered from the range's first, as an exported range is.
-    const std::string frame = "frame - " + std::to_string(range ? first : 0);
+    // In parentheses: || binds tighter than -.
+    const std::string frame = "(frame - " + std::to_string(range ? first : 0) + ")";
     const std::string where = " WHERE clip_id = ?1" + (range ? " AND frame BETWEEN ?2 AND ?3" : std::string());
     const std::vector<SqlValue> params = range ? std::vector<SqlValue>{id, std::to_string(first), std::to_string(last)}
                                                : std::vector<SqlValue>{id};
