@@ -66,9 +66,9 @@ constexpr double kMargin = 0.07;       // of the picture's height, on every side
 constexpr double kHeadOfTorso = 0.2;   // head circle radius, of the pelvis-to-neck length
 constexpr const char* kHeadFill = "#dee2e6";
 constexpr double kHeadFillOpacity = 0.6;
-// A line behind the pelvis fades, to at most kFarthestOpacity, by
-// kFadePerExtent of opacity for each figure's extent it lies behind: the
-// nearer of two crossing limbs reads as near even in the front view.
+// A line behind the pelvis fades by kFadePerExtent of opacity for each
+// figure's extent it lies behind, down to kFarthestOpacity: the nearer of
+// two crossing limbs reads as near even in the front view.
 constexpr double kFadePerExtent = 2.5;
 constexpr double kFarthestOpacity = 0.35;
 constexpr double kOverlayOpacity = 0.55;

@@ -20,11 +20,6 @@ namespace {
 using namespace posesketch::testing;
 namespace fs = std::filesystem;
 
-std::string file_text(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 std::string sql_text(const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
@@ -198,8 +193,8 @@ TEST_F(BvhExport, TheShellWritesARangeToAFileWithWritefile) {
                                    &output);
     ASSERT_EQ(status, 0) << output;
     const SqlConnection db(source_, true);
-    EXPECT_EQ(output, std::to_string(file_text(out).size()) + "\n");
-    EXPECT_EQ(file_text(out), db.value("SELECT bvh_export(1, 10, 20)"));
+    EXPECT_EQ(output, std::to_string(read_file(out).size()) + "\n");
+    EXPECT_EQ(read_file(out), db.value("SELECT bvh_export(1, 10, 20)"));
 }
 
 }  // namespace

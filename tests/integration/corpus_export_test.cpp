@@ -39,18 +39,6 @@ std::string padded(long n) {
     return std::string(s.size() < 4 ? 4 - s.size() : 0, '0') + s;
 }
 
-void write_file(const fs::path& path, const std::string& text) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-}
-
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 // The corpus in a fresh database through the loader, and every clip's id.
 class CorpusExport : public ::testing::Test {
 protected:
@@ -82,7 +70,7 @@ protected:
         fs::create_directories(out);
         SqlConnection db(source_, true);
         for (long clip : clips_)
-            write_file(out / (padded(clip) + ".bvh"), db.value("SELECT bvh_export(?)", {std::to_string(clip)}));
+            write_text(out / (padded(clip) + ".bvh"), db.value("SELECT bvh_export(?)", {std::to_string(clip)}));
         return out;
     }
 
@@ -155,7 +143,7 @@ TEST_F(CorpusExport, EveryClipAndRangeImportedAgainStoresTheSameRows) {
             if (i == 1) first = 0, last = count - 1;
             last = std::min(last, count - 1);
             picked.push_back({clip, first, last});
-            write_file(ranges / (padded(i) + ".bvh"),
+            write_text(ranges / (padded(i) + ".bvh"),
                        a.value("SELECT bvh_export(?, ?, ?)", {std::to_string(clip), std::to_string(first), std::to_string(last)}));
         }
     }

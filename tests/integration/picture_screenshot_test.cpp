@@ -31,11 +31,6 @@ fs::path chromium() {
     return "/usr/bin/chromium";
 }
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 std::uint32_t big_endian(const std::string& bytes, std::size_t at) {
     std::uint32_t v = 0;
     for (int i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(bytes.at(at + i));

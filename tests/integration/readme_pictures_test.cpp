@@ -17,11 +17,6 @@ namespace {
 using namespace posesketch::testing;
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 TEST(ReadmePictures, AreWhatTheFunctionsMakeOnTheDemoClips) {
     const fs::path dir = fresh_temp_dir("readme-pictures");
     const fs::path db = make_demo_database(dir);

@@ -25,6 +25,9 @@ inline std::filesystem::path loader_path() { return build_dir() / "posesketch-lo
 // A fresh empty directory under the system temp dir, for this test only.
 std::filesystem::path fresh_temp_dir(const std::string& tag);
 
+// A file's bytes ("" when it cannot be read).
+std::string read_file(const std::filesystem::path& path);
+
 // Runs a shell command, returns its exit status and captures stdout+stderr.
 int run_command(const std::string& command, std::string* output);
 
