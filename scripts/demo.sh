@@ -3,7 +3,8 @@
 # builds posesketch, writes the demo clips (no motion data of your own
 # needed), imports them with posesketch-load and shows what the database
 # holds, using the stock sqlite3 shell with the extension loaded. Then, when
-# sketch_search is built in, finds clips by drawn stick figures.
+# sketch_search is built in, finds clips by drawn stick figures, and writes
+# a found pose and its clip as SVG pictures and a range of it as BVH.
 #
 # Re-running starts from fresh clips and a fresh database each time.
 #   BUILD_DIR (default build)   DEMO_DIR (default out/demo)
@@ -84,3 +85,11 @@ for example in t_pose arms_raised side_kick bow arms_only; do
   section "sketch_search: $(head -n 1 "$file" | sed 's/^-- //')  [$file]"
   sqlite3 -bail "$DB" -cmd ".load $BUILD_DIR/posesketch" <"$file"
 done
+
+section "Pictures and export: pose_svg, motion_svg, bvh_export (files in $DEMO_DIR)"
+sql "SELECT writefile('$DEMO_DIR/side_kick_pose.svg', pose_svg(clip_id, 47)) AS pose_svg_bytes,
+            writefile('$DEMO_DIR/side_kick_clip.svg', motion_svg(clip_id, 0, frame_count - 1, '{\"poses\": 6}'))
+              AS motion_svg_bytes,
+            writefile('$DEMO_DIR/side_kick_40-90.bvh', bvh_export(clip_id, 40, 90)) AS bvh_export_bytes
+     FROM clips WHERE name = 'side_kick';"
+echo "open $DEMO_DIR/side_kick_pose.svg and side_kick_clip.svg in a browser, side_kick_40-90.bvh in any BVH reader"
