@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 
 // The role joints of one frame on its frontal plane, from the clip's text
 // alone: kinematics, the rig mapping, r from the hips (METHOD §1, §2, §4).
-std::map<std::string, std::pair<double, double>> frontal_joints(const GeneratedClip& clip, int frame) {
+std::map<std::string, std::pair<double, double>> frontal_joints(const GeneratedClip& clip, int frame,
+                                                               const glm::dvec3& up = {0, 1, 0}) {
     MemorySource source(clip.text);
     BvhReader reader(source, "clip.bvh");
     const Skeleton skeleton = reader.read_header();
@@ -35,7 +36,6 @@ std::map<std::string, std::pair<double, double>> frontal_joints(const GeneratedC
     std::vector<glm::dvec3> world;
     fk.solve(clip.values[frame].data(), world);
     const auto at = [&](Role r) { return world[mapping[r]]; };
-    const glm::dvec3 up(0, 1, 0);
     const glm::dvec3 front = glm::normalize(glm::cross(at(Role::left_hip) - at(Role::right_hip), up));
     const glm::dvec3 left = glm::cross(up, front);
     std::map<std::string, std::pair<double, double>> out;
@@ -75,6 +75,25 @@ const SvgGroup& group_of(const SvgPicture& picture, const std::string& kind) {
     static const SvgGroup none;
     ADD_FAILURE() << "no " << kind << " group";
     return none;
+}
+
+// A Z-up import reads the same text with another up axis: the figure lies
+// down, and is still drawn on the frontal plane that up gives.
+TEST_F(PictureFunctions, AZUpClipIsDrawnWithItsOwnUpAxis) {
+    const fs::path file = write_clip(dir_ / "zup.bvh", {40, 1.0 / 30, 6, 1.0, 11});
+    ASSERT_EQ(db_->value(R"(SELECT bvh_import(?, '{"up": "z"}'))", {file.string()}), "5");
+    for (int frame : {0, 21}) {
+        const SvgPicture picture = read_svg(db_->value("SELECT pose_svg(5, ?)", {std::to_string(frame)}));
+        ASSERT_TRUE(picture.parsed) << picture.error;
+        const auto expected = frontal_joints(make_clip({40, 1.0 / 30, 6, 1.0, 11}), frame, {0, 0, 1});
+        const PictureFit fit = fit_picture(expected, drawn_joints(group_of(picture, "pose")));
+        EXPECT_GT(fit.scale, 0.0);
+        EXPECT_LT(fit.worst, 0.01) << frame;
+        const SqlRows top = db_->rows("SELECT clip_id FROM sketch_search(pose_sketch(5, ?)) WHERE rank = 1",
+                                      {std::to_string(frame)});
+        ASSERT_EQ(top.size(), 1u);
+        EXPECT_EQ(*top[0][0], "5");
+    }
 }
 
 TEST_F(PictureFunctions, PoseLinesAreTheFrontalProjectionOfTheFramesJointsWithinAPixel) {
