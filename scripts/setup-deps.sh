@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the build and tests need, only those missing.
+# Installs the Debian packages the build and tests need, only those missing,
+# and the packages named as arguments (scripts/test.sh adds chromium).
 set -euo pipefail
-needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest libtinyxml2-dev python3)
+needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest libtinyxml2-dev python3 "$@")
 missing=()
 for pkg in "${needed[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
