@@ -24,7 +24,7 @@ namespace {
 using namespace posesketch::testing;
 namespace fs = std::filesystem;
 
-constexpr int kWidth = 1400, kHeight = 2400;
+constexpr int kWidth = 1400, kHeight = 2560;
 
 fs::path chromium() {
     if (const char* env = std::getenv("POSESKETCH_CHROMIUM")) return env;
