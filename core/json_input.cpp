@@ -133,6 +133,16 @@ std::string json_error_reason(const json::exception& e) {
     return detail;
 }
 
+std::string describe_json_value(const json& value) {
+    if (value.is_null()) return "null";
+    if (value.is_boolean()) return value.get<bool>() ? "true" : "false";
+    if (value.is_number()) return value.dump();
+    if (value.is_string()) return "a string";
+    if (value.is_array()) return "an array";
+    if (value.is_object()) return "an object";
+    return value.type_name();
+}
+
 std::string json_excerpt(const json& value) {
     std::string out;
     write_excerpt(value, out);

@@ -1,6 +1,6 @@
 // JSON as users hand it in (a sketch, search options, index settings, import
-// options, role overrides): parsed within fixed bounds, and echoed in messages
-// only in short excerpts.
+// options, role overrides, picture options): parsed within fixed bounds, and
+// described or echoed in messages only in short excerpts.
 //
 // The bounds exist because the text comes from SQL, inside someone else's
 // process: nlohmann's parser itself is iterative, but anything that walks a
@@ -31,6 +31,10 @@ nlohmann::json parse_json_input(const std::string& text, const std::string& what
 // "[json.exception.parse_error.101] " tag, with the token it quotes cut to
 // kMaxExcerptBytes: users read the position and what was wrong.
 std::string json_error_reason(const nlohmann::json::exception& e);
+
+// What a value is, for messages that say what was expected instead: the
+// number itself, true or false, null, or its kind ("a string", "an array").
+std::string describe_json_value(const nlohmann::json& value);
 
 // A value as a message shows it: compact JSON, cut after kMaxExcerptBytes
 // with "...", bytes that would garble a terminal shown as \xNN. Never
