@@ -38,6 +38,10 @@ target_compile_definitions(posesketch_core PUBLIC GLM_FORCE_XYZW_ONLY)
 if(POSESKETCH_NO_FILE_ACCESS)
   target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)
 endif()
+# The version, from project() above: version() and every --version read it.
+configure_file(${CMAKE_SOURCE_DIR}/core/project_version.h.in
+               ${CMAKE_BINARY_DIR}/generated/project_version.h @ONLY)
+target_include_directories(posesketch_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # --- the schema, embedded from sql/schema.sql (the one source of truth) ------
 file(READ ${CMAKE_SOURCE_DIR}/sql/schema.sql POSESKETCH_SCHEMA_SQL)

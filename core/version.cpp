@@ -1,4 +1,7 @@
 #include "version.h"
+
+#include "project_version.h"
+
 namespace posesketch {
-const char* version() { return "0.1.0"; }
+const char* version() { return POSESKETCH_PROJECT_VERSION; }
 }  // namespace posesketch

@@ -11,6 +11,7 @@
 #include "bvh_writer.h"
 #include "demo_motions.h"
 #include "demo_rig.h"
+#include "version.h"
 
 namespace {
 
@@ -20,6 +21,7 @@ using namespace posesketch::demo;
 int usage(std::FILE* out) {
     std::fprintf(out,
                  "usage: posesketch-demo-clips OUTDIR\n"
+                 "       posesketch-demo-clips --version\n"
                  "Writes %zu short BVH clips of a simple human rig (Y up, facing +Z, 30 fps)\n"
                  "into OUTDIR, creating it if needed. Existing files of the same names are\n"
                  "replaced; the output is the same, byte for byte, on every run.\n",
@@ -53,6 +55,10 @@ void write_clip(const DemoClip& clip, const std::filesystem::path& path) {
 int main(int argc, char** argv) {
     if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))
         return usage(stdout);
+    if (argc == 2 && std::string(argv[1]) == "--version") {
+        std::printf("posesketch-demo-clips %s\n", version());
+        return 0;
+    }
     if (argc != 2 || argv[1][0] == '\0') return usage(stderr);
     const std::filesystem::path outdir = argv[1];
     try {

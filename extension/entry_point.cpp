@@ -6,10 +6,23 @@
 #include <sqlite3ext.h>
 SQLITE_EXTENSION_INIT1
 
+namespace {
+// The oldest SQLite whose API table holds every routine the extension calls:
+// sqlite3_total_changes64 came in 3.37.0. Through an older library's shorter
+// table that call would jump past its end, so such a library is refused.
+constexpr int kOldestSqlite = 3037000;
+constexpr const char* kOldestSqliteText = "3.37.0";
+}  // namespace
+
 extern "C" __attribute__((visibility("default"))) int sqlite3_posesketch_init(
     sqlite3* db, char** error_message, const sqlite3_api_routines* api) {
     SQLITE_EXTENSION_INIT2(api);
-    (void)error_message;
+    if (sqlite3_libversion_number() < kOldestSqlite) {
+        if (error_message)
+            *error_message = sqlite3_mprintf("posesketch needs SQLite %s or later; this program runs SQLite %s",
+                                             kOldestSqliteText, sqlite3_libversion());
+        return SQLITE_ERROR;
+    }
     int rc = posesketch::register_ingest_functions(db);
     if (rc == SQLITE_OK) rc = posesketch::register_sketch_search(db);
     return rc;

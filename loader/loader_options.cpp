@@ -52,6 +52,7 @@ const char* loader_usage() {
            "                   included (default 10000)\n"
            "  --max-depth N    refuse a joint more than N levels below ROOT (default 1000)\n"
            "  --quiet          print only errors\n"
+           "  --version        print the version of posesketch and of SQLite, and exit\n"
            "A file accepted with something odd in it is imported and the oddity printed\n"
            "as path:line: warning: ... (stored in the table clip_warnings).\n"
            "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
@@ -74,6 +75,8 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             options_done = true;
         } else if (arg == "--help" || arg == "-h") {
             options.help = true;
+        } else if (arg == "--version") {
+            options.version = true;
         } else if (arg == "--replace") {
             options.replace = true;
         } else if (arg == "--quiet" || arg == "-q") {
@@ -98,7 +101,7 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             throw UsageError("unknown option " + arg);
         }
     }
-    if (options.help) return options;
+    if (options.help || options.version) return options;
     if (positional.empty()) throw UsageError("missing DB");
     options.database = positional.front();
     options.paths.assign(positional.begin() + 1, positional.end());

@@ -23,6 +23,7 @@ struct LoaderOptions {
     bool reindex = false;
     bool quiet = false;
     bool help = false;
+    bool version = false;            // --version: print the version and exit
 };
 
 // Thrown for a command line that cannot be run; what() says why.

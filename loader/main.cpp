@@ -17,6 +17,7 @@
 #include "reindex.h"
 #include "sqlite_api.h"
 #include "statement.h"
+#include "version.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error_message, const sqlite3_api_routines* api);
 
@@ -129,6 +130,10 @@ int run(int argc, const char* const* argv) {
     }
     if (options.help) {
         std::fputs(loader_usage(), stdout);
+        return 0;
+    }
+    if (options.version) {
+        std::printf("posesketch-load %s (SQLite %s)\n", version(), sqlite3_libversion());
         return 0;
     }
     try {

@@ -23,6 +23,7 @@
 #include "rig_mapping.h"
 #include "roles.h"
 #include "test_data.h"
+#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -398,6 +399,9 @@ TEST(DemoClipsProgram, RejectsBadArgumentsAndUnwritableFolders) {
     std::string output;
     EXPECT_EQ(run_command(demo_program().string(), &output), 2);
     EXPECT_NE(output.find("usage: posesketch-demo-clips OUTDIR"), std::string::npos) << output;
+    output.clear();
+    EXPECT_EQ(run_command(demo_program().string() + " --version", &output), 0);
+    EXPECT_EQ(output, std::string("posesketch-demo-clips ") + version() + "\n");
 
     const fs::path dir = testing::fresh_temp_dir("demo-bad");
     const fs::path file = dir / "a-file";

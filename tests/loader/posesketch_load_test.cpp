@@ -5,9 +5,11 @@
 #include <iterator>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "../extension/test_clips.h"
 #include "test_data.h"
+#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -241,6 +243,9 @@ TEST_F(LoaderTest, CommandLineMistakesExitWithUsage) {
     const LoadRun help = load("--help", dir_);
     EXPECT_EQ(help.status, 0);
     EXPECT_NE(help.out.find("--jobs N"), std::string::npos);
+    const LoadRun version_run = load("--version", dir_);
+    EXPECT_EQ(version_run.status, 0) << version_run.err;
+    EXPECT_EQ(version_run.out, std::string("posesketch-load ") + version() + " (SQLite " + sqlite3_libversion() + ")\n");
 }
 
 TEST_F(LoaderTest, SchemaOfAnotherVersionStopsTheRun) {
