@@ -90,6 +90,9 @@ if(POSESKETCH_BENCH)
   add_subdirectory(bench)
 endif()
 
+# --- install and package (packaging/), after every program it installs --------
+add_subdirectory(packaging)
+
 # --- tests: one executable per test file, mirroring the module it tests ------
 if(POSESKETCH_TESTS)
   enable_testing()
@@ -128,5 +131,15 @@ if(POSESKETCH_TESTS)
   if(TARGET posesketch-load)
     add_dependencies(posesketch_load_test posesketch-load)
     add_dependencies(corpus_import_test posesketch-load)
+  endif()
+  # Script tests, each folder registering its own: the SQLite clients, the
+  # install tree and the Debian package, Litestream replication; tests/tools
+  # installs what they run (the fixture "tools"). Not in a sanitizer build:
+  # they test the clients and the package, which the C++ tests do not, and
+  # the clients are not built to host a sanitized module.
+  if(NOT POSESKETCH_SANITIZE)
+    foreach(script_tests tools clients packaging replication)
+      add_subdirectory(tests/${script_tests})
+    endforeach()
   endif()
 endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages the build and tests need, only those missing.
+# Installs the Debian packages the build and tests need, only those missing,
+# and any packages named as arguments (scripts/fuzz.sh adds clang's).
 set -euo pipefail
-needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest python3)
+needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest python3 "$@")
 missing=()
 for pkg in "${needed[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
