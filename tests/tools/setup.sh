@@ -6,9 +6,11 @@
 #    node and npm;
 #  - npm packages at the versions tests/tools/package.json pins (better-sqlite3
 #    and libsql, which embed their own SQLite, and Litestream's binary), into
-#    BUILD/node/tools, outside the source tree. better-sqlite3 has no prebuilt
-#    binary to fetch here, so npm compiles it: about 2.5 minutes of the first
-#    run on a fresh build tree; later runs find it installed.
+#    BUILD/node/tools, outside the source tree. better-sqlite3 is compiled
+#    (--build-from-source: its prebuilt binaries live outside the npm registry,
+#    which is all these machines reach): about 1.5 CPU-minutes, 2.5 to 3
+#    minutes of the first run on a fresh build tree; later runs find it
+#    installed.
 #
 #   tests/tools/setup.sh BUILD_DIR
 set -euo pipefail
@@ -27,7 +29,7 @@ if ! cmp -s "$SOURCE/tests/tools/package.json" "$NODE_DIR/installed-package.json
   rm -rf "$NODE_DIR"
   mkdir -p "$NODE_DIR"
   cp "$SOURCE/tests/tools/package.json" "$NODE_DIR/package.json"
-  npm install --prefix "$NODE_DIR" --no-audit --no-fund --loglevel=error
+  JOBS=max npm install --prefix "$NODE_DIR" --no-audit --no-fund --loglevel=error --build-from-source
   cp "$SOURCE/tests/tools/package.json" "$NODE_DIR/installed-package.json"
 fi
 node -e '
