@@ -69,7 +69,7 @@ struct ClipSpec {
     // Oddities an import accepts with a warning: a name after the first End
     // Site ("End Site <name>"), and one row more than Frames: says (a copy of
     // the last, on line header_lines + frames + 1).
-    std::string end_site_name;
+    std::string end_site_name = "";  // an initializer, so that {10, ...} leaves it without a warning
     bool extra_row = false;
 };
 
