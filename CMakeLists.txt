@@ -58,6 +58,10 @@ target_compile_definitions(posesketch_core PUBLIC GLM_FORCE_XYZW_ONLY)
 if(POSESKETCH_NO_FILE_ACCESS)
   target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)
 endif()
+# The version, from project() above: version() and every --version read it.
+configure_file(${CMAKE_SOURCE_DIR}/core/project_version.h.in
+               ${CMAKE_BINARY_DIR}/generated/project_version.h @ONLY)
+target_include_directories(posesketch_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # --- the schema, embedded from sql/schema.sql (the one source of truth) ------
 file(READ ${CMAKE_SOURCE_DIR}/sql/schema.sql POSESKETCH_SCHEMA_SQL)
@@ -105,6 +109,9 @@ endif()
 if(POSESKETCH_BENCH)
   add_subdirectory(bench)
 endif()
+
+# --- install and package (packaging/), after every program it installs --------
+add_subdirectory(packaging)
 
 # --- tests: one executable per test file, mirroring the module it tests ------
 if(POSESKETCH_TESTS)
@@ -158,4 +165,14 @@ if(POSESKETCH_TESTS)
   file(GLOB POSESKETCH_FUZZ_TARGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/*_fuzz.cpp)
   target_sources(fuzz_regressions_test PRIVATE ${POSESKETCH_FUZZ_TARGET_SOURCES}
                  ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_support.cpp)
+  # Script tests, each folder registering its own: the SQLite clients, the
+  # install tree and the Debian package, Litestream replication; tests/tools
+  # installs what they run (the fixture "tools"). Not in a sanitizer build:
+  # they test the clients and the package, which the C++ tests do not, and
+  # the clients are not built to host a sanitized module.
+  if(NOT POSESKETCH_SANITIZE)
+    foreach(script_tests tools clients packaging replication)
+      add_subdirectory(tests/${script_tests})
+    endforeach()
+  endif()
 endif()

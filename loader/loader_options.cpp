@@ -77,6 +77,7 @@ const char* loader_usage() {
            "                   inclusive) as BVH to OUT.bvh, '-' for standard output:\n"
            "                   the hierarchy as imported and the stored values, exactly\n"
            "  --quiet          print only errors\n"
+           "  --version        print the version of posesketch and of SQLite, and exit\n"
            "A file accepted with something odd in it is imported and the oddity printed\n"
            "as path:line: warning: ... (stored in the table clip_warnings).\n"
            "Exit status: 0 when every file imported or was skipped, 1 when any failed\n"
@@ -100,6 +101,8 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             options_done = true;
         } else if (arg == "--help" || arg == "-h") {
             options.help = true;
+        } else if (arg == "--version") {
+            options.version = true;
         } else if (arg == "--replace") {
             options.replace = true;
         } else if (arg == "--quiet" || arg == "-q") {
@@ -126,7 +129,7 @@ LoaderOptions parse_loader_options(int argc, const char* const* argv) {
             throw UsageError("unknown option " + arg);
         }
     }
-    if (options.help) return options;
+    if (options.help || options.version) return options;
     if (options.export_clip && (options.reindex || options.replace || !options.roles_file.empty()))
         throw UsageError("--export reads a database; it takes no import or --reindex options");
     if (options.export_clip) {

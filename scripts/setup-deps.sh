@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build and tests need, only those missing,
 # and the packages named as arguments (scripts/test.sh adds chromium,
-# scripts/fuzz.sh clang and its runtime).
+# scripts/fuzz.sh clang and its runtime, tests/tools/setup.sh what the script
+# tests run).
 set -euo pipefail
 needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest libtinyxml2-dev python3 "$@")
 missing=()
