@@ -15,3 +15,8 @@ add_subdirectory(pictures)
 add_executable(posesketch-bench-deep-chain deep_chain.cpp)
 target_link_libraries(posesketch-bench-deep-chain PRIVATE posesketch_core)
 set_target_properties(posesketch-bench-deep-chain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The write path statement by statement: links the loader's SQLite glue.
+add_executable(posesketch-bench-ingest-writes ingest_writes.cpp)
+target_link_libraries(posesketch-bench-ingest-writes PRIVATE posesketch_sqlite)
+set_target_properties(posesketch-bench-ingest-writes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
