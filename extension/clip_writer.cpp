@@ -1,6 +1,8 @@
 #include "clip_writer.h"
 
+#include <algorithm>
 #include <cstring>
+#include <tuple>
 
 #include "frame_encoding.h"
 
@@ -17,6 +19,9 @@ const char* const kInsertFrame = "INSERT OR FAIL INTO frames(clip_id, frame, cha
 const char* const kInsertVectors = "INSERT OR FAIL INTO frame_vectors(clip_id, frame, vectors) VALUES ";
 const char* const kInsertKeys =
     "INSERT OR FAIL INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) VALUES ";
+const char* const kInsertSegments =
+    "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame, directions) VALUES ";
+constexpr int kSegmentColumns = 6;
 
 // "prefix (?, ?, ?), (?, ?, ?), ..." with rows groups of columns parameters.
 std::string insert_sql(const char* prefix, int columns, int rows) {
@@ -52,20 +57,29 @@ void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t fra
 }
 
 Statement prepare_segment_insert(sqlite3* db) {
-    return Statement(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame, directions) "
-                         "VALUES (?, ?, ?, ?, ?, ?)",
-                     true);
+    return Statement(db, insert_sql(kInsertSegments, kSegmentColumns, 1).c_str(), true);
 }
+
+namespace {
+
+// Binds one segment's row from parameter first on; its directions blob is
+// bound in place and must outlive the statement's next step.
+void bind_segment(Statement& insert, int first, std::int64_t clip_id, const Segment& segment,
+                  const unsigned char* directions, std::size_t directions_size) {
+    insert.bind(first, static_cast<std::int64_t>(segment.part))
+        .bind(first + 1, static_cast<std::int64_t>(segment.key))
+        .bind(first + 2, clip_id)
+        .bind(first + 3, static_cast<std::int64_t>(segment.start_frame))
+        .bind(first + 4, static_cast<std::int64_t>(segment.end_frame))
+        .bind_static_blob(first + 5, directions, directions_size);
+}
+
+}  // namespace
 
 void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment) {
     thread_local std::vector<unsigned char> directions;
     encode_direction_cells(segment.directions, directions);
-    insert.bind(1, static_cast<std::int64_t>(segment.part))
-        .bind(2, static_cast<std::int64_t>(segment.key))
-        .bind(3, clip_id)
-        .bind(4, static_cast<std::int64_t>(segment.start_frame))
-        .bind(5, static_cast<std::int64_t>(segment.end_frame))
-        .bind_static_blob(6, directions.data(), directions.size());
+    bind_segment(insert, 1, clip_id, segment, directions.data(), directions.size());
     insert.run();
 }
 
@@ -77,7 +91,8 @@ ClipWriter::ClipWriter(sqlite3* db)
       insert_frames_batch_(db, insert_sql(kInsertFrame, 3, kRowsPerInsert).c_str(), true),
       insert_vectors_batch_(db, insert_sql(kInsertVectors, 3, kRowsPerInsert).c_str(), true),
       insert_keys_batch_(db, insert_sql(kInsertKeys, 2 + kPartCount, kRowsPerInsert).c_str(), true),
-      insert_segment_(prepare_segment_insert(db)) {}
+      insert_segment_(prepare_segment_insert(db)),
+      insert_segments_batch_(db, insert_sql(kInsertSegments, kSegmentColumns, kSegmentRowsPerInsert).c_str(), true) {}
 
 void ClipWriter::start(const ClipIdentity& identity) {
     identity_ = identity;
@@ -86,6 +101,7 @@ void ClipWriter::start(const ClipIdentity& identity) {
     channel_count_ = 0;
     pending_.clear();
     pending_bytes_.clear();
+    segments_.clear();
     frame_time_ = 0.0;
 }
 
@@ -236,10 +252,46 @@ void ClipWriter::write_pending_one_by_one() {
     pending_bytes_.clear();
 }
 
-void ClipWriter::segment(const Segment& segment) { insert_segment(insert_segment_, identity_.clip_id, segment); }
+void ClipWriter::segment(const Segment& segment) {
+    segments_.push_back(segment);
+    if (segments_.size() >= kSegmentsPerBatch) write_segments();
+}
+
+void ClipWriter::write_segments() {
+    // One clip: (part, key, start_frame) is the primary key's order.
+    std::sort(segments_.begin(), segments_.end(), [](const Segment& a, const Segment& b) {
+        return std::tie(a.part, a.key, a.start_frame) < std::tie(b.part, b.key, b.start_frame);
+    });
+    // Every blob is encoded before any is bound: the buffer does not move afterwards.
+    std::vector<std::size_t> offsets;
+    offsets.reserve(segments_.size() + 1);
+    segment_bytes_.clear();
+    std::vector<unsigned char> one;
+    for (const Segment& s : segments_) {
+        offsets.push_back(segment_bytes_.size());
+        encode_direction_cells(s.directions, one);
+        segment_bytes_.insert(segment_bytes_.end(), one.begin(), one.end());
+    }
+    offsets.push_back(segment_bytes_.size());
+    const std::int64_t clip = identity_.clip_id;
+    const auto bind_row = [&](Statement& insert, int first, std::size_t i) {
+        bind_segment(insert, first, clip, segments_[i], segment_bytes_.data() + offsets[i], offsets[i + 1] - offsets[i]);
+    };
+    std::size_t i = 0;
+    for (; i + kSegmentRowsPerInsert <= segments_.size(); i += kSegmentRowsPerInsert) {
+        for (int r = 0; r < kSegmentRowsPerInsert; ++r) bind_row(insert_segments_batch_, 1 + kSegmentColumns * r, i + r);
+        insert_segments_batch_.run();
+    }
+    for (; i < segments_.size(); ++i) {
+        bind_row(insert_segment_, 1, i);
+        insert_segment_.run();
+    }
+    segments_.clear();
+}
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();
+    write_segments();
     Statement insert(db_,
                      "INSERT INTO clips(clip_id, name, source_path, sha256, byte_size, frame_count, frame_time, "
                      "skeleton_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");

@@ -2,7 +2,8 @@
 // every clip of the same rig, up axis and role overrides), its joints and
 // roles, each frame's channels, vectors and keys, the segments, and last the
 // clips row and the clip's warnings. Statements are prepared once and reused for every clip; the
-// caller owns the transaction.
+// caller owns the transaction. Segments are held back and written in their
+// primary key's order, a batch at a time (see kSegmentsPerBatch).
 #pragma once
 
 #include <array>
@@ -60,6 +61,13 @@ private:
     // Frames are inserted kRowsPerInsert at a time: one multi-row INSERT costs
     // SQLite far less per row than as many single-row ones.
     static constexpr int kRowsPerInsert = 64;
+    // A clip's segments arrive in time order but sit in the table in (part,
+    // key) order: written as they come, each lands on another page. Sorted
+    // first, a batch of them walks the table once, kSegmentRowsPerInsert
+    // rows a statement. A batch holds at most kSegmentsPerBatch, so that
+    // memory does not grow with the clip.
+    static constexpr std::size_t kSegmentsPerBatch = 4096;
+    static constexpr int kSegmentRowsPerInsert = 32;
     struct PendingFrame {
         std::int64_t frame;
         std::size_t channels_offset;  // into pending_bytes_
@@ -75,6 +83,7 @@ private:
     std::int64_t find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping, UpAxis up);
     void write_pending();
     void write_pending_one_by_one();
+    void write_segments();
 
     sqlite3* db_;
     ClipIdentity identity_;
@@ -94,6 +103,10 @@ private:
     Statement insert_vectors_batch_;
     Statement insert_keys_batch_;
     Statement insert_segment_;
+    Statement insert_segments_batch_;
+
+    std::vector<Segment> segments_;
+    std::vector<unsigned char> segment_bytes_;  // the batch's direction blobs, end to end
 };
 
 }  // namespace posesketch
