@@ -82,8 +82,12 @@ void ensure_schema(sqlite3* db) {
         if (sqlite3_get_autocommit(db)) {
             // Frame rows are a few hundred bytes of varying size; 8 KiB pages
             // waste less of themselves around them than 4 KiB ones (7% less
-            // file on the shared corpus).
-            sqlite3_exec(db, "PRAGMA main.page_size = 8192", nullptr, nullptr, nullptr);
+            // file on the shared corpus). 16 KiB ones cost 1% more file than
+            // 8 KiB but halve the system calls of an import, which writes
+            // every page to the WAL (two writes) and copies it back at the
+            // checkpoint (a read and a write): about a tenth of its CPU time
+            // (docs/ingest-bench.md).
+            sqlite3_exec(db, "PRAGMA main.page_size = 16384", nullptr, nullptr, nullptr);
             sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
         }
         try {

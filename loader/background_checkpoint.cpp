@@ -11,7 +11,8 @@ constexpr int kCheckpointPages = 1000;
 // The WAL starts over only once a checkpoint has caught up with it before a
 // transaction begins, which a background checkpoint never does while the
 // writer commits every few milliseconds; past this size the writer catches
-// it up itself, so that the WAL stays bounded (32 MiB at 8 KiB pages).
+// it up itself, so that the WAL stays bounded (64 MiB at the 16 KiB pages of
+// a new database, 32 MiB at 8 KiB).
 constexpr int kCatchUpPages = 4096;
 
 bool in_wal_mode(sqlite3* db) {

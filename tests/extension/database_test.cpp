@@ -44,7 +44,7 @@ TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
     EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'schema_version'"), std::to_string(kSchemaVersion));
     EXPECT_EQ(text("SELECT value FROM posesketch_meta WHERE key = 'index_config'"), IndexConfig{}.to_json());
     EXPECT_EQ(text("PRAGMA journal_mode"), "wal");
-    EXPECT_EQ(text("PRAGMA page_size"), "8192");
+    EXPECT_EQ(text("PRAGMA page_size"), "16384");
     EXPECT_EQ(text("SELECT group_concat(name, ',') FROM parts"), "right_arm,left_arm,right_leg,left_leg,torso");
     for (const char* table :
          {"skeletons", "joints", "clips", "clip_warnings", "frames", "frame_vectors", "frame_keys", "segments"})
