@@ -147,11 +147,17 @@ const IndexedSegment* SegmentIndex::end(Part part, std::uint32_t clip) const {
 
 const CombinationIndex& SegmentIndex::combinations(PartMask parts) const {
     if (!finished_) throw std::logic_error("SegmentIndex::combinations before finish()");
-    if (parts == 0 || parts >= (1u << kPartCount))
+    if (parts == 0 || parts >= kPartSets)
         throw std::invalid_argument("SegmentIndex::combinations: bad part set " + std::to_string(parts));
-    std::lock_guard<std::mutex> lock(combinations_mutex_);
+    // Searches on many threads share one index: once a set is built, reading
+    // it takes one acquire load, no lock.
+    if (const CombinationIndex* built = built_[parts].load(std::memory_order_acquire)) return *built;
+    std::lock_guard<std::mutex> lock(building_[parts]);
     auto& slot = combinations_[parts];
-    if (!slot) slot = std::make_unique<CombinationIndex>(*this, parts);
+    if (!slot) {
+        slot = std::make_unique<CombinationIndex>(*this, parts);
+        built_[parts].store(slot.get(), std::memory_order_release);
+    }
     return *slot;
 }
 
@@ -161,9 +167,8 @@ std::size_t SegmentIndex::memory_bytes() const {
     for (int p = 0; p < kPartCount; ++p)
         bytes += segments_[p].capacity() * sizeof(IndexedSegment) +
                  clip_starts_[p].capacity() * sizeof(std::uint32_t);
-    std::lock_guard<std::mutex> lock(combinations_mutex_);
-    for (const auto& c : combinations_)
-        if (c) bytes += c->memory_bytes();
+    for (const auto& built : built_)
+        if (const CombinationIndex* c = built.load(std::memory_order_acquire)) bytes += c->memory_bytes();
     return bytes;
 }
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -82,7 +83,9 @@ public:
     }
 
     // The runs of the parts in `parts` (non-empty), built on the first call
-    // for that set and kept. Safe to call from several threads.
+    // for that set and kept. Safe to call from several threads: a set already
+    // built is read without a lock; a set being built makes the threads that
+    // need it wait for it, and only them.
     const CombinationIndex& combinations(PartMask parts) const;
 
     // Bytes held, the combination indexes built so far included.
@@ -106,8 +109,10 @@ private:
     std::vector<std::uint8_t> directed_;           // per clip: has_directions
     std::vector<DirectionCell> frame_directions_;  // kBoneCount a frame
     std::array<std::vector<std::uint32_t>, kPartCount> clip_starts_;  // clip_count + 1 offsets
-    mutable std::mutex combinations_mutex_;
-    mutable std::array<std::unique_ptr<CombinationIndex>, 1u << kPartCount> combinations_;
+    static constexpr std::size_t kPartSets = 1u << kPartCount;
+    mutable std::array<std::mutex, kPartSets> building_;  // per set: held while it is built
+    mutable std::array<std::unique_ptr<CombinationIndex>, kPartSets> combinations_;  // written under building_
+    mutable std::array<std::atomic<const CombinationIndex*>, kPartSets> built_{};     // published once built
     bool finished_ = false;
 };
 
