@@ -14,6 +14,25 @@ void rollback(sqlite3* db) {
     sqlite3_exec(db, "ROLLBACK TO posesketch_schema; RELEASE posesketch_schema;", nullptr, nullptr, nullptr);
 }
 
+// The text between "-- begin: NAME" and "-- end: NAME" in sql/schema.sql,
+// so that a section added to an older database is the very text a new one
+// runs.
+std::string schema_section(const std::string& name) {
+    const std::string schema = kSchemaSql;
+    const std::string begin = "-- begin: " + name + "\n", end = "-- end: " + name + "\n";
+    const std::size_t from = schema.find(begin), to = schema.find(end);
+    if (from == std::string::npos || to == std::string::npos || to < from)
+        throw SchemaError("schema.sql has no section '" + name + "'");
+    return schema.substr(from + begin.size(), to - from - begin.size());
+}
+
+bool has_index_stamp(sqlite3* db) {
+    Statement query(db, "SELECT 1 FROM posesketch_meta WHERE key = 'index_stamp'");
+    const bool found = query.step();
+    query.reset();
+    return found;
+}
+
 }  // namespace
 
 bool has_schema(sqlite3* db) {
@@ -60,6 +79,19 @@ void ensure_schema(sqlite3* db) {
         }
     }
     check_schema(db);
+    ensure_index_stamp(db);
+}
+
+void ensure_index_stamp(sqlite3* db) {
+    if (has_index_stamp(db)) return;
+    exec_sql(db, "SAVEPOINT posesketch_schema");
+    try {
+        exec_sql(db, schema_section("index stamp").c_str());
+        exec_sql(db, "RELEASE posesketch_schema");
+    } catch (const SqliteError& e) {
+        rollback(db);
+        throw SchemaError(std::string("cannot add the index stamp to the posesketch schema: ") + e.what());
+    }
 }
 
 std::string read_index_config_json(sqlite3* db) {

@@ -24,8 +24,15 @@ bool has_schema(sqlite3* db);
 void check_schema(sqlite3* db);
 
 // Creates the schema (sql/schema.sql and the default index settings) when the
-// database has none, switching a new file to WAL; then check_schema().
+// database has none, switching a new file to WAL; then check_schema() and
+// ensure_index_stamp().
 void ensure_schema(sqlite3* db);
+
+// Adds the index stamp and the triggers that move it (schema.sql's section
+// "index stamp") to a database made before them; nothing when it has them.
+// Writers call it, so that the connections reading a database share one
+// index from then on (segment_index_cache.h).
+void ensure_index_stamp(sqlite3* db);
 
 // The settings the index was built with (posesketch_meta 'index_config');
 // the defaults when none are stored.

@@ -75,6 +75,7 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
 long reindex(sqlite3* db, const std::string& changes_json) {
     check_schema(db);
     const IndexConfig config = apply_index_config_json(read_index_config(db), changes_json);
+    ensure_index_stamp(db);
     Transaction transaction(db, "posesketch_reindex");
     const long frames = reindex_in_transaction(db, config);
     transaction.commit();

@@ -1,5 +1,8 @@
 #include "segment_index_cache.h"
 
+#include <sys/stat.h>
+
+#include <atomic>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,6 +11,23 @@
 #include "frame_encoding.h"
 
 namespace posesketch {
+
+namespace {
+
+std::atomic<std::uint64_t> index_loads{0};
+
+// The main database's file, by device and inode: the same file under another
+// name (a link, a relative path) is the same database. Read once per
+// connection, near its first search; nullopt for a database in memory.
+std::optional<DatabaseFileId> main_file_id(sqlite3* db) {
+    const char* name = sqlite3_db_filename(db, "main");
+    if (!name || !*name) return std::nullopt;
+    struct stat st {};
+    if (::stat(name, &st) != 0) return std::nullopt;
+    return DatabaseFileId{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino)};
+}
+
+}  // namespace
 
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     auto index = std::make_shared<SegmentIndex>();
@@ -39,31 +59,60 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     return index;
 }
 
+std::uint64_t segment_index_loads() { return index_loads.load(std::memory_order_relaxed); }
+
+std::shared_ptr<const LoadedIndex> SegmentIndexCache::load() {
+    check_schema(db_);
+    auto loaded = std::make_shared<LoadedIndex>();
+    loaded->config = read_index_config(db_);
+    loaded->segments = load_segment_index(db_);
+    ++loads_;
+    index_loads.fetch_add(1, std::memory_order_relaxed);
+    return loaded;
+}
+
 void SegmentIndexCache::acquire() {
     if (!snapshot_) {
         check_schema(db_);  // the clear message for a database without the tables
         // Always one row, so that the read transaction stays open until release().
-        snapshot_.emplace(db_, "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_config')", true);
+        snapshot_.emplace(db_, "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp')", true);
+    }
+    if (!file_checked_) {
+        file_ = main_file_id(db_);
+        file_checked_ = true;
     }
     if (!snapshot_->step()) throw std::logic_error("segment index snapshot statement returned no row");
     try {
-        Stamp now;
-        // Without a data version nothing tells a change: the cache is never trusted.
+        PrivateStamp now;
+        // Without a data version nothing tells a change: no own copy is ever trusted.
         const bool versioned =
             sqlite3_file_control(db_, "main", SQLITE_FCNTL_DATA_VERSION, &now.data_version) == SQLITE_OK;
         if (!sqlite3_get_autocommit(db_)) now.changes = sqlite3_total_changes64(db_);
-        if (index_ && versioned && stamp_ && *stamp_ == now) return;
-        check_schema(db_);
-        IndexConfig config = read_index_config(db_);
-        index_ = load_segment_index(db_);
-        config_ = config;
-        if (versioned) stamp_ = now;
-        else stamp_.reset();
+        if (!versioned || !seen_ || !(*seen_ == now)) ++generation_;
+        seen_ = now;
+
+        const bool writing = sqlite3_txn_state(db_, "main") == SQLITE_TXN_WRITE;
+        const bool stamped = sqlite3_column_type(snapshot_->get(), 0) == SQLITE_INTEGER;
+        if (stamped && !writing && file_) {
+            const SharedIndexKey key{*file_, snapshot_->column_int64(0)};
+            if (held_ && shared_key_ == key) return;
+            held_ = SharedIndexRegistry::process().find_or_load(key, [this] { return load(); });
+            shared_key_ = key;
+            private_stamp_.reset();
+            ++generation_;
+            return;
+        }
+        if (held_ && versioned && private_stamp_ && *private_stamp_ == now) return;
+        held_.reset();  // let a shared one go before loading another
+        shared_key_.reset();
+        held_ = load();
+        if (versioned) private_stamp_ = now;
+        else private_stamp_.reset();
         ++generation_;
-        ++loads_;
     } catch (...) {
-        index_.reset();
-        stamp_.reset();
+        held_.reset();
+        shared_key_.reset();
+        private_stamp_.reset();
         snapshot_->reset();
         throw;
     }

@@ -1,14 +1,22 @@
 // The segments of a connection's main database held in memory for
-// sketch_search (core/segment_index.h), read once and reused until the
-// database changes.
+// sketch_search (core/segment_index.h): one copy per database per process,
+// shared by every connection and thread that reads the same committed state
+// (shared_index_registry.h), read again only when the database changed.
 //
-// A change is seen through the pager's data version (SQLITE_FCNTL_DATA_VERSION),
-// which moves on every commit to the main database, by this connection or any
-// other, in this process or another; inside an open transaction, through this
-// connection's change count as well, since its uncommitted writes do not move
-// the data version. Both are read while a statement holds the read
-// transaction the search then runs in, so the segments read belong to the
-// same snapshot as the stamp checked.
+// Each search reads the database's index stamp (posesketch_meta
+// 'index_stamp', moved on by the schema's triggers with every change of the
+// segments or the index settings) inside the read transaction it then runs
+// in, so the index it searches belongs to the snapshot it reads: a state
+// another connection has already loaded, or the one this connection loads
+// now from that snapshot and offers to the others.
+//
+// A connection with a write transaction open on its main database neither
+// takes nor offers a shared index: its own uncommitted rows are in what it
+// reads, and no one else may see them. It loads its own, kept while its data
+// version (SQLITE_FCNTL_DATA_VERSION) and its change count stay as they were.
+// So does a connection to a database without a stamp (one written only by an
+// older posesketch, until the next import or reindex adds it) or without a
+// file (in memory, temporary).
 #pragma once
 
 #include <cstdint>
@@ -18,6 +26,7 @@
 
 #include "index_config.h"
 #include "segment_index.h"
+#include "shared_index_registry.h"
 #include "sqlite_api.h"
 #include "statement.h"
 
@@ -26,6 +35,10 @@ namespace posesketch {
 // Every row of the segments table. Throws std::runtime_error for a row that
 // names no part, SqliteError when the table cannot be read.
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db);
+
+// Loads of a segment index from a database by any connection of this
+// process, shared or not: what sharing saves is seen here.
+std::uint64_t segment_index_loads();
 
 class SegmentIndexCache {
 public:
@@ -37,25 +50,33 @@ public:
     void acquire();
     void release();
 
-    const SegmentIndex& index() const { return *index_; }
-    const IndexConfig& config() const { return config_; }
-    // Bumped on every reload: anything derived from the database (clip
-    // details) must be dropped when it changes.
+    const SegmentIndex& index() const { return *held_->segments; }
+    const IndexConfig& config() const { return held_->config; }
+    // Moves on whenever what this connection reads of the database may have
+    // changed: anything derived from it (clip details) must then be dropped.
     std::uint64_t generation() const { return generation_; }
+    // Indexes this connection loaded itself (not found shared).
     std::uint64_t loads() const { return loads_; }
+    // The index held is the process's shared one (acquired at least once).
+    bool shared() const { return shared_key_.has_value(); }
 
 private:
-    struct Stamp {
+    struct PrivateStamp {
         unsigned data_version = 0;
         std::int64_t changes = -1;  // own change count, inside a transaction only
-        bool operator==(const Stamp& o) const { return data_version == o.data_version && changes == o.changes; }
+        bool operator==(const PrivateStamp& o) const { return data_version == o.data_version && changes == o.changes; }
     };
+
+    std::shared_ptr<const LoadedIndex> load();
 
     sqlite3* db_;
     std::optional<Statement> snapshot_;
-    std::optional<Stamp> stamp_;
-    std::shared_ptr<const SegmentIndex> index_;
-    IndexConfig config_;
+    std::optional<DatabaseFileId> file_;  // nullopt: no file to share by
+    bool file_checked_ = false;
+    std::shared_ptr<const LoadedIndex> held_;
+    std::optional<SharedIndexKey> shared_key_;      // set when held_ is the shared one
+    std::optional<PrivateStamp> private_stamp_;     // set when held_ is this connection's own
+    std::optional<PrivateStamp> seen_;              // last state seen, for generation()
     std::uint64_t generation_ = 0;
     std::uint64_t loads_ = 0;
 };

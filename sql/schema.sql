@@ -12,7 +12,8 @@ CREATE TABLE posesketch_meta(
   value ANY
 ) WITHOUT ROWID;
 -- Rows: ('schema_version', 3), inserted below; ('index_config', canonical JSON of the settings
--- the current index was built with: cell sizes, min segment duration, polar cap).
+-- the current index was built with: cell sizes, min segment duration, polar cap);
+-- ('index_stamp', a count of the index's changes; see "index stamp" below).
 INSERT INTO posesketch_meta VALUES ('schema_version', 3);
 
 -- Fixed vocabularies, so that SQL can name what the index stores as numbers.
@@ -140,6 +141,28 @@ CREATE TABLE segments(
   directions  BLOB NOT NULL,                -- per frame the two bones' cells, little-endian uint16 each
   PRIMARY KEY (part, key, clip_id, start_frame)
 ) WITHOUT ROWID;
+
+-- begin: index stamp
+-- A number that moves on with every change of the index: a row of segments
+-- written or deleted, the index settings written. Two connections that read
+-- the same stamp from the same database file read the same index, so a
+-- process keeps one copy of it in memory for all its connections
+-- (extension/segment_index_cache.h). The triggers move it in the transaction
+-- of the change, whoever writes, SQL typed by hand included. A database of
+-- schema version 3 made before the stamp gets this section from the first
+-- import or reindex into it.
+INSERT INTO posesketch_meta VALUES ('index_stamp', 0);
+CREATE TRIGGER posesketch_stamp_segment_insert AFTER INSERT ON segments
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER posesketch_stamp_segment_delete AFTER DELETE ON segments
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER posesketch_stamp_segment_update AFTER UPDATE ON segments
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER posesketch_stamp_settings_insert AFTER INSERT ON posesketch_meta WHEN NEW.key = 'index_config'
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER posesketch_stamp_settings_update AFTER UPDATE ON posesketch_meta WHEN NEW.key = 'index_config'
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+-- end: index stamp
 
 -- ---- views -----------------------------------------------------------------
 
