@@ -78,6 +78,45 @@ if(POSESKETCH_DEMO_SOURCES)
   target_link_libraries(posesketch-demo-clips PRIVATE posesketch_core)
 endif()
 
+# --- posesketch-serve: the sketch page and its JSON API (server/) -------------
+# cpp-httplib from Debian (libcpp-httplib-dev): its pkg-config file carries the
+# definitions its compiled library was built with, which the header must see.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The page's files, embedded as the schema is: one entry per file of server/page/.
+file(GLOB POSESKETCH_PAGE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/server/page/*)
+list(SORT POSESKETCH_PAGE_FILES)
+set(POSESKETCH_PAGE_ENTRIES "")
+foreach(page_file ${POSESKETCH_PAGE_FILES})
+  get_filename_component(page_name ${page_file} NAME)
+  get_filename_component(page_ext ${page_file} LAST_EXT)
+  if(page_ext STREQUAL ".html")
+    set(page_type "text/html; charset=utf-8")
+  elseif(page_ext STREQUAL ".css")
+    set(page_type "text/css; charset=utf-8")
+  elseif(page_ext STREQUAL ".js")
+    set(page_type "text/javascript; charset=utf-8")
+  elseif(page_ext STREQUAL ".svg")
+    set(page_type "image/svg+xml")
+  else()
+    message(FATAL_ERROR "server/page/${page_name}: no content type for ${page_ext} files")
+  endif()
+  file(READ ${page_file} page_content)
+  string(FIND "${page_content}" ")ps_page\"" page_clash)
+  if(NOT page_clash EQUAL -1)
+    message(FATAL_ERROR "server/page/${page_name} holds the text )ps_page\", which ends the embedded string")
+  endif()
+  string(APPEND POSESKETCH_PAGE_ENTRIES
+         "    {\"/${page_name}\", \"${page_type}\", R\"ps_page(${page_content})ps_page\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${page_file})
+endforeach()
+configure_file(${CMAKE_SOURCE_DIR}/server/page_assets.cpp.in
+               ${CMAKE_BINARY_DIR}/generated/page_assets.cpp @ONLY)
+file(GLOB POSESKETCH_SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/server/*.cpp)
+add_executable(posesketch-serve ${POSESKETCH_SERVER_SOURCES} ${CMAKE_BINARY_DIR}/generated/page_assets.cpp)
+target_include_directories(posesketch-serve PRIVATE ${CMAKE_SOURCE_DIR}/server)
+target_link_libraries(posesketch-serve PRIVATE posesketch_sqlite nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB)
+
 if(POSESKETCH_FUZZ)
   include(${CMAKE_SOURCE_DIR}/tests/fuzz/CMakeLists.txt)
 endif()
@@ -123,6 +162,14 @@ if(POSESKETCH_TESTS)
   if(TARGET posesketch-demo-clips)
     add_dependencies(demo_clips_test posesketch-demo-clips)
   endif()
+  # The server's test talks to it with cpp-httplib's client.
+  target_link_libraries(posesketch_serve_test PRIVATE PkgConfig::CPP_HTTPLIB)
+  add_dependencies(posesketch_serve_test posesketch-serve posesketch-load posesketch-demo-clips)
+  # The sketch page in headless chromium (tests/browser/): a script, not a
+  # GoogleTest program; 77 is its "skipped" (no node, chromium or npm).
+  add_test(NAME browser.sketch_page
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/browser/run_sketch_page_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(browser.sketch_page PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   if(TARGET posesketch-load)
     add_dependencies(posesketch_load_test posesketch-load)
     add_dependencies(corpus_import_test posesketch-load)

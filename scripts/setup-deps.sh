@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build and tests need, only those missing.
 set -euo pipefail
-needed=(cmake g++ make sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest libtinyxml2-dev python3)
+needed=(cmake g++ make pkg-config sqlite3 libsqlite3-dev libglm-dev nlohmann-json3-dev libgtest-dev googletest libtinyxml2-dev libcpp-httplib-dev python3)
 missing=()
 for pkg in "${needed[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")

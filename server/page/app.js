@@ -1,0 +1,575 @@
+// The sketch page: pose a stick figure, watch the motions come up.
+//
+// Every change of the drawing (a drag, a key, a preset, mirror, undo) asks
+// the server's POST /api/search again. At most one search is in flight; a
+// change made meanwhile is sent when it returns, so the results follow a
+// drag as fast as the server answers (about a millisecond for the search
+// itself) and never pile up, and an answer to an older drawing is never
+// shown over a newer one. Clicking a result plays its range with the frames
+// around it (GET /api/clips/ID/poses), shows the clip, and offers "search
+// like this" and the range as BVH.
+
+import { DRAGGABLE, Figure, PRESETS, label, side } from './figure.js';
+import { clear, drawFigure, el, overlayOnto, viewBoxOf } from './draw.js';
+
+const PAGE_SIZE = 12;
+const MIN_INTERVAL_MS = 25;   // between two searches, at most 40 a second
+const KEY_STEP_DEG = 5;
+const PART_LABELS = [
+  ['right_arm', 'R arm', 'right'], ['left_arm', 'L arm', 'left'],
+  ['right_leg', 'R leg', 'right'], ['left_leg', 'L leg', 'left'], ['torso', 'torso', 'centre'],
+];
+
+const $ = (id) => document.getElementById(id);
+
+const state = {
+  figure: new Figure(),
+  undo: [],
+  offset: 0,
+  options: { rank: 'shape', tolerance: null, minFrames: 1 },
+  selected: null,
+  results: [],
+};
+
+// What tests and the curious can read: the time from an input to the
+// results it asked for on screen, per search.
+const timings = [];
+window.posesketch = { timings, searches: 0, state };
+
+// ---- the drawing ---------------------------------------------------------------
+
+const editor = $('editor');
+let dragging = null;   // { role, pointerId, before }
+
+function pushUndo(figure = state.figure) {
+  const last = state.undo[state.undo.length - 1];
+  if (last && last.equals(figure)) return;
+  state.undo.push(figure.clone());
+  if (state.undo.length > 100) state.undo.shift();
+  $('undo').disabled = false;
+}
+
+function setFigure(figure, { undoable = true } = {}) {
+  if (undoable) pushUndo();
+  state.figure = figure;
+  changed();
+}
+
+function changed(inputAt = performance.now()) {
+  renderEditor();
+  renderQuery();
+  state.offset = 0;
+  search(inputAt);
+}
+
+function editorPoint(event) {
+  const m = editor.getScreenCTM();
+  if (!m) return null;
+  const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(m.inverse());
+  return { x: p.x, y: -p.y };
+}
+
+function nearestJoint(p, within = 0.3) {
+  const joints = state.figure.joints();
+  let best = null, bestDistance = within;
+  for (const role of DRAGGABLE) {
+    const d = Math.hypot(joints[role].x - p.x, joints[role].y - p.y);
+    if (d < bestDistance) { best = role; bestDistance = d; }
+  }
+  return best;
+}
+
+function renderEditor() {
+  const joints = state.figure.joints();
+  let layer = editor.querySelector('.drawing');
+  if (!layer) {
+    el('line', { x1: -1.3, y1: -0.02, x2: 1.3, y2: -0.02, class: 'ground' }, editor);
+    layer = el('g', { class: 'drawing' }, editor);
+    const handles = el('g', { class: 'handles' }, editor);
+    for (const role of DRAGGABLE) {
+      const h = el('circle', {
+        r: 0.05, class: `handle ${side(role)}`, tabindex: 0, role: 'slider',
+        'aria-label': label(role), 'data-role': role, 'aria-valuemin': -180, 'aria-valuemax': 180,
+      }, handles);
+      el('title', {}, h).textContent = `${label(role)}: drag, or arrow keys`;
+      h.addEventListener('keydown', (e) => turnByKey(e, role));
+    }
+  }
+  clear(layer);
+  drawFigure(layer, joints, { width: 7, headRadius: 0.085, cls: 'posed' });
+  for (const h of editor.querySelectorAll('.handle')) {
+    const role = h.dataset.role;
+    h.setAttribute('cx', joints[role].x);
+    h.setAttribute('cy', -joints[role].y);
+    h.setAttribute('aria-valuenow', Math.round(state.figure.angles[role]));
+    h.setAttribute('aria-valuetext', `${label(role)} at ${Math.round(state.figure.angles[role])} degrees`);
+    h.classList.toggle('active', dragging !== null && dragging.role === role);
+  }
+}
+
+let keyUndoAt = 0;
+// An arrow key moves the joint that way: of the two turns of its bone by a
+// step, the one that carries the joint farther in the arrow's direction.
+function turnByKey(event, role) {
+  const direction = { ArrowUp: [0, 1], ArrowDown: [0, -1], ArrowLeft: [-1, 0], ArrowRight: [1, 0] }[event.key];
+  if (!direction) return;
+  event.preventDefault();
+  const step = (event.shiftKey ? 3 : 1) * KEY_STEP_DEG;
+  const before = state.figure.joints()[role];
+  const moved = (delta) => {
+    const f = state.figure.clone();
+    f.turn(role, delta);
+    const p = f.joints()[role];
+    return { f, gain: (p.x - before.x) * direction[0] + (p.y - before.y) * direction[1] };
+  };
+  const a = moved(step), b = moved(-step);
+  const best = a.gain >= b.gain ? a : b;
+  if (best.gain <= 1e-9) return;  // the bone already points that way
+  // One undo step for a run of key presses.
+  if (performance.now() - keyUndoAt > 800) pushUndo();
+  keyUndoAt = performance.now();
+  state.figure = best.f;
+  changed();
+  editor.querySelector(`.handle[data-role="${role}"]`).focus();
+}
+
+editor.addEventListener('pointerdown', (event) => {
+  const p = editorPoint(event);
+  if (!p) return;
+  const target = event.target.closest && event.target.closest('.handle');
+  const role = target ? target.dataset.role : nearestJoint(p);
+  if (!role) return;
+  event.preventDefault();
+  editor.setPointerCapture(event.pointerId);
+  dragging = { role, pointerId: event.pointerId, before: state.figure.clone() };
+  editor.classList.add('dragging');
+  renderEditor();
+});
+
+editor.addEventListener('pointermove', (event) => {
+  if (!dragging || event.pointerId !== dragging.pointerId) {
+    if (!dragging) editor.classList.toggle('near', !!nearestJoint(editorPoint(event) || { x: 99, y: 99 }));
+    return;
+  }
+  const p = editorPoint(event);
+  if (p && state.figure.pointAt(dragging.role, p)) changed(event.timeStamp || performance.now());
+});
+
+function endDrag(event) {
+  if (!dragging || event.pointerId !== dragging.pointerId) return;
+  if (!dragging.before.equals(state.figure)) pushUndo(dragging.before);
+  dragging = null;
+  editor.classList.remove('dragging');
+  renderEditor();
+}
+editor.addEventListener('pointerup', endDrag);
+editor.addEventListener('pointercancel', endDrag);
+
+function undo() {
+  const previous = state.undo.pop();
+  $('undo').disabled = state.undo.length === 0;
+  if (!previous) return;
+  state.figure = previous;
+  changed();
+}
+
+function buildToolbar() {
+  const presets = $('presets');
+  for (const [name, preset] of Object.entries(PRESETS)) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.textContent = preset.label;
+    b.dataset.preset = name;
+    b.addEventListener('click', () => setFigure(new Figure(preset.angles)));
+    presets.appendChild(b);
+  }
+  $('mirror').addEventListener('click', () => setFigure(state.figure.mirrored()));
+  $('undo').addEventListener('click', undo);
+  $('reset').addEventListener('click', () => setFigure(new Figure()));
+  document.addEventListener('keydown', (e) => {
+    const typing = e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement;
+    if ((e.ctrlKey || e.metaKey) && e.key === 'z' && !typing) { e.preventDefault(); undo(); }
+    else if (e.key === 'Escape') closeDetail();
+    else if ((e.key === 'm' || e.key === 'M') && !typing && !e.ctrlKey && !e.metaKey) setFigure(state.figure.mirrored());
+  });
+}
+
+// ---- options and the query -------------------------------------------------------
+
+function defaultTolerance() {
+  return state.options.rank === 'paper' ? 10 : 20;
+}
+
+// Only what differs from sketch_search's defaults, as a user would write it.
+function searchOptions() {
+  const o = {};
+  if (state.options.rank !== 'shape') o.rank = state.options.rank;
+  if (state.options.tolerance !== null && state.options.tolerance !== defaultTolerance())
+    o.tolerance_deg = state.options.tolerance;
+  if (state.options.minFrames > 1) o.min_frames = state.options.minFrames;
+  return o;
+}
+
+function buildOptions() {
+  const tolerance = $('tolerance');
+  const show = () => {
+    tolerance.value = state.options.tolerance ?? defaultTolerance();
+    $('tolerance-value').textContent = `${tolerance.value}°`;
+  };
+  $('rank').addEventListener('change', (e) => {
+    state.options.rank = e.target.value;
+    if (state.options.tolerance === defaultTolerance()) state.options.tolerance = null;
+    show();
+    changed();
+  });
+  tolerance.addEventListener('input', () => {
+    state.options.tolerance = Number(tolerance.value);
+    show();
+    changed();
+  });
+  $('min-frames').addEventListener('change', (e) => {
+    const n = Math.round(Number(e.target.value));
+    state.options.minFrames = Number.isFinite(n) && n >= 1 ? Math.min(n, 100000) : 1;
+    e.target.value = state.options.minFrames;
+    changed();
+  });
+  show();
+  for (const b of document.querySelectorAll('.copy')) {
+    b.addEventListener('click', async () => {
+      const text = $(b.dataset.copy).textContent;
+      try {
+        await navigator.clipboard.writeText(text);
+        b.textContent = 'Copied';
+      } catch {
+        const range = document.createRange();
+        range.selectNodeContents($(b.dataset.copy));
+        const selection = window.getSelection();
+        selection.removeAllRanges();
+        selection.addRange(range);
+        b.textContent = 'Selected: Ctrl+C';
+      }
+      setTimeout(() => { b.textContent = 'Copy'; }, 1500);
+    });
+  }
+}
+
+function sketchText(sketch) {
+  const entries = Object.entries(sketch).map(([role, [x, y]]) => `"${role}": [${x}, ${y}]`);
+  const lines = [];
+  for (let i = 0; i < entries.length; i += 3) lines.push(entries.slice(i, i + 3).join(', '));
+  return '{' + lines.join(',\n ') + '}';
+}
+
+function renderQuery() {
+  const json = sketchText(state.figure.sketch());
+  $('json-text').textContent = json;
+  const options = searchOptions();
+  const quoted = (text) => `'${text.replace(/'/g, "''")}'`;
+  const args = Object.keys(options).length ? `${quoted(json)},\n                   ${quoted(JSON.stringify(options))}` : quoted(json);
+  $('sql-text').textContent =
+    '.load build/posesketch\n' +
+    'SELECT s.rank, c.name, s.start_frame, s.end_frame, s.matched_parts, s.score, s.best_frame\n' +
+    `FROM sketch_search(${args.replace(/\n /g, '\n                    ')}) AS s\n` +
+    'JOIN clips AS c USING (clip_id)\n' +
+    `ORDER BY s.rank LIMIT ${PAGE_SIZE};`;
+}
+
+// ---- searching -----------------------------------------------------------------
+
+let inFlight = false, pending = null, lastSent = 0, sent = 0, shown = 0, timer = 0;
+
+function search(inputAt = performance.now()) {
+  // The earliest input not yet answered is what the wait is measured from.
+  pending = { inputAt: pending ? pending.inputAt : inputAt };
+  pump();
+}
+
+async function pump() {
+  if (inFlight || !pending || timer) return;
+  const wait = lastSent + MIN_INTERVAL_MS - performance.now();
+  if (wait > 0) {
+    timer = setTimeout(() => { timer = 0; pump(); }, wait);
+    return;
+  }
+  const { inputAt } = pending;
+  pending = null;
+  inFlight = true;
+  lastSent = performance.now();
+  const seq = ++sent;
+  const drawing = state.figure.sketch();
+  const body = { sketch: drawing, options: searchOptions(), offset: state.offset, count: PAGE_SIZE };
+  try {
+    const response = await fetch('/api/search', {
+      method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
+    });
+    const data = await response.json();
+    if (seq > shown) {
+      shown = seq;
+      if (!response.ok) showStatus(data.error || `search failed (${response.status})`, true);
+      else renderResults(data, drawing, inputAt);
+    }
+  } catch (error) {
+    showStatus(`the server cannot be reached (${error.message})`, true);
+  } finally {
+    inFlight = false;
+    pump();
+  }
+}
+
+function showStatus(text, error = false) {
+  const s = $('status');
+  s.textContent = text;
+  s.classList.toggle('error', error);
+}
+
+function fmt(n, digits = 1) {
+  return Number(n).toLocaleString('en', { maximumFractionDigits: digits, minimumFractionDigits: digits });
+}
+
+function thumbnail(result, drawing) {
+  const svg = el('svg', { class: 'thumb', role: 'img', 'aria-label': `${result.clip}, frame ${result.best_frame}` });
+  const overlay = overlayOnto(drawing, result.pose);
+  svg.setAttribute('viewBox', viewBoxOf([result.pose, overlay], 0.1, 0.8));
+  drawFigure(svg, overlay, { width: 6, cls: 'overlay' });
+  drawFigure(svg, result.pose, { width: 3, depth: result.depth });
+  return svg;
+}
+
+function partChips(result) {
+  const chips = document.createElement('span');
+  chips.className = 'parts';
+  for (const [name, text, s] of PART_LABELS) {
+    const c = document.createElement('span');
+    const matched = result.parts.includes(name);
+    c.className = `chip ${s} ${matched ? 'matched' : 'missed'}`;
+    c.textContent = text;
+    c.title = matched ? `${text} matches` : `${text} does not match`;
+    chips.appendChild(c);
+  }
+  return chips;
+}
+
+function renderResults(data, drawing, inputAt) {
+  state.results = data.results;
+  const list = $('results');
+  clear(list);
+  for (const r of data.results) {
+    const li = document.createElement('li');
+    const card = document.createElement('button');
+    card.type = 'button';
+    card.className = 'card';
+    card.dataset.rank = r.rank;
+    if (state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame)
+      card.classList.add('selected');
+    card.appendChild(thumbnail(r, drawing));
+    const meta = document.createElement('span');
+    meta.className = 'meta';
+    const title = document.createElement('span');
+    title.className = 'clip';
+    title.textContent = r.clip;
+    const rank = document.createElement('span');
+    rank.className = 'rank';
+    rank.textContent = `#${r.rank}`;
+    const frames = document.createElement('span');
+    frames.className = 'frames';
+    frames.textContent = r.start_frame === r.end_frame ? `frame ${r.start_frame}` : `frames ${r.start_frame}–${r.end_frame}`;
+    const numbers = document.createElement('span');
+    numbers.className = 'numbers';
+    numbers.textContent = `${fmt(r.duration_s, 2)} s · ${r.score === null ? '–' : fmt(r.score) + '°'}`;
+    numbers.title = 'duration of the range · mean angle between the drawn bones and the best frame\'s';
+    meta.append(rank, title, frames, numbers, partChips(r));
+    card.appendChild(meta);
+    card.addEventListener('click', () => openDetail(r, drawing));
+    li.appendChild(card);
+    list.appendChild(li);
+  }
+  const from = data.offset + 1, to = data.offset + data.results.length;
+  const page = Math.floor(data.offset / PAGE_SIZE) + 1;
+  showStatus(data.results.length
+    ? `${from}–${to}${data.more ? '' : ' (all)'} · ${fmt(data.took_ms, 1)} ms on the server`
+    : 'No motion matches this drawing: try a wider tolerance, or fewer minimum frames.');
+  $('page').textContent = `Page ${page}`;
+  $('prev').disabled = data.offset === 0;
+  $('next').disabled = !data.more;
+  window.posesketch.searches++;
+  list.dataset.seq = String(shown);
+  requestAnimationFrame(() => timings.push(performance.now() - inputAt));
+}
+
+function buildPager() {
+  $('prev').addEventListener('click', () => {
+    state.offset = Math.max(0, state.offset - PAGE_SIZE);
+    search();
+  });
+  $('next').addEventListener('click', () => {
+    state.offset += PAGE_SIZE;
+    search();
+  });
+}
+
+// ---- a result, played ------------------------------------------------------------
+
+const player = { poses: null, index: 0, playing: true, last: 0, raf: 0, result: null };
+
+async function getJson(url) {
+  const response = await fetch(url);
+  const data = await response.json();
+  if (!response.ok) throw new Error(data.error || `${response.status}`);
+  return data;
+}
+
+async function openDetail(result, drawing) {
+  state.selected = result;
+  for (const c of document.querySelectorAll('.card'))
+    c.classList.toggle('selected', Number(c.dataset.rank) === result.rank);
+  const detail = $('detail');
+  detail.hidden = false;
+  document.body.classList.add('with-detail');
+  $('detail-title').textContent = result.clip;
+  $('download').href = `/api/clips/${result.clip_id}/bvh?first=${result.start_frame}&last=${result.end_frame}`;
+  $('download').textContent = `Download BVH · frames ${result.start_frame}–${result.end_frame}`;
+  player.result = result;
+  try {
+    const clip = await getJson(`/api/clips/${result.clip_id}`);
+    if (player.result !== result) return;
+    const around = Math.min(1000, Math.max(10, Math.round(1 / clip.frame_time)));
+    const span = result.end_frame - result.start_frame + 1 + 2 * around;
+    const step = Math.max(1, Math.ceil(span / 1500));
+    const poses = await getJson(`/api/clips/${result.clip_id}/poses?first=${result.start_frame}` +
+      `&last=${result.end_frame}&around=${around}&step=${step}&camera=${result.best_frame}`);
+    if (player.result !== result) return;
+    renderFacts(clip, result);
+    startPlayer(poses, result);
+  } catch (error) {
+    showStatus(`cannot show ${result.clip}: ${error.message}`, true);
+  }
+}
+
+function closeDetail() {
+  $('detail').hidden = true;
+  document.body.classList.remove('with-detail');
+  cancelAnimationFrame(player.raf);
+  player.result = null;
+  state.selected = null;
+  for (const c of document.querySelectorAll('.card.selected')) c.classList.remove('selected');
+}
+
+function renderFacts(clip, result) {
+  const facts = $('clip-facts');
+  clear(facts);
+  const add = (term, value) => {
+    const dt = document.createElement('dt');
+    dt.textContent = term;
+    const dd = document.createElement('dd');
+    dd.textContent = value;
+    facts.append(dt, dd);
+  };
+  add('Found', `frames ${result.start_frame}–${result.end_frame} (${fmt(result.start_s, 2)}–${fmt(result.start_s + result.duration_s, 2)} s), closest at ${result.best_frame}`);
+  add('Matched', result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
+  add('Score', result.score === null ? '–' : `${fmt(result.score)}° from the drawing`);
+  add('Clip', `${clip.frame_count.toLocaleString('en')} frames at ${fmt(clip.fps, 0)} fps, ${fmt(clip.duration_s, 1)} s`);
+  add('Skeleton', `${clip.skeleton.joints} joints, ${clip.skeleton.up_axis.toUpperCase()} up`);
+  add('File', clip.source_path);
+}
+
+function playerFigure(flat, joints) {
+  const out = {}, depth = {};
+  joints.forEach((role, i) => {
+    out[role] = { x: flat[3 * i], y: flat[3 * i + 1] };
+    depth[role] = flat[3 * i + 2];
+  });
+  return { joints: out, depth };
+}
+
+function startPlayer(data, result) {
+  cancelAnimationFrame(player.raf);
+  const figures = data.poses.map((flat) => playerFigure(flat, data.joints));
+  player.poses = { data, figures };
+  player.index = Math.max(0, data.frames.indexOf(result.start_frame));
+  player.playing = true;
+  player.last = performance.now();
+  const svg = $('player');
+  svg.setAttribute('viewBox', viewBoxOf(figures.map((f) => f.joints), 0.08, 1.25));
+  const scrub = $('scrub');
+  scrub.max = String(figures.length - 1);
+  const total = data.last - data.first + 1;
+  const found = $('timeline').querySelector('.found');
+  found.style.left = `${(100 * (data.range.first - data.first)) / total}%`;
+  found.style.width = `${(100 * (data.range.last - data.range.first + 1)) / total}%`;
+  $('play').textContent = '❚❚';
+  $('play').setAttribute('aria-label', 'Pause');
+  drawPlayerFrame();
+  const tick = (now) => {
+    if (player.playing && player.poses) {
+      const perPose = data.frame_time * data.step * 1000;
+      const advance = Math.floor((now - player.last) / perPose);
+      if (advance > 0) {
+        player.index = (player.index + advance) % figures.length;
+        player.last += advance * perPose;
+        drawPlayerFrame();
+      }
+    }
+    player.raf = requestAnimationFrame(tick);
+  };
+  player.raf = requestAnimationFrame(tick);
+}
+
+function drawPlayerFrame() {
+  const { data, figures } = player.poses;
+  const svg = $('player');
+  clear(svg);
+  let floor = Infinity;
+  for (const f of figures) floor = Math.min(floor, f.joints.left_ankle.y, f.joints.right_ankle.y);
+  const box = svg.viewBox.baseVal;
+  el('line', { x1: box.x, y1: -floor, x2: box.x + box.width, y2: -floor, class: 'ground' }, svg);
+  const frame = data.frames[player.index];
+  const inside = frame >= data.range.first && frame <= data.range.last;
+  const f = figures[player.index];
+  drawFigure(svg, f.joints, { width: 5, depth: f.depth, cls: inside ? 'found' : 'context' });
+  $('scrub').value = String(player.index);
+  $('frame-label').textContent = `frame ${frame}${frame === player.result.best_frame ? ' · closest' : ''}${inside ? '' : ' · around'}`;
+  $('player').dataset.frame = String(frame);
+  const total = data.last - data.first + 1;
+  $('timeline').querySelector('.cursor').style.left = `${(100 * (frame - data.first + 0.5)) / total}%`;
+}
+
+function buildPlayer() {
+  $('play').addEventListener('click', () => {
+    player.playing = !player.playing;
+    player.last = performance.now();
+    $('play').textContent = player.playing ? '❚❚' : '▶';
+    $('play').setAttribute('aria-label', player.playing ? 'Pause' : 'Play');
+  });
+  $('scrub').addEventListener('input', (e) => {
+    if (!player.poses) return;
+    player.playing = false;
+    $('play').textContent = '▶';
+    $('play').setAttribute('aria-label', 'Play');
+    player.index = Number(e.target.value);
+    drawPlayerFrame();
+  });
+  $('close-detail').addEventListener('click', closeDetail);
+  $('like-this').addEventListener('click', () => {
+    if (!state.selected) return;
+    setFigure(Figure.fromJoints(state.selected.pose));
+  });
+}
+
+// ---- start -----------------------------------------------------------------------
+
+async function start() {
+  buildToolbar();
+  buildOptions();
+  buildPager();
+  buildPlayer();
+  changed();
+  try {
+    const info = await getJson('/api/info');
+    $('database').textContent = `${info.clips.toLocaleString('en')} clips · ${info.frames.toLocaleString('en')} frames`;
+  } catch (error) {
+    $('database').textContent = `cannot reach the server: ${error.message}`;
+  }
+}
+
+start();
+
