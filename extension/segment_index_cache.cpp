@@ -83,12 +83,9 @@ void SegmentIndexCache::acquire() {
     }
     if (!snapshot_->step()) throw std::logic_error("segment index snapshot statement returned no row");
     try {
-        PrivateStamp now;
         // Without a data version nothing tells a change: no own copy is ever trusted.
-        const bool versioned =
-            sqlite3_file_control(db_, "main", SQLITE_FCNTL_DATA_VERSION, &now.data_version) == SQLITE_OK;
-        if (!sqlite3_get_autocommit(db_)) now.changes = sqlite3_total_changes64(db_);
-        if (!versioned || !seen_ || !(*seen_ == now)) ++generation_;
+        const std::optional<DatabaseStamp> now = DatabaseStamp::now(db_);
+        if (!now || !seen_ || !(*seen_ == *now)) ++generation_;
         seen_ = now;
 
         const bool writing = sqlite3_txn_state(db_, "main") == SQLITE_TXN_WRITE;
@@ -102,12 +99,11 @@ void SegmentIndexCache::acquire() {
             ++generation_;
             return;
         }
-        if (held_ && versioned && private_stamp_ && *private_stamp_ == now) return;
+        if (held_ && now && private_stamp_ && *private_stamp_ == *now) return;
         held_.reset();  // let a shared one go before loading another
         shared_key_.reset();
         held_ = load();
-        if (versioned) private_stamp_ = now;
-        else private_stamp_.reset();
+        private_stamp_ = now;
         ++generation_;
     } catch (...) {
         held_.reset();

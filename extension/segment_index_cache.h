@@ -12,8 +12,9 @@
 //
 // A connection with a write transaction open on its main database neither
 // takes nor offers a shared index: its own uncommitted rows are in what it
-// reads, and no one else may see them. It loads its own, kept while its data
-// version (SQLITE_FCNTL_DATA_VERSION) and its change count stay as they were.
+// reads, and no one else may see them. It loads its own, kept while its
+// database stamp (database_stamp.h: data version and own change count) stays
+// as it was.
 // So does a connection to a database without a stamp (one written only by an
 // older posesketch, until the next import or reindex adds it) or without a
 // file (in memory, temporary).
@@ -24,6 +25,7 @@
 #include <optional>
 #include <string>
 
+#include "database_stamp.h"
 #include "index_config.h"
 #include "segment_index.h"
 #include "shared_index_registry.h"
@@ -61,12 +63,6 @@ public:
     bool shared() const { return shared_key_.has_value(); }
 
 private:
-    struct PrivateStamp {
-        unsigned data_version = 0;
-        std::int64_t changes = -1;  // own change count, inside a transaction only
-        bool operator==(const PrivateStamp& o) const { return data_version == o.data_version && changes == o.changes; }
-    };
-
     std::shared_ptr<const LoadedIndex> load();
 
     sqlite3* db_;
@@ -75,8 +71,8 @@ private:
     bool file_checked_ = false;
     std::shared_ptr<const LoadedIndex> held_;
     std::optional<SharedIndexKey> shared_key_;      // set when held_ is the shared one
-    std::optional<PrivateStamp> private_stamp_;     // set when held_ is this connection's own
-    std::optional<PrivateStamp> seen_;              // last state seen, for generation()
+    std::optional<DatabaseStamp> private_stamp_;    // set when held_ is this connection's own
+    std::optional<DatabaseStamp> seen_;             // last state seen, for generation()
     std::uint64_t generation_ = 0;
     std::uint64_t loads_ = 0;
 };
