@@ -141,21 +141,21 @@ struct DrawnPose {
 
 class PoseDrawer {
 public:
-    explicit PoseDrawer(sqlite3* db) : db_(db) {}
+    PoseDrawer(sqlite3* db, ClipCache& clips) : db_(db), clips_(clips) {}
 
     DrawnPose draw(std::int64_t clip_id, long frame) {
         auto it = readers_.find(clip_id);
         if (it == readers_.end()) {
-            auto clip = std::make_unique<StoredClip>(load_clip(db_, clip_id));
+            auto clip = clips_.clip(db_, clip_id);
             clip->require_indexed("has no figure to draw");
             auto reader = std::make_unique<FigureReader>(db_, *clip);
             it = readers_.emplace(clip_id, Reader{std::move(clip), std::move(reader)}).first;
         }
         const ProjectedFigure figure = project_figure(it->second.reader->figure(frame), View::front());
         DrawnPose drawn{json::parse(sketch_to_json(figure.joints)), json::object()};
-        const double height = scale(figure);
+        const double reach = scale(figure);
         for (int r = 0; r < kRoleCount; ++r)
-            drawn.depth[role_name(static_cast<Role>(r))] = rounded(figure.depth[r] / height, 1e-3);
+            drawn.depth[role_name(static_cast<Role>(r))] = rounded(figure.depth[r] / reach, 1e-3);
         return drawn;
     }
 
@@ -169,10 +169,11 @@ private:
     }
 
     struct Reader {
-        std::unique_ptr<StoredClip> clip;  // FigureReader keeps a reference to it
+        std::shared_ptr<const StoredClip> clip;  // FigureReader keeps a reference to it
         std::unique_ptr<FigureReader> reader;
     };
     sqlite3* db_;
+    ClipCache& clips_;
     std::map<std::int64_t, Reader> readers_;
 };
 
@@ -262,7 +263,7 @@ json Api::search(const std::string& body) {
                    "s.duration_s, s.matched_parts, s.parts, s.frequency, s.score, s.best_frame "
                    "FROM sketch_search(?1, ?2) AS s JOIN clips AS c USING (clip_id) WHERE s.rank > ?3 ORDER BY s.rank");
     rows.bind_text(1, sketch_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(offset));
-    PoseDrawer drawer(db);
+    PoseDrawer drawer(db, lease.clips());
     json results = json::array();
     bool more = false;
     while (rows.step()) {
@@ -441,6 +442,29 @@ Download Api::bvh(const std::string& id, const QueryParams& params) {
                    ".bvh";
     out.body = text.str();
     return out;
+}
+
+std::string Api::motion_svg(const std::string& id, const QueryParams& params) {
+    const Params p(params, {"first", "last", "poses"});
+    constexpr long kFrames = std::numeric_limits<std::int32_t>::max();
+    const auto first = p.number("first", 0, kFrames), last = p.number("last", 0, kFrames);
+    if (!first || !last) bad_request("first and last are needed: ask for .../motion.svg?first=A&last=B");
+    const long poses = p.number("poses", 1, 12).value_or(5);
+    auto lease = pool_.acquire();
+    sqlite3* db = lease.get();
+    const StoredClip clip = clip_of(db, id);
+    frames_of([&] {
+        clip.check_range(*first, *last);
+        clip.require_indexed("has no figure to draw");
+        return 0;
+    });
+    Statement strip(db, "SELECT motion_svg(?1, ?2, ?3, ?4)");
+    strip.bind(1, clip.clip_id).bind(2, static_cast<std::int64_t>(*first)).bind(3, static_cast<std::int64_t>(*last));
+    strip.bind_text(4, json{{"poses", poses}, {"size", 160}}.dump());
+    strip.step();
+    std::string svg = strip.column_text(0);
+    strip.reset();
+    return svg;
 }
 
 }  // namespace posesketch

@@ -64,6 +64,8 @@ public:
     nlohmann::json poses(const std::string& id, const QueryParams& params);
     // GET /api/clips/ID/bvh[?first=A&last=B]
     Download bvh(const std::string& id, const QueryParams& params);
+    // GET /api/clips/ID/motion.svg?first=A&last=B[&poses=N]: motion_svg's strip
+    std::string motion_svg(const std::string& id, const QueryParams& params);
 
 private:
     ConnectionPool& pool_;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sqlite_api.h"
+#include "stored_clip.h"
 
 namespace posesketch {
 
@@ -24,9 +25,13 @@ public:
     ReadOnlyConnection(const ReadOnlyConnection&) = delete;
     ReadOnlyConnection& operator=(const ReadOnlyConnection&) = delete;
     sqlite3* get() const { return db_; }
+    // The clips this connection has read, kept while the database does not
+    // change: a page of results reads each skeleton once.
+    ClipCache& clips() { return clips_; }
 
 private:
     sqlite3* db_ = nullptr;
+    ClipCache clips_;
 };
 
 class ConnectionPool {
@@ -45,6 +50,7 @@ public:
         Lease& operator=(const Lease&) = delete;
         Lease& operator=(Lease&&) = delete;
         sqlite3* get() const { return connection_->get(); }
+        ClipCache& clips() const { return connection_->clips(); }
 
     private:
         ConnectionPool* pool_;

@@ -53,7 +53,7 @@ const std::vector<Route>& api_routes() {
         {std::regex("/api/info"), "GET, HEAD"},
         {std::regex("/api/search"), "POST"},
         {std::regex("/api/clips/[0-9]+"), "GET, HEAD"},
-        {std::regex("/api/clips/[0-9]+/(pose|poses|bvh)"), "GET, HEAD"},
+        {std::regex("/api/clips/[0-9]+/(pose|poses|bvh|motion\\.svg)"), "GET, HEAD"},
     };
     return routes;
 }
@@ -100,6 +100,10 @@ HttpServer::HttpServer(Api& api, const ServeOptions& options)
     const int threads = options_.threads;
     s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
     s.set_payload_max_length(kMostBodyBytes);
+    // Headers and body leave in separate writes: with Nagle's algorithm the
+    // body would wait for the client's delayed ACK (measured: 20 ms of a 21
+    // ms search on loopback).
+    s.set_tcp_nodelay(true);
     // An idle keep-alive connection holds a worker thread: short, so that
     // neither shutting down nor other clients wait long for it.
     s.set_keep_alive_timeout(2);
@@ -136,7 +140,8 @@ void HttpServer::add_routes() {
                        req.path.rfind("/api/", 0) == 0
                            ? "no API path " + req.path +
                                  "; the API is GET /api/info, POST /api/search, GET /api/clips/ID, "
-                                 "GET /api/clips/ID/pose, GET /api/clips/ID/poses, GET /api/clips/ID/bvh"
+                                 "GET /api/clips/ID/pose, GET /api/clips/ID/poses, GET /api/clips/ID/bvh, "
+                                 "GET /api/clips/ID/motion.svg"
                            : "no page " + req.path + " here; the sketch page is at /");
             return httplib::Server::HandlerResponse::Handled;
         }
@@ -179,6 +184,13 @@ void HttpServer::add_routes() {
             Download d = api_.bvh(req.matches[1], req.params);
             res.set_content(std::move(d.body), "application/octet-stream");
             res.set_header("Content-Disposition", "attachment; filename=\"" + d.filename + "\"");
+            res.set_header("Cache-Control", "no-store");
+        });
+    });
+
+    s.Get(R"(/api/clips/([0-9]+)/motion\.svg)", [this](const httplib::Request& req, httplib::Response& res) {
+        answer(res, [&] {
+            res.set_content(api_.motion_svg(req.matches[1], req.params), "image/svg+xml");
             res.set_header("Cache-Control", "no-store");
         });
     });

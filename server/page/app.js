@@ -10,10 +10,10 @@
 // like this" and the range as BVH.
 
 import { DRAGGABLE, Figure, PRESETS, label, side } from './figure.js';
-import { clear, drawFigure, el, overlayOnto, viewBoxOf } from './draw.js';
+import { clear, el, escapeText, figureMarkup, overlayOnto, viewBoxOf } from './draw.js';
 
 const PAGE_SIZE = 12;
-const MIN_INTERVAL_MS = 25;   // between two searches, at most 40 a second
+const MIN_INTERVAL_MS = 16;   // between two searches: no more than a screen shows
 const KEY_STEP_DEG = 5;
 const PART_LABELS = [
   ['right_arm', 'R arm', 'right'], ['left_arm', 'L arm', 'left'],
@@ -31,10 +31,14 @@ const state = {
   results: [],
 };
 
-// What tests and the curious can read: the time from an input to the
-// results it asked for on screen, per search.
-const timings = [];
-window.posesketch = { timings, searches: 0, state };
+// What tests and the curious can read, per result list shown: the time
+// from the input that made its drawing (the last one the request carried)
+// to the frame that shows its results; the time from the oldest input it
+// answers (inputs made while a search was in flight wait for it); and where
+// the time went (waiting to be sent, the request, the server's part of it,
+// drawing the results, the frame).
+const timings = [], fromOldest = [], breakdown = [];
+window.posesketch = { timings, fromOldest, breakdown, searches: 0, state };
 
 // ---- the drawing ---------------------------------------------------------------
 
@@ -95,8 +99,7 @@ function renderEditor() {
       h.addEventListener('keydown', (e) => turnByKey(e, role));
     }
   }
-  clear(layer);
-  drawFigure(layer, joints, { width: 7, headRadius: 0.085, cls: 'posed' });
+  layer.innerHTML = figureMarkup(joints, { width: 7, headRadius: 0.085, cls: 'posed' });
   for (const h of editor.querySelectorAll('.handle')) {
     const role = h.dataset.role;
     h.setAttribute('cx', joints[role].x);
@@ -279,8 +282,7 @@ function renderQuery() {
 let inFlight = false, pending = null, lastSent = 0, sent = 0, shown = 0, timer = 0;
 
 function search(inputAt = performance.now()) {
-  // The earliest input not yet answered is what the wait is measured from.
-  pending = { inputAt: pending ? pending.inputAt : inputAt };
+  pending = { oldestAt: pending ? pending.oldestAt : inputAt, inputAt };
   pump();
 }
 
@@ -291,7 +293,7 @@ async function pump() {
     timer = setTimeout(() => { timer = 0; pump(); }, wait);
     return;
   }
-  const { inputAt } = pending;
+  const { inputAt, oldestAt } = pending;
   pending = null;
   inFlight = true;
   lastSent = performance.now();
@@ -306,7 +308,7 @@ async function pump() {
     if (seq > shown) {
       shown = seq;
       if (!response.ok) showStatus(data.error || `search failed (${response.status})`, true);
-      else renderResults(data, drawing, inputAt);
+      else renderResults(data, drawing, { inputAt, oldestAt, sentAt: lastSent, answeredAt: performance.now() });
     }
   } catch (error) {
     showStatus(`the server cannot be reached (${error.message})`, true);
@@ -323,66 +325,46 @@ function showStatus(text, error = false) {
 }
 
 function fmt(n, digits = 1) {
-  return Number(n).toLocaleString('en', { maximumFractionDigits: digits, minimumFractionDigits: digits });
+  return Number(n).toFixed(digits);
 }
 
 function thumbnail(result, drawing) {
-  const svg = el('svg', { class: 'thumb', role: 'img', 'aria-label': `${result.clip}, frame ${result.best_frame}` });
   const overlay = overlayOnto(drawing, result.pose);
-  svg.setAttribute('viewBox', viewBoxOf([result.pose, overlay], 0.1, 0.8));
-  drawFigure(svg, overlay, { width: 6, cls: 'overlay' });
-  drawFigure(svg, result.pose, { width: 3, depth: result.depth });
-  return svg;
+  return `<svg class="thumb" role="img" aria-label="${escapeText(result.clip)}, frame ${result.best_frame}"` +
+    ` viewBox="${viewBoxOf([result.pose, overlay], 0.1, 0.8)}">` +
+    figureMarkup(overlay, { width: 6, cls: 'overlay' }) + figureMarkup(result.pose, { width: 3, depth: result.depth }) +
+    '</svg>';
 }
 
+// A full match says so in one word; a partial one names what matched.
 function partChips(result) {
-  const chips = document.createElement('span');
-  chips.className = 'parts';
-  for (const [name, text, s] of PART_LABELS) {
-    const c = document.createElement('span');
-    const matched = result.parts.includes(name);
-    c.className = `chip ${s} ${matched ? 'matched' : 'missed'}`;
-    c.textContent = text;
-    c.title = matched ? `${text} matches` : `${text} does not match`;
-    chips.appendChild(c);
-  }
-  return chips;
+  if (PART_LABELS.every(([name]) => result.parts.includes(name)))
+    return '<span class="parts"><span class="chip whole" title="every part of the drawing matches">whole body</span></span>';
+  let out = '<span class="parts">';
+  for (const [name, text, s] of PART_LABELS)
+    if (result.parts.includes(name)) out += `<span class="chip ${s}" title="${text} matches">${text}</span>`;
+  return out + `<span class="of">${result.parts.length} of ${PART_LABELS.length}</span></span>`;
 }
 
-function renderResults(data, drawing, inputAt) {
+function card(r, drawing) {
+  const selected = state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame;
+  const frames = r.start_frame === r.end_frame ? `frame ${r.start_frame}` : `frames ${r.start_frame}–${r.end_frame}`;
+  const score = r.score === null ? '–' : `${fmt(r.score)}°`;
+  return `<li><button type="button" class="card${selected ? ' selected' : ''}" data-rank="${r.rank}">` +
+    thumbnail(r, drawing) +
+    '<span class="meta">' +
+    `<span class="rank">#${r.rank}</span><span class="clip">${escapeText(r.clip)}</span>` +
+    `<span class="frames">${frames}</span>` +
+    `<span class="numbers" title="duration of the range · mean angle between the drawn bones and the best frame's">` +
+    `${fmt(r.duration_s, 2)} s · ${score}</span>` +
+    partChips(r) + '</span></button></li>';
+}
+
+// The whole list in one piece of markup: drawn on every step of a drag.
+function renderResults(data, drawing, times) {
   state.results = data.results;
   const list = $('results');
-  clear(list);
-  for (const r of data.results) {
-    const li = document.createElement('li');
-    const card = document.createElement('button');
-    card.type = 'button';
-    card.className = 'card';
-    card.dataset.rank = r.rank;
-    if (state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame)
-      card.classList.add('selected');
-    card.appendChild(thumbnail(r, drawing));
-    const meta = document.createElement('span');
-    meta.className = 'meta';
-    const title = document.createElement('span');
-    title.className = 'clip';
-    title.textContent = r.clip;
-    const rank = document.createElement('span');
-    rank.className = 'rank';
-    rank.textContent = `#${r.rank}`;
-    const frames = document.createElement('span');
-    frames.className = 'frames';
-    frames.textContent = r.start_frame === r.end_frame ? `frame ${r.start_frame}` : `frames ${r.start_frame}–${r.end_frame}`;
-    const numbers = document.createElement('span');
-    numbers.className = 'numbers';
-    numbers.textContent = `${fmt(r.duration_s, 2)} s · ${r.score === null ? '–' : fmt(r.score) + '°'}`;
-    numbers.title = 'duration of the range · mean angle between the drawn bones and the best frame\'s';
-    meta.append(rank, title, frames, numbers, partChips(r));
-    card.appendChild(meta);
-    card.addEventListener('click', () => openDetail(r, drawing));
-    li.appendChild(card);
-    list.appendChild(li);
-  }
+  list.innerHTML = data.results.map((r) => card(r, drawing)).join('');
   const from = data.offset + 1, to = data.offset + data.results.length;
   const page = Math.floor(data.offset / PAGE_SIZE) + 1;
   showStatus(data.results.length
@@ -393,10 +375,26 @@ function renderResults(data, drawing, inputAt) {
   $('next').disabled = !data.more;
   window.posesketch.searches++;
   list.dataset.seq = String(shown);
-  requestAnimationFrame(() => timings.push(performance.now() - inputAt));
+  const drawn = performance.now();
+  requestAnimationFrame(() => {
+    const now = performance.now();
+    timings.push(now - times.inputAt);
+    fromOldest.push(now - times.oldestAt);
+    breakdown.push({
+      wait: times.sentAt - times.inputAt, request: times.answeredAt - times.sentAt, server: data.took_ms,
+      draw: drawn - times.answeredAt, paint: now - drawn,
+    });
+  });
 }
 
 function buildPager() {
+  // One listener for every card, however often the list is drawn again.
+  $('results').addEventListener('click', (e) => {
+    const c = e.target.closest('.card');
+    if (!c) return;
+    const r = state.results.find((x) => String(x.rank) === c.dataset.rank);
+    if (r) openDetail(r);
+  });
   $('prev').addEventListener('click', () => {
     state.offset = Math.max(0, state.offset - PAGE_SIZE);
     search();
@@ -418,7 +416,7 @@ async function getJson(url) {
   return data;
 }
 
-async function openDetail(result, drawing) {
+async function openDetail(result) {
   state.selected = result;
   for (const c of document.querySelectorAll('.card'))
     c.classList.toggle('selected', Number(c.dataset.rank) === result.rank);
@@ -440,6 +438,10 @@ async function openDetail(result, drawing) {
     if (player.result !== result) return;
     renderFacts(clip, result);
     startPlayer(poses, result);
+    // The same stretch as the player, as the paper shows a found segment: a strip of poses.
+    $('strip').src = `/api/clips/${result.clip_id}/motion.svg?first=${poses.first}&last=${poses.last}&poses=7`;
+    $('strip').alt = `${result.clip}, frames ${poses.first} to ${poses.last}, in seven poses`;
+    $('strip-caption').textContent = `Frames ${poses.first}–${poses.last} in seven poses (motion_svg)`;
   } catch (error) {
     showStatus(`cannot show ${result.clip}: ${error.message}`, true);
   }
@@ -485,6 +487,8 @@ function startPlayer(data, result) {
   cancelAnimationFrame(player.raf);
   const figures = data.poses.map((flat) => playerFigure(flat, data.joints));
   player.poses = { data, figures };
+  player.floor = Infinity;
+  for (const f of figures) player.floor = Math.min(player.floor, f.joints.left_ankle.y, f.joints.right_ankle.y);
   player.index = Math.max(0, data.frames.indexOf(result.start_frame));
   player.playing = true;
   player.last = performance.now();
@@ -496,6 +500,7 @@ function startPlayer(data, result) {
   const found = $('timeline').querySelector('.found');
   found.style.left = `${(100 * (data.range.first - data.first)) / total}%`;
   found.style.width = `${(100 * (data.range.last - data.range.first + 1)) / total}%`;
+  $('timeline').querySelector('.best').style.left = `${(100 * (result.best_frame - data.first + 0.5)) / total}%`;
   $('play').textContent = '❚❚';
   $('play').setAttribute('aria-label', 'Pause');
   drawPlayerFrame();
@@ -517,15 +522,12 @@ function startPlayer(data, result) {
 function drawPlayerFrame() {
   const { data, figures } = player.poses;
   const svg = $('player');
-  clear(svg);
-  let floor = Infinity;
-  for (const f of figures) floor = Math.min(floor, f.joints.left_ankle.y, f.joints.right_ankle.y);
   const box = svg.viewBox.baseVal;
-  el('line', { x1: box.x, y1: -floor, x2: box.x + box.width, y2: -floor, class: 'ground' }, svg);
   const frame = data.frames[player.index];
   const inside = frame >= data.range.first && frame <= data.range.last;
   const f = figures[player.index];
-  drawFigure(svg, f.joints, { width: 5, depth: f.depth, cls: inside ? 'found' : 'context' });
+  svg.innerHTML = `<line x1="${box.x}" y1="${-player.floor}" x2="${box.x + box.width}" y2="${-player.floor}" class="ground"/>` +
+    figureMarkup(f.joints, { width: 5, depth: f.depth, cls: inside ? 'found' : 'context' });
   $('scrub').value = String(player.index);
   $('frame-label').textContent = `frame ${frame}${frame === player.result.best_frame ? ' · closest' : ''}${inside ? '' : ' · around'}`;
   $('player').dataset.frame = String(frame);

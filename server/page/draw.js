@@ -79,11 +79,12 @@ export function overlayOnto(drawing, pose) {
   return out;
 }
 
-// Draws one figure into `parent` (an SVG group). options: width (px),
-// depth ({role: toward the viewer}), headRadius (figure units; 0.3 of the
-// head bone when not given), cls (extra class on the group).
-export function drawFigure(parent, joints, options = {}) {
-  const g = el('g', { class: 'figure ' + (options.cls || '') }, parent);
+// The SVG markup of one figure, a <g> to set as some element's innerHTML
+// (one parse by the browser instead of an element at a time: a page of
+// results is drawn on every step of a drag). options: width (px), depth
+// ({role: toward the viewer}), headRadius (figure units; 0.3 of the head
+// bone when not given), cls (extra class on the group).
+export function figureMarkup(joints, options = {}) {
   const width = options.width || 3;
   const depth = options.depth || null;
   const items = [];
@@ -93,32 +94,31 @@ export function drawFigure(parent, joints, options = {}) {
     items.push({ from, to, kind, d });
   }
   if (depth) items.sort((a, b) => a.d - b.d);  // far to near
-  let nearest = 0, farthest = 0;
-  for (const it of items) { nearest = Math.max(nearest, it.d); farthest = Math.min(farthest, it.d); }
+  let farthest = 0;
+  for (const it of items) farthest = Math.min(farthest, it.d);
+  const n = (v) => (Math.round(v * 1e4) / 1e4).toString();
+  let out = `<g class="figure ${options.cls || ''}">`;
   for (const it of items) {
     const a = point(joints[it.from]), b = point(joints[it.to]);
-    const line = el('line', {
-      x1: a.x, y1: -a.y, x2: b.x, y2: -b.y,
-      class: `${it.kind} ${sideOf(it.from, it.to)}`,
-      'stroke-width': it.kind === 'link' ? width * 0.6 : width,
-      'vector-effect': 'non-scaling-stroke',
-      'stroke-linecap': 'round',
-      'data-from': it.from, 'data-to': it.to,
-    }, g);
-    if (depth && nearest > farthest) {
-      // The farthest line at 40%, the pelvis's depth and nearer at full strength.
-      const t = it.d >= 0 ? 1 : 1 - (0.6 * it.d) / farthest;
-      line.setAttribute('stroke-opacity', t.toFixed(2));
-    }
+    // The farthest line at 40%, the pelvis's depth and nearer at full strength.
+    const opacity = depth && farthest < 0 && it.d < 0 ? ` stroke-opacity="${(1 - (0.6 * it.d) / farthest).toFixed(2)}"` : '';
+    out += `<line x1="${n(a.x)}" y1="${n(-a.y)}" x2="${n(b.x)}" y2="${n(-b.y)}" class="${it.kind} ${sideOf(it.from, it.to)}"` +
+      ` stroke-width="${it.kind === 'link' ? width * 0.6 : width}" vector-effect="non-scaling-stroke"` +
+      ` stroke-linecap="round" data-from="${it.from}" data-to="${it.to}"${opacity}/>`;
   }
   if (joints.head) {
     const h = point(joints.head);
-    const n = joints.neck ? point(joints.neck) : h;
-    const r = options.headRadius || Math.max(0.3 * Math.hypot(h.x - n.x, h.y - n.y), 1e-3);
-    el('circle', { cx: h.x, cy: -h.y, r, class: 'head',
-      'stroke-width': width * 0.8, 'vector-effect': 'non-scaling-stroke' }, g);
+    const k = joints.neck ? point(joints.neck) : h;
+    const r = options.headRadius || Math.max(0.3 * Math.hypot(h.x - k.x, h.y - k.y), 1e-3);
+    out += `<circle cx="${n(h.x)}" cy="${n(-h.y)}" r="${n(r)}" class="head" stroke-width="${width * 0.8}"` +
+      ' vector-effect="non-scaling-stroke"/>';
   }
-  return g;
+  return out + '</g>';
+}
+
+// Text for markup: a clip's name, say.
+export function escapeText(text) {
+  return String(text).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 }
 
 export function clear(node) {

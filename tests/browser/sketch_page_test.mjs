@@ -12,8 +12,9 @@
 //                             [--latency-only] [--expect-top t_pose]
 //
 // Prints one line per check and "N passed, N failed"; exits 1 on a failure.
-// With --latency-only it only drags and reports the drag-to-results times
-// (the benchmark's use, on a large database).
+// It reports the drag-to-results times but holds them to no goal: with
+// --latency-only it only drags, and checks the goal (p95 under 50 ms), the
+// benchmark's use on a large database (bench/page_latency.sh).
 import { spawn, execFileSync } from 'node:child_process';
 import { mkdirSync, writeFileSync, rmSync, existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -138,24 +139,37 @@ async function main() {
     check(/clips · [\d,]+ frames/.test(info), 'the header says what the database holds', info);
 
     // ---- dragging, and how long the results take to follow ----
-    await page.evaluate(() => { window.posesketch.timings.length = 0; });
+    await page.evaluate(() => {
+      for (const list of [window.posesketch.timings, window.posesketch.fromOldest, window.posesketch.breakdown]) list.length = 0;
+    });
     const before = await firstCard(page);
     await drag(page, 'right_elbow', -0.5, 1.56);
     await drag(page, 'right_wrist', -0.78, 1.56);
     await drag(page, 'left_elbow', 0.5, 1.56);
     await drag(page, 'left_wrist', 0.78, 1.56);
     await settled(page);
-    const timings = await page.evaluate(() => window.posesketch.timings);
+    const { timings, fromOldest, breakdown } = await page.evaluate(() => window.posesketch);
+    const part = (k) => percentile(breakdown.map((b) => b[k]), 0.5);
     const latency = {
       updates: timings.length, median_ms: percentile(timings, 0.5), p95_ms: percentile(timings, 0.95),
       max_ms: Math.max(...timings),
+      from_oldest_input: { median_ms: percentile(fromOldest, 0.5), p95_ms: percentile(fromOldest, 0.95) },
+      median_parts_ms: { wait: part('wait'), request: part('request'), server: part('server'), draw: part('draw'), paint: part('paint') },
     };
-    writeFileSync(path.join(args.artifacts, 'latency.json'), JSON.stringify({ db: args.db, ...latency }, null, 2));
-    console.log(`drag-to-results: ${latency.updates} updates while dragging, median ${latency.median_ms.toFixed(1)} ms, ` +
-      `p95 ${latency.p95_ms.toFixed(1)} ms, max ${latency.max_ms.toFixed(1)} ms`);
+    writeFileSync(path.join(args.artifacts, 'latency.json'), JSON.stringify({ db: args.db, ...latency, timings, fromOldest, breakdown }, null, 2));
+    const m = latency.median_parts_ms;
+    console.log(`drag-to-results: ${latency.updates} result lists while dragging; from the drawing's input to its ` +
+      `results on screen median ${latency.median_ms.toFixed(1)} ms, p95 ${latency.p95_ms.toFixed(1)} ms, ` +
+      `max ${latency.max_ms.toFixed(1)} ms; from the oldest input answered median ` +
+      `${latency.from_oldest_input.median_ms.toFixed(1)} ms, p95 ${latency.from_oldest_input.p95_ms.toFixed(1)} ms; ` +
+      `median parts: waiting ${m.wait.toFixed(1)}, request ${m.request.toFixed(1)} (server ${m.server.toFixed(1)}), ` +
+      `drawing ${m.draw.toFixed(1)}, to the frame ${m.paint.toFixed(1)} ms`);
     check(latency.updates >= 8, 'the results update while the joints are dragged', `${latency.updates} updates`);
-    check(latency.p95_ms < 50, 'a drag shows its results within 50 ms (p95)', `${latency.p95_ms.toFixed(1)} ms`);
-    if (args['latency-only']) return;
+    // A speed goal, so the benchmark's (bench/page_latency.sh) and not the test's.
+    if (args['latency-only']) {
+      check(latency.p95_ms < 50, 'a drag shows its results within 50 ms (p95)', `${latency.p95_ms.toFixed(1)} ms`);
+      return;
+    }
 
     const after = await firstCard(page);
     check(after !== before, 'dragging changes the results', `${before} -> ${after}`);

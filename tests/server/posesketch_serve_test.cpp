@@ -474,6 +474,18 @@ TEST_F(ServeTest, ARangeDownloadsAsBvhThatImports) {
     EXPECT_EQ(client().Get("/api/clips/55/bvh")->status, 404);
 }
 
+TEST_F(ServeTest, ARangeAsAStripOfPosesIsMotionSvg) {
+    SqlConnection sql(*db_, true);
+    const auto r = client().Get("/api/clips/3/motion.svg?first=10&last=40&poses=4");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "image/svg+xml");
+    EXPECT_EQ(r->body, sql.value("SELECT motion_svg(3, 10, 40, '{\"poses\": 4, \"size\": 160}')"));
+    EXPECT_EQ(client().Get("/api/clips/3/motion.svg?first=10")->status, 400);
+    EXPECT_EQ(client().Get("/api/clips/3/motion.svg?first=10&last=40&poses=13")->status, 400);
+    EXPECT_EQ(client().Get("/api/clips/30/motion.svg?first=1&last=2")->status, 404);
+}
+
 TEST_F(ServeTest, ConcurrentClientsGetTheSameAnswersFromOneIndex) {
     const json request = {{"sketch", json::parse(t_pose())}, {"count", 20}};
     const std::string expected = body_of(search(request)).at("results").dump();
