@@ -353,7 +353,7 @@ function card(r, drawing) {
   return `<li><button type="button" class="card${selected ? ' selected' : ''}" data-rank="${r.rank}">` +
     thumbnail(r, drawing) +
     '<span class="meta">' +
-    `<span class="rank">#${r.rank}</span><span class="clip">${escapeText(r.clip)}</span>` +
+    `<span class="rank">#${r.rank}</span><span class="clip" title="${escapeText(r.clip)}">${escapeText(r.clip)}</span>` +
     `<span class="frames">${frames}</span>` +
     `<span class="numbers" title="duration of the range · mean angle between the drawn bones and the best frame's">` +
     `${fmt(r.duration_s, 2)} s · ${score}</span>` +
@@ -467,7 +467,8 @@ function renderFacts(clip, result) {
     facts.append(dt, dd);
   };
   add('Found', `frames ${result.start_frame}–${result.end_frame} (${fmt(result.start_s, 2)}–${fmt(result.start_s + result.duration_s, 2)} s), closest at ${result.best_frame}`);
-  add('Matched', result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
+  add('Matched', result.parts.length === PART_LABELS.length ? 'the whole body'
+    : result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
   add('Score', result.score === null ? '–' : `${fmt(result.score)}° from the drawing`);
   add('Clip', `${clip.frame_count.toLocaleString('en')} frames at ${fmt(clip.fps, 0)} fps, ${fmt(clip.duration_s, 1)} s`);
   add('Skeleton', `${clip.skeleton.joints} joints, ${clip.skeleton.up_axis.toUpperCase()} up`);

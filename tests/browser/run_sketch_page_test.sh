@@ -9,6 +9,8 @@
 #   tests/browser/run_sketch_page_test.sh BUILD_DIR DB ARTIFACTS
 #                       drags only, on the database DB, and reports the
 #                       drag-to-results times (bench/page_latency.sh)
+#   tests/browser/run_sketch_page_test.sh BUILD_DIR DB --screenshot FILE
+#                       the README's picture of the page on DB
 #
 # Exits 77 (ctest: skipped), saying why, without node, chromium, or an npm
 # registry to install playwright-core from; scripts/setup-test-deps.sh
@@ -30,6 +32,10 @@ if [[ ! -f $PLAYWRIGHT_DIR/node_modules/playwright-core/package.json ]]; then
     || skip "npm could not install playwright-core@$PLAYWRIGHT_VERSION into $PLAYWRIGHT_DIR (no registry?)"
 fi
 
+if [[ $# -ge 4 && $3 == --screenshot ]]; then
+  CHROMIUM=$CHROMIUM exec node "$HERE/sketch_page_test.mjs" --playwright "$PLAYWRIGHT_DIR" \
+    --serve "$BUILD/posesketch-serve" --db "$2" --screenshot "$4"
+fi
 if [[ $# -ge 3 ]]; then
   mkdir -p "$3"
   CHROMIUM=$CHROMIUM exec node "$HERE/sketch_page_test.mjs" --playwright "$PLAYWRIGHT_DIR" \

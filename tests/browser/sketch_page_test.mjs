@@ -9,12 +9,14 @@
 // the layout on a phone. Screenshots and the timings go to --artifacts.
 //
 //   node sketch_page_test.mjs --playwright DIR --serve BIN --load BIN --db DB --artifacts DIR
-//                             [--latency-only] [--expect-top t_pose]
+//                             [--latency-only] [--expect-top t_pose] [--screenshot FILE]
 //
 // Prints one line per check and "N passed, N failed"; exits 1 on a failure.
 // It reports the drag-to-results times but holds them to no goal: with
 // --latency-only it only drags, and checks the goal (p95 under 50 ms), the
-// benchmark's use on a large database (bench/page_latency.sh).
+// benchmark's use on a large database (bench/page_latency.sh). With
+// --screenshot FILE it only takes the README's picture: arms up, the first
+// result playing (scripts/readme-screenshot.sh).
 import { spawn, execFileSync } from 'node:child_process';
 import { mkdirSync, writeFileSync, rmSync, existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
@@ -29,6 +31,7 @@ for (let i = 2; i < process.argv.length; i++) {
   if (key === 'latency-only') args[key] = true;
   else args[key] = process.argv[++i];
 }
+if (args.screenshot && !args.artifacts) args.artifacts = path.dirname(args.screenshot);
 for (const need of ['playwright', 'serve', 'db', 'artifacts']) {
   if (!args[need]) throw new Error(`--${need} is needed`);
 }
@@ -135,6 +138,17 @@ async function main() {
     await page.goto(url);
     await settled(page);
     check(true, 'the page loads and shows results for the standing figure');
+    if (args.screenshot) {
+      await page.setViewportSize({ width: 1440, height: 900 });
+      await page.click('button[data-preset="arms_up"]');
+      await settled(page);
+      await page.click('#results .card >> nth=0');
+      await page.waitForFunction(() => document.getElementById('strip').complete && document.getElementById('player').dataset.frame);
+      await page.waitForTimeout(1200);
+      await page.screenshot({ path: args.screenshot });
+      check(problems.length === 0, 'no script error and no Content-Security-Policy violation', problems.join('; '));
+      return;
+    }
     const info = await page.textContent('#database');
     check(/clips · [\d,]+ frames/.test(info), 'the header says what the database holds', info);
 

@@ -37,13 +37,6 @@ using testing::SqlConnection;
 
 fs::path serve_path() { return testing::build_dir() / "posesketch-serve"; }
 
-std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // The program, started with its standard output read until it prints its
 // URL; stopped with a signal, its exit status kept.
 class ServerProcess {
@@ -156,7 +149,7 @@ protected:
 
     static std::string file_digest() {
         Sha256 sha;
-        const std::string bytes = read_file(*db_);
+        const std::string bytes = testing::read_file(*db_);
         sha.update(bytes.data(), bytes.size());
         return sha.hex_digest();
     }
@@ -221,7 +214,7 @@ TEST_F(ServeTest, ThePageAndItsFilesWithAStrictContentSecurityPolicy) {
     EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
     EXPECT_EQ(client().Get("/figure.js")->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
     EXPECT_EQ(client().Get("/style.css")->get_header_value("Content-Type"), "text/css; charset=utf-8");
-    EXPECT_EQ(script->body, read_file(testing::source_dir() / "server/page/app.js"));
+    EXPECT_EQ(script->body, testing::read_file(testing::source_dir() / "server/page/app.js"));
 }
 
 TEST_F(ServeTest, InfoTellsWhatTheDatabaseHolds) {
