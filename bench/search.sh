@@ -15,12 +15,15 @@
 #    for each tolerance the plain-SQL scan of frame_keys that answers the
 #    same full-match question, its p50 and its ratio to the search, and the
 #    number of full matches, checked against the scan's;
-#  - latency by answer size: drawings grouped by their number of full matches.
+#  - latency by answer size: drawings grouped by their number of full matches;
+#  - the memory of 8 connections in one process against one's, and whether
+#    they all answer alike (they share one index in memory).
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
 # PRAGMAS (settings for the timed connection, ';'-separated, e.g.
 # "mmap_size = 4000000000"; default none: SQLite's 2 MB page cache),
-# REPEAT (5: timed passes over the drawings), LOADER_COPIES (12: copies parsed
+# REPEAT (5: timed passes over the drawings), CONNECTIONS (8: connections whose
+# memory is measured against one's; they share one index), LOADER_COPIES (12: copies parsed
 # by the loader; LOADER_COPIES=120 builds the 10M database with the loader
 # alone, which takes one to two hours on two shared cores), COMPARE_EXTENSION
 # (a posesketch.so of another commit: its p50/p95/p99 beside this one's, through
@@ -31,6 +34,7 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 TMP=${BENCH_TMP:-/tmp/posesketch-bench-search}
 REPEAT=${REPEAT:-5}
+CONNECTIONS=${CONNECTIONS:-8}
 LOADER_COPIES=${LOADER_COPIES:-12}
 SHARED=${POSESKETCH_SHARED_DIR:-$(cd .. && pwd)/shared}
 CORPUS=$SHARED/data/bvh
@@ -68,6 +72,8 @@ for i in "${!COPIES[@]}"; do
   say "bench: timing ${db##*/}"
   "$BUILD_DIR/posesketch-bench-search" "$db" --repeat "$REPEAT" --brute-every "$every" "${pragmas[@]}" \
     --label "${copies}×" --per-sketch >>"$results"
+  say "bench: $CONNECTIONS connections of one process on ${db##*/}"
+  "$BUILD_DIR/posesketch-bench-search" "$db" --connections "$CONNECTIONS" "${pragmas[@]}" --label "${copies}×" >>"$results"
 done
 
 frames_header='| corpus copies | frames | clips | segments | index MB | load ms | cold ms'
@@ -77,6 +83,12 @@ echo
 echo "$frames_header | shape (default) p50 / p95 / p99 | its scan p50 | scan / shape | its full matches median / max | paper p50 / p95 / p99 | paper SELECT * p50 / p95 / p99 | paper core p50 | its scan p50 | scan / paper | its full matches median / max | answers checked |"
 echo "|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---|---|---|---:|---:|---:|---|---|"
 grep '^SUMMARY|' "$results" | sed 's/^SUMMARY|/|/'
+echo
+echo "### Memory of $CONNECTIONS connections in one process (resident MB added by searching every drawing at both rankings)"
+echo
+echo "| corpus copies | connections | one connection | all of them | all / one | index loads | answers |"
+echo "|---|---:|---:|---:|---:|---:|---|"
+grep '^CONNECTIONS|' "$results" | sed 's/^CONNECTIONS|/|/'
 echo
 echo "### Search p50 (ms) by number of full matches"
 echo

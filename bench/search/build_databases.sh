@@ -70,6 +70,14 @@ COMMIT;
 SQL
 }
 
+# A database kept from before the index stamp (sql/schema.sql's section
+# "index stamp") gets it, as an import would add it, so that its connections
+# share one index as a new database's do.
+add_index_stamp() {
+  [[ $(sqlite3 "$1" "SELECT count(*) FROM posesketch_meta WHERE key = 'index_stamp'") == 0 ]] || return 0
+  sed -n '/^-- begin: index stamp$/,/^-- end: index stamp$/p' "$(dirname "$0")/../../sql/schema.sql" | sqlite3 "$1"
+}
+
 for copies in "$@"; do
   db="$WORK/db-${copies}x.db"
   if [[ ! -f $db.done ]]; then
@@ -92,5 +100,6 @@ for copies in "$@"; do
     done
     touch "$db.done"
   fi
+  add_index_stamp "$db"
   echo "$db"
 done

@@ -1,5 +1,6 @@
 // posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING]...
 //                         [--label TEXT] [--per-sketch] [--dump-sketches FILE] [--profile NAME]
+//                         [--connections N]
 //
 // Times sketch_search on one database over the fixed set of drawings
 // (bench_sketches.h), through SQL as a user calls it: with the default
@@ -11,6 +12,11 @@
 //
 // The first search of a connection reads the segments into memory; it is
 // reported on its own (cold) and every later search is timed warm.
+//
+// With --connections N it measures instead what N connections of one process
+// hold: the resident memory one connection adds by searching every drawing,
+// against what N add, and whether each connection gives the same answers.
+// The connections share one index (extension/segment_index_cache.h).
 #include <sqlite3.h>
 
 #include <chrono>
@@ -51,6 +57,7 @@ struct Args {
     std::string dump_sketches;  // write the drawings here, one JSON object a line, and stop
     bool per_sketch = false;    // also one row per drawing
     std::string profile;        // run the core search of this drawing many times, for a profiler, and stop
+    int connections = 0;        // measure the memory of this many connections, and stop
 };
 
 Args parse_args(int argc, char** argv) {
@@ -68,13 +75,14 @@ Args parse_args(int argc, char** argv) {
         else if (s == "--dump-sketches") a.dump_sketches = value();
         else if (s == "--per-sketch") a.per_sketch = true;
         else if (s == "--profile") a.profile = value();
+        else if (s == "--connections") a.connections = std::stoi(value());
         else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
         else throw std::invalid_argument("unknown argument " + s);
     }
     if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
         throw std::invalid_argument(
             "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING] [--label TEXT] "
-            "[--per-sketch] [--dump-sketches FILE] [--profile NAME]");
+            "[--per-sketch] [--dump-sketches FILE] [--profile NAME] [--connections N]");
     return a;
 }
 
@@ -141,7 +149,7 @@ std::string grouped(long long v) {
     return out;
 }
 
-int run(const Args& args) {
+sqlite3* open_connection(const Args& args) {
     sqlite3* db = nullptr;
     if (sqlite3_open_v2(args.db.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
         throw std::runtime_error("cannot open " + args.db + ": " + sqlite3_errmsg(db));
@@ -151,6 +159,65 @@ int run(const Args& args) {
     char* error = nullptr;
     if (sqlite3_posesketch_init(db, &error, nullptr) != SQLITE_OK)
         throw std::runtime_error(std::string("cannot load posesketch: ") + (error ? error : "?"));
+    return db;
+}
+
+// The process's resident memory, from /proc.
+long resident_kb() {
+    std::FILE* status = std::fopen("/proc/self/status", "r");
+    if (!status) return -1;
+    char line[256];
+    long kb = -1;
+    while (std::fgets(line, sizeof line, status))
+        if (std::sscanf(line, "VmRSS: %ld kB", &kb) == 1) break;
+    std::fclose(status);
+    return kb;
+}
+
+// Every drawing at both rankings on one connection: the answers, one text each.
+std::vector<std::string> answers_of(sqlite3* db, const std::vector<BenchSketch>& sketches) {
+    std::vector<std::string> out;
+    Statement query(db,
+                    "SELECT group_concat(clip_id || ':' || start_frame || '-' || end_frame || ':' || best_frame || ':' "
+                    "|| printf('%.6f', score), ' ') FROM sketch_search(?1, ?2)");
+    for (const auto& s : sketches)
+        for (const char* options : {"{}", R"({"rank": "paper"})"}) {
+            query.bind_text(1, s.joints_json).bind_text(2, options);
+            out.push_back(query.step() ? query.column_text(0) : std::string());
+            query.reset();
+        }
+    return out;
+}
+
+// | label | connections | MB one connection adds | MB all add | ratio | index loads | answers |
+int run_connections(const Args& args) {
+    sqlite3* first = open_connection(args);
+    const auto sketches = make_bench_sketches(first, 40, 8, 375, 20260101u);
+    const std::uint64_t loads = segment_index_loads();
+    const long before = resident_kb();
+    const std::vector<std::string> expected = answers_of(first, sketches);
+    const long one = resident_kb();
+    std::vector<sqlite3*> others;
+    long differing = 0;
+    for (int i = 1; i < args.connections; ++i) {
+        others.push_back(open_connection(args));
+        if (answers_of(others.back(), sketches) != expected) ++differing;
+    }
+    const long all = resident_kb();
+    const double one_mb = (one - before) / 1024.0, all_mb = (all - before) / 1024.0;
+    std::printf("CONNECTIONS| %s | %d | %s | %s | %s | %llu | %s |\n",
+                args.label.empty() ? args.db.c_str() : args.label.c_str(), args.connections, fmt(one_mb, 1).c_str(), fmt(all_mb, 1).c_str(), fmt(all_mb / one_mb, 3).c_str(),
+                static_cast<unsigned long long>(segment_index_loads() - loads),
+                differing ? (std::to_string(differing) + " connections differ").c_str()
+                          : ("the same on all " + std::to_string(args.connections)).c_str());
+    for (sqlite3* db : others) sqlite3_close_v2(db);
+    sqlite3_close_v2(first);
+    return differing ? 2 : 0;
+}
+
+int run(const Args& args) {
+    if (args.connections > 0) return run_connections(args);
+    sqlite3* db = open_connection(args);
 
     const long frames = long(single_int(db, "SELECT count(*) FROM frame_keys"));
     const long clips = long(single_int(db, "SELECT count(*) FROM clips"));
