@@ -13,9 +13,9 @@
 #    search), then POST /api/search over the search benchmark's 55 drawings,
 #    12 results a page with each result's pose, as the page asks;
 #  - requests/s and latency p50 / p90 / p99 of both, the server's resident
-#    memory sampled every 0.2 s (after a 5 s warm-up on every connection,
-#    its lowest and highest under load, at the end) and how many times it
-#    read the index (once: every worker shares it).
+#    memory sampled every 0.2 s (after a warm-up on every connection until it
+#    stops growing, its lowest and highest under load, at the end) and how
+#    many times it read the index (once: every worker shares it).
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
 # CLIENTS (8), SECONDS_PER_RUN (10), THREADS (8), WRK_THREADS (2),
@@ -64,11 +64,20 @@ say "bench: serving ${DB##*/} at $URL"
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$SERVER/status"; }
 info() { /usr/bin/python3 -c "import json, sys, urllib.request; print(json.load(urllib.request.urlopen(sys.argv[1] + 'api/info'))[sys.argv[2]])" "$URL" "$1"; }
 
-# Warm-up, on every connection: the first search reads the index, the first of
-# each part set builds its combinations, each worker opens its connection and
-# fills its clip cache.
-SKETCHES=$SKETCHES wrk -t"$WRK_THREADS" -c"$CLIENTS" -d5s -s bench/serve/search_requests.lua "$URL" >/dev/null
-warm_kb=$(rss_kb)
+# Warm-up, on every connection, until the server's memory stops growing (at
+# most six passes of 5 s): the first search reads the index, the first of each
+# part set builds its combinations (seconds at 1M frames, finishing after a
+# pass's clients have gone), each worker opens its connection and fills its
+# clip cache.
+warm_kb=0
+for pass in 1 2 3 4 5 6; do
+  SKETCHES=$SKETCHES wrk -t"$WRK_THREADS" -c"$CLIENTS" -d5s -s bench/serve/search_requests.lua "$URL" >/dev/null
+  sleep 1
+  now_kb=$(rss_kb)
+  say "bench: warm-up pass $pass: $((now_kb / 1024)) MB"
+  ((now_kb - warm_kb < now_kb / 100)) && { warm_kb=$now_kb; break; }
+  warm_kb=$now_kb
+done
 
 sample_rss() {  # the server's RSS every 0.2 s while $1 runs
   local out=$1; shift

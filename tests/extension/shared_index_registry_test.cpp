@@ -26,6 +26,17 @@ std::shared_ptr<const LoadedIndex> empty_index() {
     return loaded;
 }
 
+// A loader that counts its calls.
+struct CountingLoader {
+    int loads = 0;
+    SharedIndexRegistry::Loader loader() {
+        return [this] {
+            ++loads;
+            return empty_index();
+        };
+    }
+};
+
 TEST(SharedIndexRegistry, ThreadsAskingAtOnceShareOneLoad) {
     auto& registry = SharedIndexRegistry::process();
     std::atomic<int> loads{0};
@@ -51,22 +62,16 @@ TEST(SharedIndexRegistry, AFailedLoadIsLeftToTheNextAsker) {
         throw std::runtime_error("disk on fire");
     }),
                  std::runtime_error);
-    int loads = 0;
-    const auto index = registry.find_or_load(key(2), [&] {
-        ++loads;
-        return empty_index();
-    });
-    EXPECT_EQ(loads, 1);
+    CountingLoader counting;
+    const auto index = registry.find_or_load(key(2), counting.loader());
+    EXPECT_EQ(counting.loads, 1);
     EXPECT_NE(index, nullptr);
 }
 
 TEST(SharedIndexRegistry, AnIndexNoOneHoldsIsLetGoAndLoadedAgain) {
     auto& registry = SharedIndexRegistry::process();
-    int loads = 0;
-    const auto load = [&] {
-        ++loads;
-        return empty_index();
-    };
+    CountingLoader counting;
+    const auto load = counting.loader();
     const std::size_t held_before = registry.held_count();
     auto first = registry.find_or_load(key(3), load);
     std::weak_ptr<const LoadedIndex> watch = first;
@@ -76,24 +81,21 @@ TEST(SharedIndexRegistry, AnIndexNoOneHoldsIsLetGoAndLoadedAgain) {
     EXPECT_TRUE(watch.expired());  // the registry itself keeps nothing alive
     EXPECT_EQ(registry.held_count(), held_before);
     registry.find_or_load(key(3), load);
-    EXPECT_EQ(loads, 2);
+    EXPECT_EQ(counting.loads, 2);
 }
 
 TEST(SharedIndexRegistry, KeysDifferByFileAndByStamp) {
     auto& registry = SharedIndexRegistry::process();
-    int loads = 0;
-    const auto load = [&] {
-        ++loads;
-        return empty_index();
-    };
+    CountingLoader counting;
+    const auto load = counting.loader();
     const auto a = registry.find_or_load(key(4, 1), load);
     const auto b = registry.find_or_load(key(5, 1), load);
     const auto c = registry.find_or_load(key(4, 2), load);
-    EXPECT_EQ(loads, 3);
+    EXPECT_EQ(counting.loads, 3);
     EXPECT_NE(a, b);
     EXPECT_NE(a, c);
     EXPECT_EQ(registry.find_or_load(key(4, 1), load), a);
-    EXPECT_EQ(loads, 3);
+    EXPECT_EQ(counting.loads, 3);
 }
 
 }  // namespace
