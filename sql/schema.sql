@@ -150,17 +150,17 @@ CREATE TABLE segments(
 -- (extension/segment_index_cache.h). The triggers move it in the transaction
 -- of the change, whoever writes, SQL typed by hand included. A database of
 -- schema version 3 made before the stamp gets this section from the first
--- import or reindex into it.
-INSERT INTO posesketch_meta VALUES ('index_stamp', 0);
-CREATE TRIGGER posesketch_stamp_segment_insert AFTER INSERT ON segments
+-- import or reindex into it; it may run twice (two writers adding it at once).
+INSERT OR IGNORE INTO posesketch_meta VALUES ('index_stamp', 0);
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_segment_insert AFTER INSERT ON segments
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
-CREATE TRIGGER posesketch_stamp_segment_delete AFTER DELETE ON segments
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_segment_delete AFTER DELETE ON segments
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
-CREATE TRIGGER posesketch_stamp_segment_update AFTER UPDATE ON segments
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_segment_update AFTER UPDATE ON segments
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
-CREATE TRIGGER posesketch_stamp_settings_insert AFTER INSERT ON posesketch_meta WHEN NEW.key = 'index_config'
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_settings_insert AFTER INSERT ON posesketch_meta WHEN NEW.key = 'index_config'
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
-CREATE TRIGGER posesketch_stamp_settings_update AFTER UPDATE ON posesketch_meta WHEN NEW.key = 'index_config'
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_settings_update AFTER UPDATE ON posesketch_meta WHEN NEW.key = 'index_config'
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
 -- end: index stamp
 

@@ -265,7 +265,10 @@ TEST_F(SegmentIndexCacheTest, ADatabaseWithoutTheStampIsReadByEachConnectionItse
     add_segment(a.db, 1, 9, 2, 0, 3);  // seen through the data version, as before the stamp
     EXPECT_EQ(segments_seen(second), 3u);
 
-    // A writer adds the stamp; from then on the connections share.
+    // A writer adds the stamp; from then on the connections share. Adding
+    // it twice (two writers at once) changes nothing.
+    ensure_index_stamp(a.db);
+    exec_sql(a.db, "DELETE FROM posesketch_meta WHERE key = 'index_stamp'");
     ensure_index_stamp(a.db);
     loads = segment_index_loads();
     EXPECT_EQ(segments_seen(first), 3u);
