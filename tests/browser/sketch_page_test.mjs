@@ -277,14 +277,22 @@ async function main() {
     for (let i = 0; i < 6; i++) await page.keyboard.press('ArrowRight');
     const keyed = JSON.parse(await angles(page));
     check(keyed.left_wrist > -60, 'arrow keys turn the focused joint', `left forearm at ${keyed.left_wrist.toFixed(0)}°`);
+    const drawingOf = async () => JSON.parse('{' + (await sketchJson(page)).slice(1, -1).replace(/\n/g, '') + '}');
+    const turned = await drawingOf();
+    await page.click('#mirror');
+    const mirrored = await drawingOf();
+    const near = (p, q) => Math.abs(p[0] - q[0]) < 2e-3 && Math.abs(p[1] - q[1]) < 2e-3;
+    // An asymmetric pose (one forearm raised), so that a mirror doing nothing would show.
+    check(near(mirrored.right_wrist, [-turned.left_wrist[0], turned.left_wrist[1]]) &&
+      near(mirrored.left_wrist, [-turned.right_wrist[0], turned.right_wrist[1]]), 'mirror swaps left and right',
+      `left wrist ${turned.left_wrist} -> right wrist ${mirrored.right_wrist}`);
+    await page.keyboard.press('Control+z');
+    check(near((await drawingOf()).left_wrist, turned.left_wrist), 'Ctrl+Z takes the mirror back');
     await page.keyboard.press('Control+z');
     check(await sketchJson(page) === standing, 'Ctrl+Z takes a run of key presses back at once');
     await page.click('button[data-preset="t_pose"]');
-    const tpose = JSON.parse('{' + (await sketchJson(page)).slice(1, -1).replace(/\n/g, '') + '}');
+    const tpose = await drawingOf();
     check(Math.abs(tpose.right_wrist[1] - tpose.right_shoulder[1]) < 1e-6, 'the T-pose preset holds the arms level');
-    await page.click('#mirror');
-    const mirrored = JSON.parse('{' + (await sketchJson(page)).slice(1, -1).replace(/\n/g, '') + '}');
-    check(Math.abs(mirrored.left_wrist[0] + tpose.right_wrist[0]) < 1e-6, 'mirror swaps left and right');
     await page.click('button[data-preset="arms_up"]');
     await page.click('button[data-preset="walking"]');
     await page.click('#reset');

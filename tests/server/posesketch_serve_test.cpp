@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -328,6 +329,32 @@ TEST_F(ServeTest, BadSearchesGetAStatusAndAMessage) {
     }
     // It is still up and answering.
     EXPECT_EQ(search({{"sketch", json::parse(sketch)}})->status, 200);
+}
+
+TEST_F(ServeTest, GarbledBodiesAreRefusedWithoutHarm) {
+    // Valid requests cut short or with bytes changed, and random bytes: each
+    // answered 200 or 400 with a JSON message, never a failure of the server.
+    std::mt19937 rng(20261217);
+    const std::string valid = json{{"sketch", json::parse(t_pose())}, {"options", {{"rank", "paper"}}}, {"count", 4}}.dump();
+    auto c = client();
+    int answered = 0;
+    for (int i = 0; i < 300; ++i) {
+        std::string body = valid;
+        if (i % 3 == 0) body.resize(rng() % body.size());
+        else if (i % 3 == 1)
+            for (int k = 0; k < 3; ++k) body[rng() % body.size()] = static_cast<char>(rng() % 256);
+        else {
+            body.assign(1 + rng() % 200, ' ');
+            for (char& ch : body) ch = static_cast<char>(rng() % 256);
+        }
+        const auto r = c.Post("/api/search", body, "application/json");
+        ASSERT_TRUE(r) << "no answer to body " << i;
+        EXPECT_TRUE(r->status == 200 || r->status == 400) << r->status << " " << r->body;
+        EXPECT_TRUE(body_of(r).is_object()) << r->body;
+        ++answered;
+    }
+    EXPECT_EQ(answered, 300);
+    EXPECT_EQ(search(json::parse(valid))->status, 200);
 }
 
 TEST_F(ServeTest, UnknownPathsMethodsAndHostsAreRefused) {
