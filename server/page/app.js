@@ -561,6 +561,8 @@ function buildPlayer() {
 // ---- start -----------------------------------------------------------------------
 
 async function start() {
+  // On a phone the results come right below the figure: the options fold away.
+  if (window.matchMedia('(max-width: 760px)').matches) document.querySelector('details.options').open = false;
   buildToolbar();
   buildOptions();
   buildPager();
