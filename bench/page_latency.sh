@@ -22,7 +22,7 @@ SHARED=${POSESKETCH_SHARED_DIR:-$(cd .. && pwd)/shared}
 CORPUS=$SHARED/data/bvh
 [[ -d $CORPUS ]] || { echo "bench/page_latency.sh: corpus not found at $CORPUS (set POSESKETCH_SHARED_DIR)" >&2; exit 1; }
 mkdir -p "$TMP"
-scripts/setup-test-deps.sh
+scripts/setup-deps.sh chromium $(command -v node >/dev/null || echo nodejs) $(command -v npm >/dev/null || echo npm)
 echo "bench: building posesketch-serve and posesketch-load in $BUILD_DIR" >&2
 BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-serve posesketch-load >"$TMP/page-build.log" 2>&1 \
   || { tail -n 30 "$TMP/page-build.log" >&2; echo "bench/page_latency.sh: build failed" >&2; exit 1; }

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 SHARED=${POSESKETCH_SHARED_DIR:-$(cd .. && pwd)/shared}
 DB=${1:-out/corpus.db}
-scripts/setup-test-deps.sh
+scripts/setup-deps.sh chromium $(command -v node >/dev/null || echo nodejs) $(command -v npm >/dev/null || echo npm)
 BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-serve posesketch-load >/dev/null
 if [[ ! -f $DB ]]; then
   mkdir -p "$(dirname "$DB")"

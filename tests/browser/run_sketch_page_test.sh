@@ -13,7 +13,7 @@
 #                       the README's picture of the page on DB
 #
 # Exits 77 (ctest: skipped), saying why, without node, chromium, or an npm
-# registry to install playwright-core from; scripts/setup-test-deps.sh
+# registry to install playwright-core from; scripts/test.sh (through setup-deps.sh)
 # installs node and chromium where they are missing.
 set -euo pipefail
 BUILD=$(cd "$1" && pwd)
