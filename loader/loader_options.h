@@ -30,6 +30,7 @@ struct LoaderOptions {
     std::string export_path;
     bool quiet = false;
     bool help = false;
+    bool version = false;            // --version: print the version and exit
 };
 
 // Thrown for a command line that cannot be run; what() says why.

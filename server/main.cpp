@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <pthread.h>
+#include <sqlite3.h>
 
 #include "api.h"
 #include "connection_pool.h"
@@ -21,6 +22,7 @@
 #include "http_server.h"
 #include "serve_options.h"
 #include "statement.h"
+#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -96,6 +98,10 @@ int main(int argc, char** argv) {
     }
     if (options.help) {
         std::printf("%s", serve_usage());
+        return 0;
+    }
+    if (options.version) {
+        std::printf("posesketch-serve %s (SQLite %s)\n", version(), sqlite3_libversion());
         return 0;
     }
     try {

@@ -31,7 +31,8 @@ const char* serve_usage() {
            "  --port N         the port (default 8080; 0 picks a free one)\n"
            "  --threads N      requests served at once (default 8), each on a connection\n"
            "                   of its own; all share one index in memory\n"
-           "  --quiet          no line per request on standard error\n";
+           "  --quiet          no line per request on standard error\n"
+           "  --version        print the version of posesketch and of SQLite, and exit\n";
 }
 
 ServeOptions parse_serve_options(int argc, const char* const* argv) {
@@ -48,10 +49,11 @@ ServeOptions parse_serve_options(int argc, const char* const* argv) {
         else if (arg == "--port") options.port = parse_number(value(), "--port", 0, 65535, "a port");
         else if (arg == "--threads") options.threads = parse_number(value(), "--threads", 1, kMostThreads, "a number of threads");
         else if (arg == "--quiet") options.quiet = true;
+        else if (arg == "--version") options.version = true;
         else if (!arg.empty() && arg[0] == '-') throw ServeUsageError("unknown option " + arg);
         else positional.push_back(arg);
     }
-    if (options.help) return options;
+    if (options.help || options.version) return options;
     if (positional.size() != 1)
         throw ServeUsageError(positional.empty() ? "no database given" : "one database only, got " +
                                                                              std::to_string(positional.size()) + " paths");

@@ -13,6 +13,7 @@ struct ServeOptions {
     int threads = 8;                 // requests served at once, a read-only connection each
     bool quiet = false;              // no line per request on standard error
     bool help = false;
+    bool version = false;            // print the version and exit
 };
 
 class ServeUsageError : public std::runtime_error {

@@ -28,6 +28,7 @@
 #include "sha256.h"
 #include "sql_connection.h"
 #include "test_data.h"
+#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -554,6 +555,8 @@ TEST(Serve, CommandLineMistakesAndDatabasesItCannotServe) {
     EXPECT_NE(output.find("unknown option --colour"), std::string::npos) << output;
     EXPECT_EQ(run("--help"), 0);
     EXPECT_NE(output.find("usage: posesketch-serve DB"), std::string::npos);
+    EXPECT_EQ(run("--version"), 0);
+    EXPECT_EQ(output.rfind("posesketch-serve " + std::string(version()) + " (SQLite 3.", 0), 0u) << output;
     // A file that is not there is not created: the server never writes.
     const fs::path absent = dir / "absent.db";
     EXPECT_EQ(run(absent.string() + " --port 0"), 1);
