@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "json_message.h"
+#include "json_input.h"
 
 namespace posesketch {
 
@@ -52,7 +52,7 @@ View read_view(const nlohmann::json& v) {
     throw std::invalid_argument(
         "option 'view' must be \"front\", \"side\" (from the performer's left), \"top\" or a number of "
         "degrees turned about the up axis, got " +
-        (v.is_string() ? "\"" + v.get<std::string>() + "\"" : describe_json_value(v)));
+        (v.is_string() ? json_excerpt(v) : describe_json_value(v)));
 }
 
 }  // namespace
@@ -71,7 +71,7 @@ PictureOptions parse_picture_options(const std::string& json_text, PictureKind k
     if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return options;
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(json_text);
+        doc = parse_json_input(json_text, "options");
     } catch (const nlohmann::json::parse_error& e) {
         throw std::invalid_argument("options are not valid JSON: " + json_error_reason(e));
     } catch (const nlohmann::json::exception& e) {
@@ -84,7 +84,7 @@ PictureOptions parse_picture_options(const std::string& json_text, PictureKind k
     const nlohmann::json* sketch = nullptr;
     for (const auto& [name, value] : doc.items()) {
         if (!takes(kind, name))
-            throw std::invalid_argument("unknown option '" + name + "'; the options of " +
+            throw std::invalid_argument("unknown option " + quoted_excerpt(name) + "; the options of " +
                                         picture_function_name(kind) + " are " + option_names(kind));
         if (name == "view") {
             options.view = read_view(value);
@@ -110,6 +110,7 @@ PictureOptions parse_picture_options(const std::string& json_text, PictureKind k
     options.y_down = y_down.value_or(canvas.value_or(false));
     if (sketch) {
         try {
+            // Bounded in depth by parse_json_input above, so dump() cannot recurse far.
             options.sketch = parse_sketch_json(sketch->is_string() ? sketch->get<std::string>() : sketch->dump(),
                                                SketchParseOptions{options.y_down});
         } catch (const std::invalid_argument& e) {

@@ -2,6 +2,7 @@
 
 #include "schema_sql.h"
 #include "statement.h"
+#include "transaction.h"
 #include "version.h"
 
 namespace posesketch {
@@ -11,12 +12,6 @@ namespace {
 // Version 3 is this version without clip_warnings: readers take it as it
 // is, and a writer adds the table.
 constexpr int kUpgradableVersion = 3;
-
-void rollback(sqlite3* db) {
-    // Best effort: when SQLite has already rolled the transaction back itself,
-    // the savepoint is gone and there is nothing left to undo.
-    sqlite3_exec(db, "ROLLBACK TO posesketch_schema; RELEASE posesketch_schema;", nullptr, nullptr, nullptr);
-}
 
 // The text between "-- begin: NAME" and "-- end: NAME" in sql/schema.sql,
 // so that a section added to an older database is the very text a new one
@@ -59,15 +54,18 @@ std::string clip_warnings_sql() {
 }
 
 void upgrade_from_version_3(sqlite3* db) {
-    exec_sql(db, "SAVEPOINT posesketch_schema");
     try {
-        exec_sql(db, clip_warnings_sql().c_str());
-        exec_sql(db, ("UPDATE posesketch_meta SET value = " + std::to_string(kSchemaVersion) +
-                      " WHERE key = 'schema_version'")
-                         .c_str());
-        exec_sql(db, "RELEASE posesketch_schema");
+        // Under the write lock and checked again, as the schema's creation:
+        // two loaders may meet the same version-3 database.
+        Transaction transaction(db, "posesketch_schema");
+        if (stored_version(db) == kUpgradableVersion) {
+            exec_sql(db, clip_warnings_sql().c_str());
+            exec_sql(db, ("UPDATE posesketch_meta SET value = " + std::to_string(kSchemaVersion) +
+                          " WHERE key = 'schema_version'")
+                             .c_str());
+        }
+        transaction.commit();
     } catch (const SqliteError& e) {
-        rollback(db);
         throw SchemaError(std::string("cannot upgrade the posesketch schema from version 3: ") + e.what());
     }
 }
@@ -107,13 +105,17 @@ void ensure_schema(sqlite3* db) {
             sqlite3_exec(db, "PRAGMA main.page_size = 8192", nullptr, nullptr, nullptr);
             sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
         }
-        exec_sql(db, "SAVEPOINT posesketch_schema");
         try {
-            exec_sql(db, kSchemaSql);
-            write_index_config(db, IndexConfig{});
-            exec_sql(db, "RELEASE posesketch_schema");
+            // Checked again under the write lock: another connection (a second
+            // loader on the same new file) may have created it meanwhile,
+            // and creating it twice would fail one of them whole.
+            Transaction transaction(db, "posesketch_schema");
+            if (!has_schema(db)) {
+                exec_sql(db, kSchemaSql);
+                write_index_config(db, IndexConfig{});
+            }
+            transaction.commit();
         } catch (const SqliteError& e) {
-            rollback(db);
             throw SchemaError(std::string("cannot create the posesketch schema: ") + e.what());
         }
     }
@@ -124,12 +126,12 @@ void ensure_schema(sqlite3* db) {
 
 void ensure_index_stamp(sqlite3* db) {
     if (has_index_stamp(db)) return;
-    exec_sql(db, "SAVEPOINT posesketch_schema");
     try {
-        exec_sql(db, schema_section("index stamp").c_str());
-        exec_sql(db, "RELEASE posesketch_schema");
+        // Under the write lock and checked again, as the upgrade above.
+        Transaction transaction(db, "posesketch_schema");
+        if (!has_index_stamp(db)) exec_sql(db, schema_section("index stamp").c_str());
+        transaction.commit();
     } catch (const SqliteError& e) {
-        rollback(db);
         throw SchemaError(std::string("cannot add the index stamp to the posesketch schema: ") + e.what());
     }
 }

@@ -8,6 +8,7 @@
 #include "database.h"
 #include "decode_functions.h"
 #include "ingest.h"
+#include "json_input.h"
 #include "reindex.h"
 #include "sqlite_api.h"
 #include "up_axis_detection.h"
@@ -43,7 +44,7 @@ const char* const kCallFromSelect =
 // A limit on the hierarchy (BvhLimits): a whole number from 1 up.
 long parse_limit(const std::string& key, const nlohmann::json& value) {
     if (!value.is_number_integer() || value.get<long long>() < 1 || value.get<long long>() > 1000000000)
-        throw std::invalid_argument(key + ": expected a whole number from 1 to 1000000000, got " + value.dump());
+        throw std::invalid_argument(key + ": expected a whole number from 1 to 1000000000, got " + json_excerpt(value));
     return static_cast<long>(value.get<long long>());
 }
 
@@ -53,46 +54,67 @@ IngestOptions parse_import_options(const std::string& text) {
     IngestOptions options;
     nlohmann::json doc;
     try {
-        doc = nlohmann::json::parse(text);
+        doc = parse_json_input(text, "JSON");
     } catch (const nlohmann::json::exception& e) {
-        throw std::invalid_argument(std::string("not JSON: ") + e.what());
+        throw std::invalid_argument("not JSON: " + json_error_reason(e));
     }
-    if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + doc.dump());
+    if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + json_excerpt(doc));
     for (const auto& [key, value] : doc.items()) {
         if (key == "up") {
             if (!value.is_string() || !parse_up_setting(value.get<std::string>(), options.up))
-                throw std::invalid_argument("up: expected \"auto\", \"y\" or \"z\", got " + value.dump());
+                throw std::invalid_argument("up: expected \"auto\", \"y\" or \"z\", got " + json_excerpt(value));
         } else if (key == "replace") {
-            if (!value.is_boolean()) throw std::invalid_argument("replace: expected true or false, got " + value.dump());
+            if (!value.is_boolean())
+                throw std::invalid_argument("replace: expected true or false, got " + json_excerpt(value));
             options.replace = value.get<bool>();
         } else if (key == "roles") {
             if (!value.is_object())
-                throw std::invalid_argument("roles: expected an object {\"role\": \"joint name\"}, got " + value.dump());
-            options.roles = parse_role_overrides(value.dump());
+                throw std::invalid_argument("roles: expected an object {\"role\": \"joint name\"}, got " +
+                                            json_excerpt(value));
+            // Bounded in depth by parse_json_input above, so dump() cannot recurse far.
+            options.roles = read_role_overrides(value.dump());
         } else if (key == "name") {
             if (!value.is_string() || value.get<std::string>().empty())
-                throw std::invalid_argument("name: expected a non-empty string, got " + value.dump());
+                throw std::invalid_argument("name: expected a non-empty string, got " + json_excerpt(value));
             options.name = value.get<std::string>();
         } else if (key == "max_joints") {
             options.limits.max_joints = parse_limit(key, value);
         } else if (key == "max_depth") {
             options.limits.max_depth = parse_limit(key, value);
         } else {
-            throw std::invalid_argument("unknown option '" + key +
-                                        "' (expected up, replace, roles, name, max_joints or max_depth)");
+            throw std::invalid_argument("unknown option " + quoted_excerpt(key) +
+                                        " (expected up, replace, roles, name, max_joints or max_depth)");
         }
     }
     return options;
 }
 
-// bvh_import(path [, options_json]): the new clip's id, NULL when the content
-// is already imported.
+// A read-only connection (mode=ro, a read-only file) can write nothing, so
+// the file is not even opened: bvh_import must not become a way to read
+// files through a connection that was meant only to read the database.
+bool read_only(sqlite3* db) { return sqlite3_db_readonly(db, "main") == 1; }
+
+const char* const kReadOnly =
+    ": the database is read-only (opened with mode=ro, or a file it cannot write)";
+
+void result_import(sqlite3_context* ctx, const IngestResult& result) {
+    if (result.imported)
+        sqlite3_result_int64(ctx, result.clip_id);
+    else
+        sqlite3_result_null(ctx);
+}
+
+// bvh_import(path [, options_json]) imports a file; bvh_import(blob [,
+// options_json]) the BVH text a BLOB holds (readfile(), an upload), which
+// needs "name" in the options. The new clip's id, NULL when the content is
+// already imported.
 void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
-    if (sqlite3_value_type(argv[0]) == SQLITE_NULL) {
+    sqlite3* db = sqlite3_context_db_handle(ctx);
+    const int type = sqlite3_value_type(argv[0]);
+    if (type == SQLITE_NULL) {
         result_error(ctx, "bvh_import: path is NULL");
         return;
     }
-    const std::string path = text_argument(argv[0]);
     IngestOptions options;
     if (argc > 1 && sqlite3_value_type(argv[1]) != SQLITE_NULL) {
         try {
@@ -102,21 +124,43 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
             return;
         }
     }
-#ifdef POSESKETCH_NO_FILE_ACCESS
-    (void)options;
-    result_error(ctx, "bvh_import: this build of posesketch has no file access");
-#else
-    if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
+    if (read_only(db)) {
+        result_error(ctx, std::string("bvh_import") + kReadOnly + "; no file was opened");
+        return;
+    }
+    if (inside_a_writing_statement(db)) {
         result_error(ctx, std::string("bvh_import") + kCallFromSelect);
         return;
     }
+    if (type == SQLITE_BLOB) {
+        if (options.name.empty()) {
+            result_error(ctx, "bvh_import: BVH text given as a BLOB needs a clip name: bvh_import(data, '{\"name\": "
+                              "\"walk\"}')");
+            return;
+        }
+        const auto* data = static_cast<const char*>(sqlite3_value_blob(argv[0]));
+        const std::string_view bvh(data ? data : "", static_cast<std::size_t>(sqlite3_value_bytes(argv[0])));
+        try {
+            Ingester ingester(db);
+            result_import(ctx, ingester.ingest_bytes(bvh, options));
+        } catch (const std::exception& e) {
+            result_error(ctx, e.what());
+        }
+        return;
+    }
+    const std::string path = text_argument(argv[0]);
+    // SQLite text may hold a NUL, which would end the path early for open().
+    if (path.find('\0') != std::string::npos) {
+        result_error(ctx, "bvh_import: the path holds a NUL byte (at byte " + std::to_string(path.find('\0')) + ")");
+        return;
+    }
+#ifdef POSESKETCH_NO_FILE_ACCESS
+    result_error(ctx, "bvh_import: this build of posesketch has no file access; pass the BVH text as a BLOB: "
+                      "bvh_import(data, '{\"name\": \"walk\"}')");
+#else
     try {
-        Ingester ingester(sqlite3_context_db_handle(ctx));
-        const IngestResult result = ingester.ingest_file(path, options);
-        if (result.imported)
-            sqlite3_result_int64(ctx, result.clip_id);
-        else
-            sqlite3_result_null(ctx);
+        Ingester ingester(db);
+        result_import(ctx, ingester.ingest_file(path, options));
     } catch (const std::exception& e) {
         result_error(ctx, e.what());
     }
@@ -126,6 +170,10 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
 // posesketch_reindex(json): the number of frames re-indexed.
 void reindex_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
     const std::string changes = sqlite3_value_type(argv[0]) == SQLITE_NULL ? "{}" : text_argument(argv[0]);
+    if (read_only(sqlite3_context_db_handle(ctx))) {
+        result_error(ctx, std::string("posesketch_reindex") + kReadOnly);
+        return;
+    }
     if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
         result_error(ctx, std::string("posesketch_reindex") + kCallFromSelect);
         return;
