@@ -13,6 +13,25 @@ namespace {
 // is, and a writer adds the table.
 constexpr int kUpgradableVersion = 3;
 
+// The text between "-- begin: NAME" and "-- end: NAME" in sql/schema.sql,
+// so that a section added to an older database is the very text a new one
+// runs.
+std::string schema_section(const std::string& name) {
+    const std::string schema = kSchemaSql;
+    const std::string begin = "-- begin: " + name + "\n", end = "-- end: " + name + "\n";
+    const std::size_t from = schema.find(begin), to = schema.find(end);
+    if (from == std::string::npos || to == std::string::npos || to < from)
+        throw SchemaError("schema.sql has no section '" + name + "'");
+    return schema.substr(from + begin.size(), to - from - begin.size());
+}
+
+bool has_index_stamp(sqlite3* db) {
+    Statement query(db, "SELECT 1 FROM posesketch_meta WHERE key = 'index_stamp'");
+    const bool found = query.step();
+    query.reset();
+    return found;
+}
+
 // The stored schema_version, -1 when it is not an integer.
 std::int64_t stored_version(sqlite3* db) {
     Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'");
@@ -106,6 +125,19 @@ void ensure_schema(sqlite3* db) {
     }
     check_schema(db);
     if (stored_version(db) == kUpgradableVersion) upgrade_from_version_3(db);
+    ensure_index_stamp(db);
+}
+
+void ensure_index_stamp(sqlite3* db) {
+    if (has_index_stamp(db)) return;
+    try {
+        // Under the write lock and checked again, as the upgrade above.
+        Transaction transaction(db, "posesketch_schema");
+        if (!has_index_stamp(db)) exec_sql(db, schema_section("index stamp").c_str());
+        transaction.commit();
+    } catch (const SqliteError& e) {
+        throw SchemaError(std::string("cannot add the index stamp to the posesketch schema: ") + e.what());
+    }
 }
 
 std::string read_index_config_json(sqlite3* db) {
