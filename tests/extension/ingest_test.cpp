@@ -5,6 +5,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -407,6 +408,74 @@ TEST_F(IngestTest, MinimumSegmentDurationDropsShortRuns) {
     import(clip("long.bvh", spec));
     EXPECT_GT(db_->number("SELECT count(*) FROM segments"), 0);
     EXPECT_EQ(db_->number("SELECT count(*) FROM segments WHERE end_frame - start_frame + 1 < 6"), 0);
+}
+
+// The writer holds a clip's segments back and writes them sorted, in
+// batches of 4096 and 32 rows a statement: a clip of many thousands of
+// segments, most batches full and the last ones not, still stores exactly
+// the maximal runs of equal keys that its frame_keys rows make, each with one
+// direction blob of 4 bytes a frame (worked out here from frame_keys alone).
+TEST_F(IngestTest, SegmentsOfALongClipAreTheRunsOfItsFrameKeys) {
+    ensure_schema(db_->get());
+    IndexConfig config;
+    for (auto& part : config.cells)
+        for (BoneCells& bone : part) bone = {10.0, 10.0};  // small cells: a new key every few frames
+    write_index_config(db_->get(), config);
+    ClipSpec spec;
+    spec.frames = 6000;
+    spec.motion = 2.0;
+    import(clip("long.bvh", spec));
+
+    std::string expected;
+    long runs = 0;
+    for (int part = 0; part < kPartCount; ++part) {
+        const char* column[] = {"right_arm", "left_arm", "right_leg", "left_leg", "torso"};
+        sqlite3_stmt* stmt = nullptr;
+        sqlite3_prepare_v2(db_->get(), (std::string("SELECT frame, ") + column[part] + " FROM frame_keys ORDER BY frame").c_str(),
+                           -1, &stmt, nullptr);
+        long start = 0, last = -1;
+        long long key = -1;
+        std::vector<std::string> rows;
+        const auto close_run = [&] {
+            if (last < 0) return;
+            rows.push_back(std::to_string(part) + "|" + std::to_string(key) + "|1|" + std::to_string(start) + "|" +
+                           std::to_string(last) + "|" + std::to_string(4 * (last - start + 1)));
+        };
+        while (sqlite3_step(stmt) == SQLITE_ROW) {
+            const long frame = sqlite3_column_int64(stmt, 0);
+            const long long k = sqlite3_column_int64(stmt, 1);
+            if (last < 0 || k != key) {
+                close_run();
+                start = frame;
+                key = k;
+            }
+            last = frame;
+        }
+        close_run();
+        sqlite3_finalize(stmt);
+        std::sort(rows.begin(), rows.end(), [](const std::string& a, const std::string& b) {
+            // part|key|clip|start: numeric order of key, then of start
+            const auto field = [](const std::string& r, int i) {
+                std::size_t at = 0;
+                for (int n = 0; n < i; ++n) at = r.find('|', at) + 1;
+                return std::atoll(r.c_str() + at);
+            };
+            return std::make_pair(field(a, 1), field(a, 3)) < std::make_pair(field(b, 1), field(b, 3));
+        });
+        for (const std::string& r : rows) expected += r + "\n";
+        runs += static_cast<long>(rows.size());
+    }
+    EXPECT_GT(runs, 2 * 4096 + 32) << "the clip should fill two batches and then some";
+    EXPECT_NE(runs % 32, 0) << "the last statement should be short";
+    // Compared line by line: a diff of the whole text would take minutes to print.
+    const std::string stored = db_->rows("SELECT part, key, clip_id, start_frame, end_frame, length(directions) "
+                                         "FROM segments ORDER BY part, key, clip_id, start_frame");
+    std::size_t at = 0;
+    while (at < stored.size() && at < expected.size() && stored[at] == expected[at]) ++at;
+    const std::size_t line = stored.rfind('\n', at) == std::string::npos ? 0 : stored.rfind('\n', at) + 1;
+    EXPECT_EQ(stored.size(), expected.size());
+    EXPECT_EQ(stored.substr(line, stored.find('\n', line) - line), expected.substr(line, expected.find('\n', line) - line))
+        << "first difference, at byte " << at;
 }
 
 // A parser thread feeding the writer through a ClipQueue leaves the same
