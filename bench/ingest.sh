@@ -2,15 +2,17 @@
 # Ingest benchmark, one command, one table (docs/ingest-bench.md explains it):
 #  - end to end: posesketch-load into a fresh database in /tmp (read, kinematics,
 #    index, write), frames/s and MB/s, for the shared corpus with --jobs 1 and 2
-#    and for one large file made here by repeating a 31-joint CMU clip;
-#  - peak memory (max RSS) for the large file and one 4x smaller;
+#    and for two files made here by repeating a 31-joint CMU clip, 60 MB and
+#    200 MB (LARGE_MB);
+#  - peak memory (max RSS) for both files;
 #  - the baseline: three.js's BVHLoader.parse on the same files under node;
-#  - the index's own cost per frame, stage by stage, in memory;
+#  - where the time goes: the pipeline's stages in memory (parse, kinematics,
+#    index), and the writes statement by statement (bench/ingest_writes.cpp);
 #  - database bytes per frame against the BVH text.
 #
 # Settings (environment): BUILD_DIR (build), REPEAT (3: runs per end-to-end case,
 # median reported), THREE_REPEAT (3: three.js corpus runs), THREE_LARGE_REPEAT
-# (1: three.js large-file runs; each takes minutes), LARGE_MB (200),
+# (1: three.js large-file runs; each takes minutes), LARGE_MB (200), MID_MB (60),
 # BENCH_TMP (/tmp/posesketch-bench-ingest), THREE_DIR (/tmp/posesketch-bench-node),
 # POSESKETCH_SHARED_DIR (../shared).
 set -euo pipefail
@@ -21,6 +23,7 @@ REPEAT=${REPEAT:-3}
 THREE_REPEAT=${THREE_REPEAT:-3}
 THREE_LARGE_REPEAT=${THREE_LARGE_REPEAT:-1}
 LARGE_MB=${LARGE_MB:-200}
+MID_MB=${MID_MB:-60}
 TMP=${BENCH_TMP:-/tmp/posesketch-bench-ingest}
 THREE_DIR=${THREE_DIR:-/tmp/posesketch-bench-node}
 THREE_VERSION=${THREE_VERSION:-0.187.0}
@@ -29,6 +32,7 @@ CORPUS=$SHARED/data/bvh
 LARGE_SOURCE=$CORPUS/cmu-mb/02_01.bvh
 LOADER=$BUILD_DIR/posesketch-load
 STAGES=$BUILD_DIR/posesketch-bench-ingest-stages
+WRITES=$BUILD_DIR/posesketch-bench-ingest-writes
 
 say() { printf '%s\n' "$*" >&2; }
 die() { say "bench/ingest.sh: $*"; exit 1; }
@@ -47,8 +51,8 @@ if ((${#extra[@]})); then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${extra[@]}" >/dev/null
 fi
-say "bench: building posesketch-load and posesketch-bench-ingest-stages in $BUILD_DIR"
-BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-ingest-stages \
+say "bench: building posesketch-load and the stage benches in $BUILD_DIR"
+BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-ingest-stages posesketch-bench-ingest-writes \
   >"$TMP/build.log" 2>&1 || { tail -n 30 "$TMP/build.log" >&2; die "build failed"; }
 if [[ $(node -p "try{require('$THREE_DIR/node_modules/three/package.json').version}catch(e){''}") != "$THREE_VERSION" ]]; then
   say "bench: npm install three@$THREE_VERSION into $THREE_DIR"
@@ -63,12 +67,15 @@ mapfile -t CORPUS_FILES < <(find "$CORPUS" -name '*.bvh' | LC_ALL=C sort)
 mapfile -t CMU31_FILES < <(find "$CORPUS/cmu-mb" "$CORPUS/cmu-3dsmax" "$CORPUS/xia-style" \
   "$CORPUS/cmu-daz/16_01.bvh" "$CORPUS/cmu-daz/16_02.bvh" -name '*.bvh' | LC_ALL=C sort)
 LARGE=$TMP/large-02_01.bvh
-QUARTER=$TMP/quarter-02_01.bvh
-large_bytes=$((LARGE_MB * 1000000))
-if [[ ! -f $LARGE || $(stat -c %s "$LARGE") -lt $large_bytes ]]; then
-  python3 bench/ingest_make_large.py "$LARGE_SOURCE" "$LARGE" "$large_bytes" >&2
-  python3 bench/ingest_make_large.py "$LARGE_SOURCE" "$QUARTER" "$((large_bytes / 4))" >&2
-fi
+MID=$TMP/mid-02_01.bvh
+make_file() {  # path MB: made once, again when its size asked for changes
+  local bytes=$(($2 * 1000000))
+  if [[ ! -f $1 || $(stat -c %s "$1") -lt $bytes || $(stat -c %s "$1") -gt $((bytes + 100000)) ]]; then
+    python3 bench/ingest_make_large.py "$LARGE_SOURCE" "$1" "$bytes" >&2
+  fi
+}
+make_file "$LARGE" "$LARGE_MB"
+make_file "$MID" "$MID_MB"
 
 median() { sort -g | awk '{v[NR]=$1} END {if (NR % 2) print v[(NR+1)/2]; else print (v[NR/2]+v[NR/2+1])/2}'; }
 bytes_of() { cat "$@" | wc -c; }
@@ -109,23 +116,31 @@ three_case() {
 say "bench: corpus, --jobs 1 ($REPEAT runs)"; out=$(load_case 1 "${CORPUS_FILES[@]}"); read -r c1_s c1_cpu c1_rss c_frames c_db <<<"$out"
 say "bench: corpus, --jobs 2";                out=$(load_case 2 "${CORPUS_FILES[@]}"); read -r c2_s c2_cpu c2_rss _ _ <<<"$out"
 say "bench: 31-joint clips, --jobs 1";        out=$(load_case 1 "${CMU31_FILES[@]}"); read -r m_s m_cpu m_rss m_frames m_db <<<"$out"
-say "bench: large file, --jobs 1";            out=$(load_case 1 "$LARGE"); read -r l1_s l1_cpu l1_rss l_frames l_db <<<"$out"
-say "bench: large file, --jobs 2";            out=$(load_case 2 "$LARGE"); read -r l2_s l2_cpu l2_rss _ _ <<<"$out"
-say "bench: quarter file, --jobs 1";          out=$(load_case 1 "$QUARTER"); read -r q_s q_cpu q_rss q_frames _ <<<"$out"
+say "bench: ${MID_MB} MB file, --jobs 1";        out=$(load_case 1 "$MID"); read -r d1_s d1_cpu d1_rss d_frames d_db <<<"$out"
+say "bench: ${MID_MB} MB file, --jobs 2";        out=$(load_case 2 "$MID"); read -r d2_s d2_cpu d2_rss _ _ <<<"$out"
+say "bench: ${LARGE_MB} MB file, --jobs 1";       out=$(load_case 1 "$LARGE"); read -r l1_s l1_cpu l1_rss l_frames l_db <<<"$out"
+say "bench: ${LARGE_MB} MB file, --jobs 2";       out=$(load_case 2 "$LARGE"); read -r l2_s l2_cpu l2_rss _ _ <<<"$out"
 say "bench: three.js, corpus ($THREE_REPEAT runs)"
 out=$(three_case "$THREE_REPEAT" "${CORPUS_FILES[@]}"); read -r tc_s tc_cpu tc_frames _ three_version <<<"$out"
 say "bench: three.js, 31-joint clips"
 out=$(three_case "$THREE_REPEAT" "${CMU31_FILES[@]}"); read -r tm_s tm_cpu tm_frames _ _ <<<"$out"
-say "bench: three.js, large file ($THREE_LARGE_REPEAT run(s); minutes)"
+say "bench: three.js, ${MID_MB} MB file ($THREE_REPEAT runs)"
+out=$(three_case "$THREE_REPEAT" "$MID"); read -r td_s td_cpu td_frames _ _ <<<"$out"
+say "bench: three.js, ${LARGE_MB} MB file ($THREE_LARGE_REPEAT run(s); minutes)"
 out=$(three_case "$THREE_LARGE_REPEAT" "$LARGE"); read -r tl_s tl_cpu tl_frames _ _ <<<"$out"
 say "bench: stages in memory"
 "$STAGES" --repeat 5 "$CORPUS" >"$TMP/stages-corpus.txt"
 "$STAGES" --repeat 5 "${CMU31_FILES[@]}" >"$TMP/stages-cmu31.txt"
+"$STAGES" --repeat 3 "$MID" >"$TMP/stages-mid.txt"
+say "bench: writes, statement by statement"
+"$WRITES" --repeat "$REPEAT" "$TMP/writes.db" "$MID" >"$TMP/writes-mid.txt"
+"$WRITES" --repeat "$REPEAT" "$TMP/writes.db" "${CORPUS_FILES[@]}" >"$TMP/writes-corpus.txt"
+rm -f "$TMP/writes.db" "$TMP/writes.db-wal" "$TMP/writes.db-shm"
 
 c_bytes=$(bytes_of "${CORPUS_FILES[@]}")
 m_bytes=$(bytes_of "${CMU31_FILES[@]}")
 l_bytes=$(stat -c %s "$LARGE")
-q_bytes=$(stat -c %s "$QUARTER")
+d_bytes=$(stat -c %s "$MID")
 
 # ---- report --------------------------------------------------------------------
 row() {  # label wall_seconds cpu_seconds frames bytes rss_kb
@@ -148,21 +163,31 @@ row "corpus, posesketch-load --jobs 2"        "$c2_s" "$c2_cpu" "$c_frames" "$c_
 row "corpus, three.js parse"                  "$tc_s" "$tc_cpu" "$tc_frames" "$c_bytes" "-"
 row "31-joint clips, posesketch-load --jobs 1" "$m_s" "$m_cpu" "$m_frames" "$m_bytes" "$m_rss"
 row "31-joint clips, three.js parse"          "$tm_s" "$tm_cpu" "$tm_frames" "$m_bytes" "-"
-row "large file, posesketch-load --jobs 1"    "$l1_s" "$l1_cpu" "$l_frames" "$l_bytes" "$l1_rss"
-row "large file, posesketch-load --jobs 2"    "$l2_s" "$l2_cpu" "$l_frames" "$l_bytes" "$l2_rss"
-row "large file, three.js parse"              "$tl_s" "$tl_cpu" "$tl_frames" "$l_bytes" "-"
-row "quarter file, posesketch-load --jobs 1" "$q_s" "$q_cpu" "$q_frames" "$q_bytes" "$q_rss"
+row "${MID_MB} MB file, posesketch-load --jobs 1"    "$d1_s" "$d1_cpu" "$d_frames" "$d_bytes" "$d1_rss"
+row "${MID_MB} MB file, posesketch-load --jobs 2"    "$d2_s" "$d2_cpu" "$d_frames" "$d_bytes" "$d2_rss"
+row "${MID_MB} MB file, three.js parse"              "$td_s" "$td_cpu" "$td_frames" "$d_bytes" "-"
+row "${LARGE_MB} MB file, posesketch-load --jobs 1"   "$l1_s" "$l1_cpu" "$l_frames" "$l_bytes" "$l1_rss"
+row "${LARGE_MB} MB file, posesketch-load --jobs 2"   "$l2_s" "$l2_cpu" "$l_frames" "$l_bytes" "$l2_rss"
+row "${LARGE_MB} MB file, three.js parse"             "$tl_s" "$tl_cpu" "$tl_frames" "$l_bytes" "-"
 echo
 echo "  end to end over three.js parse alone, frames/s (goal >= 20x), --jobs 1:"
-echo "    large file $(ratio "$tl_s" "$l1_s")x (CPU $(ratio "$tl_cpu" "$l1_cpu")x), 31-joint clips $(ratio "$tm_s" "$m_s")x" \
-     "(CPU $(ratio "$tm_cpu" "$m_cpu")x), corpus $(ratio "$tc_s" "$c1_s")x (CPU $(ratio "$tc_cpu" "$c1_cpu")x)"
-echo "  31-joint frames/s end to end (goal >= 100000), --jobs 1: large file $(fps "$l_frames" "$l1_s")" \
-     "($(fps "$l_frames" "$l1_cpu") per CPU-s), 31-joint clips $(fps "$m_frames" "$m_s") ($(fps "$m_frames" "$m_cpu") per CPU-s)"
-echo "  peak memory: large file $((l1_rss / 1024)) MB, quarter-size file $((q_rss / 1024)) MB ($(ratio "$l_bytes" "$q_bytes")x the bytes)"
+echo "    ${MID_MB} MB file $(ratio "$td_s" "$d1_s")x (CPU $(ratio "$td_cpu" "$d1_cpu")x), ${LARGE_MB} MB file $(ratio "$tl_s" "$l1_s")x" \
+     "(CPU $(ratio "$tl_cpu" "$l1_cpu")x), 31-joint clips $(ratio "$tm_s" "$m_s")x (CPU $(ratio "$tm_cpu" "$m_cpu")x)," \
+     "corpus $(ratio "$tc_s" "$c1_s")x (CPU $(ratio "$tc_cpu" "$c1_cpu")x)"
+echo "  31-joint frames/s end to end (goal >= 100000), --jobs 1: ${MID_MB} MB file $(fps "$d_frames" "$d1_s")" \
+     "($(fps "$d_frames" "$d1_cpu") per CPU-s), ${LARGE_MB} MB file $(fps "$l_frames" "$l1_s") ($(fps "$l_frames" "$l1_cpu") per CPU-s)," \
+     "31-joint clips $(fps "$m_frames" "$m_s") ($(fps "$m_frames" "$m_cpu") per CPU-s)"
+echo "  peak memory: ${LARGE_MB} MB file $((l1_rss / 1024)) MB, ${MID_MB} MB file $((d1_rss / 1024)) MB ($(ratio "$l_bytes" "$d_bytes")x the bytes)"
 echo "  database bytes/frame (BVH text bytes/frame): corpus $(ratio "$c_db" "$c_frames") ($(ratio "$c_bytes" "$c_frames")),"\
-     "large file $(ratio "$l_db" "$l_frames") ($(ratio "$l_bytes" "$l_frames"))"
+     "${LARGE_MB} MB file $(ratio "$l_db" "$l_frames") ($(ratio "$l_bytes" "$l_frames"))"
 echo
-echo "  in memory, per stage (bench/ingest_stages.cpp), corpus:"
+echo "  where the time goes, ${MID_MB} MB file: the pipeline in memory (bench/ingest_stages.cpp)"
+sed 's/^/  /' "$TMP/stages-mid.txt"
+echo "  and the import on one thread, statement by statement (bench/ingest_writes.cpp)"
+sed 's/^/  /' "$TMP/writes-mid.txt"
+echo
+echo "  corpus, the same two:"
 sed 's/^/  /' "$TMP/stages-corpus.txt"
-echo "  31-joint clips:"
+sed 's/^/  /' "$TMP/writes-corpus.txt"
+echo "  31-joint clips, in memory:"
 sed 's/^/  /' "$TMP/stages-cmu31.txt"

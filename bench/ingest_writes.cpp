@@ -105,7 +105,7 @@ struct StatementTimer {
 struct Run {
     std::array<Elapsed, kBucketCount> elapsed{};
     double cpu = 0.0, wall = 0.0;
-    long frames = 0, segments = 0, clips = 0;
+    long frames = 0, segments = 0, clips = 0, failed = 0;
 };
 
 Run run_once(const std::string& db_path, const std::vector<std::string>& files) {
@@ -124,10 +124,14 @@ Run run_once(const std::string& db_path, const std::vector<std::string>& files) 
         sqlite3_wal_hook(db, &StatementTimer::on_commit, &timer);
         IngestOptions options;
         for (const std::string& f : files) {
-            const IngestResult result = ingester.ingest_file(f, options);
-            if (result.imported) {
-                ++run.clips;
-                run.frames += result.frame_count;
+            try {
+                const IngestResult result = ingester.ingest_file(f, options);
+                if (result.imported) {
+                    ++run.clips;
+                    run.frames += result.frame_count;
+                }
+            } catch (const IngestError& e) {
+                ++run.failed;  // as posesketch-load, the others still import
             }
         }
         sqlite3_trace_v2(db, 0, nullptr, nullptr);
@@ -196,8 +200,9 @@ int main(int argc, char** argv) {
             total_wall.push_back(run.wall * 1e9 / run.frames);
             last = run;
         }
-        std::printf("%ld clips, %ld frames, %ld segments, one thread, %d runs; ns per frame, medians:\n", last.clips,
-                    last.frames, last.segments, repeat);
+        std::printf("%ld clips (%ld files failed), %ld frames, %ld segments, one thread, %d runs; ns per frame, "
+                    "medians:\n",
+                    last.clips, last.failed, last.frames, last.segments, repeat);
         std::printf("  %-34s %9s %9s\n", "stage", "wall", "times");
         for (int b = 0; b < kBucketCount; ++b)
             std::printf("  %-34s %9.1f %9ld\n", kBucketNames[b], median(wall_ns[b]), last.elapsed[b].count);
