@@ -45,7 +45,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 # --- core: pure C++ (BVH, kinematics, features, keys, search); no SQLite ----
-file(GLOB POSESKETCH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
+# One folder per stage (core/bvh, core/features, core/index, core/query, ...);
+# core/ is the include root, so that every include names its stage:
+# #include "index/segment_index.h".
+file(GLOB POSESKETCH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*/*.cpp)
 add_library(posesketch_core STATIC ${POSESKETCH_CORE_SOURCES})
 target_include_directories(posesketch_core PUBLIC ${CMAKE_SOURCE_DIR}/core)
 # Hidden in posesketch.so too: calls inside it need no PLT, and it exports only its entry point.
@@ -59,7 +62,7 @@ if(POSESKETCH_NO_FILE_ACCESS)
   target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)
 endif()
 # The version, from project() above: version() and every --version read it.
-configure_file(${CMAKE_SOURCE_DIR}/core/project_version.h.in
+configure_file(${CMAKE_SOURCE_DIR}/core/base/project_version.h.in
                ${CMAKE_BINARY_DIR}/generated/project_version.h @ONLY)
 target_include_directories(posesketch_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
@@ -162,7 +165,10 @@ if(POSESKETCH_TESTS)
       POSESKETCH_SHARED_DIR="${POSESKETCH_SHARED_DIR}"
       POSESKETCH_BUILD_DIR="${CMAKE_BINARY_DIR}"
       POSESKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  file(GLOB POSESKETCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*/*_test.cpp)
+  # tests/<group>/<module>_test.cpp, and the core's by stage as core/ is:
+  # tests/core/<stage>/<module>_test.cpp. A test is named <group>.<Suite>.<Case>.
+  file(GLOB POSESKETCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*/*_test.cpp
+       ${CMAKE_SOURCE_DIR}/tests/core/*/*_test.cpp)
   if(NOT POSESKETCH_BENCH)
     # tests/bench tests the benchmarks' own code, which is built only with them.
     list(FILTER POSESKETCH_TEST_SOURCES EXCLUDE REGEX "/tests/bench/")
@@ -177,8 +183,8 @@ if(POSESKETCH_TESTS)
   target_link_libraries(posesketch_test_support PUBLIC posesketch_sqlite GTest::gtest tinyxml2::tinyxml2)
   foreach(test_source ${POSESKETCH_TEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)
-    get_filename_component(test_dir ${test_source} DIRECTORY)
-    get_filename_component(test_group ${test_dir} NAME)
+    file(RELATIVE_PATH test_path ${CMAKE_SOURCE_DIR}/tests ${test_source})
+    string(REGEX REPLACE "/.*" "" test_group ${test_path})
     add_executable(${test_name} ${test_source})
     target_link_libraries(${test_name} PRIVATE posesketch_test_support GTest::gtest_main)
     gtest_discover_tests(${test_name} TEST_PREFIX "${test_group}." DISCOVERY_TIMEOUT 60

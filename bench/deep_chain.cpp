@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "bvh_reader.h"
-#include "byte_source.h"
-#include "clip_pipeline.h"
-#include "rig_mapping.h"
+#include "base/byte_source.h"
+#include "bvh/bvh_reader.h"
+#include "ingest/clip_pipeline.h"
+#include "rig/rig_mapping.h"
 
 namespace {
 

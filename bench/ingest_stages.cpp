@@ -22,16 +22,16 @@
 #include <string>
 #include <vector>
 
-#include "body_frame.h"
-#include "bvh_reader.h"
-#include "byte_source.h"
-#include "clip_pipeline.h"
-#include "index_config.h"
-#include "kinematics.h"
-#include "part_keys.h"
-#include "rig_mapping.h"
-#include "segments.h"
-#include "sha256.h"
+#include "base/byte_source.h"
+#include "base/sha256.h"
+#include "bvh/bvh_reader.h"
+#include "features/body_frame.h"
+#include "features/index_config.h"
+#include "features/kinematics.h"
+#include "features/part_keys.h"
+#include "features/segments.h"
+#include "ingest/clip_pipeline.h"
+#include "rig/rig_mapping.h"
 
 namespace {
 

@@ -8,10 +8,10 @@
 #include <system_error>
 #include <vector>
 
-#include "bvh_writer.h"
+#include "base/version.h"
+#include "bvh/bvh_writer.h"
 #include "demo_motions.h"
 #include "demo_rig.h"
-#include "version.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 // way every bone points.
 #pragma once
 
-#include "skeleton.h"
+#include "bvh/skeleton.h"
 
 namespace posesketch::demo {
 

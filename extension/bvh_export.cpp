@@ -3,10 +3,11 @@
 #include <memory>
 #include <sstream>
 
-#include "bvh_writer.h"
+#include "bvh/bvh_writer.h"
 #include "database.h"
-#include "frame_encoding.h"
-#include "function_arguments.h"
+#include "features/frame_encoding.h"
+#include "sql_text.h"
+#include "sql_translation.h"
 #include "statement.h"
 #include "stored_clip.h"
 
@@ -26,7 +27,7 @@ long write_clip_bvh(sqlite3* db, const StoredClip& clip, const std::optional<Fra
     }
     const long count = last - first + 1;
     write_bvh_header(out, clip.skeleton, count, clip.frame_time);
-    Statement frames(db, "SELECT frame, channels FROM frames WHERE clip_id = ? AND frame BETWEEN ? AND ? ORDER BY frame");
+    Statement frames(db, sql::kFramesOfClipBetween);
     frames.bind(1, clip_id).bind(2, static_cast<std::int64_t>(first)).bind(3, static_cast<std::int64_t>(last));
     long expected = first;
     while (frames.step()) {

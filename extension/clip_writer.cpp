@@ -2,21 +2,14 @@
 
 #include <cstring>
 
-#include "frame_encoding.h"
+#include "features/frame_encoding.h"
+#include "sql_text.h"
 
 namespace posesketch {
 
 namespace {
 
 constexpr long kProgressEveryFrames = 4096;
-
-// OR FAIL: a row that breaks a constraint stops the statement without undoing
-// its earlier rows, which spares SQLite a statement journal (a copy of every
-// page each INSERT touches); the whole clip is rolled back on any error anyway.
-const char* const kInsertFrame = "INSERT OR FAIL INTO frames(clip_id, frame, channels) VALUES ";
-const char* const kInsertVectors = "INSERT OR FAIL INTO frame_vectors(clip_id, frame, vectors) VALUES ";
-const char* const kInsertKeys =
-    "INSERT OR FAIL INTO frame_keys(clip_id, frame, right_arm, left_arm, right_leg, left_leg, torso) VALUES ";
 
 // "prefix (?, ?, ?), (?, ?, ?), ..." with rows groups of columns parameters.
 std::string insert_sql(const char* prefix, int columns, int rows) {
@@ -41,7 +34,7 @@ std::string join_roles(const std::vector<Role>& roles) {
 }  // namespace
 
 Statement prepare_frame_keys_insert(sqlite3* db) {
-    return Statement(db, insert_sql(kInsertKeys, 2 + kPartCount, 1).c_str(), true);
+    return Statement(db, insert_sql(sql::kInsertFrameKeysPrefix, 2 + kPartCount, 1).c_str(), true);
 }
 
 void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t frame,
@@ -52,9 +45,7 @@ void insert_frame_keys(Statement& insert, std::int64_t clip_id, std::int64_t fra
 }
 
 Statement prepare_segment_insert(sqlite3* db) {
-    return Statement(db, "INSERT OR FAIL INTO segments(part, key, clip_id, start_frame, end_frame, directions) "
-                         "VALUES (?, ?, ?, ?, ?, ?)",
-                     true);
+    return Statement(db, sql::kInsertSegment, true);
 }
 
 void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment) {
@@ -71,12 +62,12 @@ void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segm
 
 ClipWriter::ClipWriter(sqlite3* db)
     : db_(db),
-      insert_frame_(db, insert_sql(kInsertFrame, 3, 1).c_str(), true),
-      insert_vectors_(db, insert_sql(kInsertVectors, 3, 1).c_str(), true),
+      insert_frame_(db, insert_sql(sql::kInsertFramesPrefix, 3, 1).c_str(), true),
+      insert_vectors_(db, insert_sql(sql::kInsertFrameVectorsPrefix, 3, 1).c_str(), true),
       insert_keys_(prepare_frame_keys_insert(db)),
-      insert_frames_batch_(db, insert_sql(kInsertFrame, 3, kRowsPerInsert).c_str(), true),
-      insert_vectors_batch_(db, insert_sql(kInsertVectors, 3, kRowsPerInsert).c_str(), true),
-      insert_keys_batch_(db, insert_sql(kInsertKeys, 2 + kPartCount, kRowsPerInsert).c_str(), true),
+      insert_frames_batch_(db, insert_sql(sql::kInsertFramesPrefix, 3, kRowsPerInsert).c_str(), true),
+      insert_vectors_batch_(db, insert_sql(sql::kInsertFrameVectorsPrefix, 3, kRowsPerInsert).c_str(), true),
+      insert_keys_batch_(db, insert_sql(sql::kInsertFrameKeysPrefix, 2 + kPartCount, kRowsPerInsert).c_str(), true),
       insert_segment_(prepare_segment_insert(db)) {}
 
 void ClipWriter::start(const ClipIdentity& identity) {
@@ -92,8 +83,7 @@ void ClipWriter::start(const ClipIdentity& identity) {
 std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const RigMapping& mapping, UpAxis up_axis) {
     const std::string signature = skeleton.signature();
     const char* up = up_axis_name(up_axis);
-    Statement find(db_,
-                   "SELECT skeleton_id FROM skeletons WHERE signature = ? AND up_axis = ? AND role_overrides = ?");
+    Statement find(db_, sql::kFindSkeleton);
     find.bind_text(1, signature).bind_text(2, up).bind_text(3, identity_.role_overrides_json);
     if (find.step()) {
         const std::int64_t id = find.column_int64(0);
@@ -101,15 +91,13 @@ std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const
         return id;
     }
 
-    Statement next_id(db_, "SELECT coalesce(max(skeleton_id), 0) + 1 FROM skeletons");
+    Statement next_id(db_, sql::kNextSkeletonId);
     next_id.step();
     const std::int64_t id = next_id.column_int64(0);
     next_id.reset();
 
     const std::vector<Role> missing = mapping.missing();
-    Statement insert(db_,
-                     "INSERT INTO skeletons(skeleton_id, signature, up_axis, role_overrides, joint_count, "
-                     "channel_count, indexed, missing_roles) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    Statement insert(db_, sql::kInsertSkeleton);
     insert.bind(1, id).bind_text(2, signature).bind_text(3, up).bind_text(4, identity_.role_overrides_json);
     insert.bind(5, static_cast<std::int64_t>(skeleton.joints.size()));
     insert.bind(6, static_cast<std::int64_t>(skeleton.channel_count));
@@ -127,9 +115,7 @@ std::int64_t ClipWriter::find_or_insert_skeleton(const Skeleton& skeleton, const
         const int j = mapping.joint[r];
         if (j >= 0 && static_cast<std::size_t>(j) < roles_of.size()) roles_of[j].push_back(static_cast<Role>(r));
     }
-    Statement joint(db_,
-                    "INSERT INTO joints(skeleton_id, joint_index, name, parent_index, offset_x, offset_y, "
-                    "offset_z, channels, first_channel, role) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Statement joint(db_, sql::kInsertJoint);
     for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
         const Joint& jt = skeleton.joints[j];
         joint.bind(1, id).bind(2, static_cast<std::int64_t>(j));
@@ -240,15 +226,13 @@ void ClipWriter::segment(const Segment& segment) { insert_segment(insert_segment
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();
-    Statement insert(db_,
-                     "INSERT INTO clips(clip_id, name, source_path, sha256, byte_size, frame_count, frame_time, "
-                     "skeleton_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    Statement insert(db_, sql::kInsertClip);
     insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));
     insert.bind(6, static_cast<std::int64_t>(summary.frame_count)).bind(7, frame_time_).bind(8, skeleton_id_);
     insert.run();
     if (!summary.warnings.empty()) {
-        Statement warning(db_, "INSERT INTO clip_warnings(clip_id, seq, kind, line, message) VALUES (?, ?, ?, ?, ?)");
+        Statement warning(db_, sql::kInsertClipWarning);
         for (std::size_t i = 0; i < summary.warnings.size(); ++i) {
             const ClipWarning& w = summary.warnings[i];
             warning.bind(1, identity_.clip_id).bind(2, static_cast<std::int64_t>(i)).bind_text(3, warning_kind_name(w.kind));
@@ -266,25 +250,23 @@ void ClipWriter::end_clip(const ClipSummary& summary) {
 void ClipWriter::delete_clip(std::int64_t clip_id) {
     std::int64_t skeleton = 0;
     {
-        Statement find(db_, "SELECT skeleton_id FROM clips WHERE clip_id = ?");
+        Statement find(db_, sql::kSkeletonOfClip);
         find.bind(1, clip_id);
         if (find.step()) skeleton = find.column_int64(0);
         find.reset();
     }
-    for (const char* sql : {"DELETE FROM frames WHERE clip_id = ?", "DELETE FROM frame_vectors WHERE clip_id = ?",
-                            "DELETE FROM frame_keys WHERE clip_id = ?", "DELETE FROM segments WHERE clip_id = ?",
-                            "DELETE FROM clip_warnings WHERE clip_id = ?", "DELETE FROM clips WHERE clip_id = ?"}) {
+    for (const char* sql : sql::kDeleteClipRows) {
         Statement remove(db_, sql);
         remove.bind(1, clip_id);
         remove.run();
     }
-    Statement used(db_, "SELECT 1 FROM clips WHERE skeleton_id = ? LIMIT 1");
+    Statement used(db_, sql::kSkeletonInUse);
     used.bind(1, skeleton);
     const bool still_used = used.step();
     used.reset();
     // The clip being written may already share it (a replace found at the end).
     if (!still_used && skeleton != skeleton_id_) {
-        for (const char* sql : {"DELETE FROM joints WHERE skeleton_id = ?", "DELETE FROM skeletons WHERE skeleton_id = ?"}) {
+        for (const char* sql : sql::kDeleteSkeletonRows) {
             Statement remove(db_, sql);
             remove.bind(1, skeleton);
             remove.run();

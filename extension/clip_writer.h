@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "clip_queue.h"
-#include "frame_encoding.h"
+#include "features/frame_encoding.h"
+#include "ingest/clip_queue.h"
 #include "sqlite_api.h"
 #include "statement.h"
 

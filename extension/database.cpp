@@ -1,9 +1,10 @@
 #include "database.h"
 
+#include "base/version.h"
 #include "schema_sql.h"
+#include "sql_text.h"
 #include "statement.h"
 #include "transaction.h"
-#include "version.h"
 
 namespace posesketch {
 
@@ -26,7 +27,7 @@ std::string schema_section(const std::string& name) {
 }
 
 bool has_index_stamp(sqlite3* db) {
-    Statement query(db, "SELECT 1 FROM posesketch_meta WHERE key = 'index_stamp'");
+    Statement query(db, sql::kHasIndexStamp);
     const bool found = query.step();
     query.reset();
     return found;
@@ -34,7 +35,7 @@ bool has_index_stamp(sqlite3* db) {
 
 // The stored schema_version, -1 when it is not an integer.
 std::int64_t stored_version(sqlite3* db) {
-    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'");
+    Statement query(db, sql::kReadSchemaVersion);
     if (!query.step()) throw SchemaError("database has posesketch_meta but no schema_version");
     const bool integer = sqlite3_column_type(query.get(), 0) == SQLITE_INTEGER;
     const std::int64_t version = integer ? query.column_int64(0) : -1;
@@ -73,7 +74,7 @@ void upgrade_from_version_3(sqlite3* db) {
 }  // namespace
 
 bool has_schema(sqlite3* db) {
-    Statement query(db, "SELECT 1 FROM main.sqlite_schema WHERE type = 'table' AND name = 'posesketch_meta'");
+    Statement query(db, sql::kHasMetaTable);
     const bool found = query.step();
     query.reset();
     return found;
@@ -81,7 +82,7 @@ bool has_schema(sqlite3* db) {
 
 void check_schema(sqlite3* db) {
     if (!has_schema(db)) throw SchemaError("no posesketch schema in this database (import a clip first)");
-    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'schema_version'");
+    Statement query(db, sql::kReadSchemaVersion);
     if (!query.step()) throw SchemaError("database has posesketch_meta but no schema_version");
     const bool integer = sqlite3_column_type(query.get(), 0) == SQLITE_INTEGER;
     const std::string text = query.column_text(0);
@@ -138,7 +139,7 @@ void ensure_index_stamp(sqlite3* db) {
 
 std::string read_index_config_json(sqlite3* db) {
     if (!has_schema(db)) return IndexConfig{}.to_json();
-    Statement query(db, "SELECT value FROM posesketch_meta WHERE key = 'index_config'");
+    Statement query(db, sql::kReadIndexConfig);
     std::string json = query.step() ? query.column_text(0) : IndexConfig{}.to_json();
     query.reset();
     return json;
@@ -154,7 +155,7 @@ IndexConfig read_index_config(sqlite3* db) {
 }
 
 void write_index_config(sqlite3* db, const IndexConfig& config) {
-    Statement write(db, "INSERT OR REPLACE INTO posesketch_meta(key, value) VALUES ('index_config', ?)");
+    Statement write(db, sql::kWriteIndexConfig);
     write.bind_text(1, config.to_json());
     write.run();
 }

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "index_config.h"
+#include "features/index_config.h"
 #include "sqlite_api.h"
 
 namespace posesketch {

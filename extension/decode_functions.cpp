@@ -3,8 +3,9 @@
 #include <charconv>
 #include <string>
 
-#include "body_frame.h"
-#include "frame_encoding.h"
+#include "features/body_frame.h"
+#include "features/frame_encoding.h"
+#include "sql_translation.h"
 
 namespace posesketch {
 
@@ -35,8 +36,7 @@ int bone_argument(sqlite3_value* value) {
     }
     if (sqlite3_value_type(value) == SQLITE_TEXT) {
         // All of the text, a NUL included: 'torso' || char(0) || 'x' names no bone.
-        const auto* text = reinterpret_cast<const char*>(sqlite3_value_text(value));
-        const std::string name(text ? text : "", static_cast<std::size_t>(sqlite3_value_bytes(value)));
+        const std::string name = *text_argument(value);
         for (int b = 0; b < kBoneCount; ++b)
             if (name == bone_name(static_cast<Bone>(b))) return b;
     }
@@ -54,23 +54,20 @@ void bone_angle(sqlite3_context* ctx, int, sqlite3_value** argv) {
     }
     const int bone = bone_argument(argv[1]);
     if (bone < 0) {
-        sqlite3_result_error(ctx, (std::string(name) + ": bone must be 0..9 or a bone name such as 'right_forearm'").c_str(), -1);
+        result_error(ctx, name, "bone must be 0..9 or a bone name such as 'right_forearm'");
         return;
     }
-    const auto* up_text = reinterpret_cast<const char*>(sqlite3_value_text(argv[2]));
-    const auto up = up_text ? up_axis_from_name(std::string_view(up_text, static_cast<std::size_t>(sqlite3_value_bytes(argv[2]))))
-                            : std::nullopt;
+    const auto up_text = text_argument(argv[2]);
+    const auto up = up_text ? up_axis_from_name(*up_text) : std::nullopt;
     if (!up) {
-        sqlite3_result_error(ctx, (std::string(name) + ": up_axis must be 'y' or 'z'").c_str(), -1);
+        result_error(ctx, name, "up_axis must be 'y' or 'z'");
         return;
     }
-    try {
+    run_function(ctx, name, [&] {
         const BoneFrame frame = decode_vectors(sqlite3_value_blob(argv[0]), sqlite3_value_bytes(argv[0]));
         const BoneAngles angles = compute_angles(frame, *up);
         sqlite3_result_double(ctx, kHorizontal ? angles.horizontal_deg[bone] : angles.vertical_deg[bone]);
-    } catch (const std::exception& e) {
-        sqlite3_result_error(ctx, (std::string(name) + ": " + e.what()).c_str(), -1);
-    }
+    });
 }
 
 // posesketch_frame_values(channels): the raw values of a frames.channels blob
@@ -80,7 +77,7 @@ void frame_values(sqlite3_context* ctx, int, sqlite3_value** argv) {
         sqlite3_result_null(ctx);
         return;
     }
-    try {
+    run_function(ctx, "posesketch_frame_values", [&] {
         const auto values = decode_channels(sqlite3_value_blob(argv[0]), sqlite3_value_bytes(argv[0]));
         std::string json = "[";
         char text[32];
@@ -90,10 +87,8 @@ void frame_values(sqlite3_context* ctx, int, sqlite3_value** argv) {
             json.append(text, written.ptr);
         }
         json += ']';
-        sqlite3_result_text64(ctx, json.data(), json.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
-    } catch (const std::exception& e) {
-        sqlite3_result_error(ctx, (std::string("posesketch_frame_values: ") + e.what()).c_str(), -1);
-    }
+        result_text(ctx, json);
+    });
 }
 
 }  // namespace

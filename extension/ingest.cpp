@@ -2,9 +2,10 @@
 
 #include <filesystem>
 
+#include "base/sha256.h"
 #include "database.h"
-#include "json_input.h"
-#include "sha256.h"
+#include "json/json_input.h"
+#include "sql_text.h"
 #include "transaction.h"
 
 namespace posesketch {
@@ -80,12 +81,7 @@ std::string with_path(const std::string& path, const std::string& message) {
 
 RoleOverrides read_role_overrides(const std::string& json_text) {
     if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return {};
-    nlohmann::json doc;
-    try {
-        doc = parse_json_input(json_text, "role overrides");
-    } catch (const nlohmann::json::exception& e) {
-        throw std::invalid_argument("role overrides: not JSON: " + json_error_reason(e));
-    }
+    const nlohmann::json doc = read_json_input(json_text, "role overrides");
     // parse_role_overrides would quote an unknown role whole, and a key may
     // be of any size: those are refused here, with an excerpt.
     if (doc.is_object())
@@ -125,13 +121,10 @@ Ingester::Ingester(sqlite3* db)
     : db_(db),
       config_((ensure_schema(db), read_index_config(db))),
       writer_(db),
-      find_content_(db, "SELECT clip_id FROM clips WHERE sha256 = ?", true),
-      find_size_(db, "SELECT 1 FROM clips WHERE byte_size = ? LIMIT 1", true),
-      next_clip_id_(db, "SELECT coalesce(max(clip_id), 0) + 1 FROM clips", true),
-      describe_clip_(db,
-                     "SELECT c.name, c.source_path, k.up_axis, k.role_overrides FROM clips AS c "
-                     "JOIN skeletons AS k USING (skeleton_id) WHERE c.clip_id = ?",
-                     true) {}
+      find_content_(db, sql::kClipWithContent, true),
+      find_size_(db, sql::kAnyClipOfByteSize, true),
+      next_clip_id_(db, sql::kNextClipId, true),
+      describe_clip_(db, sql::kDescribeClip, true) {}
 
 ClipOptions Ingester::clip_options(const IngestOptions& options) const {
     ClipOptions clip;
@@ -263,6 +256,9 @@ IngestResult Ingester::ingest_clip(const std::string& path, const std::string& s
     } catch (const BvhError& e) {
         transaction->rollback();
         throw IngestError(e.what());
+    } catch (const std::bad_alloc&) {
+        transaction->rollback();
+        throw;  // SQLITE_NOMEM to SQL (sql_translation.h), not an error of this file
     } catch (const std::exception& e) {
         transaction->rollback();
         throw IngestError(with_path(path, e.what()));

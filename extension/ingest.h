@@ -17,9 +17,9 @@
 #include <string_view>
 #include <vector>
 
-#include "clip_pipeline.h"
-#include "clip_queue.h"
 #include "clip_writer.h"
+#include "ingest/clip_pipeline.h"
+#include "ingest/clip_queue.h"
 #include "sqlite_api.h"
 #include "statement.h"
 

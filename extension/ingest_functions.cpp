@@ -5,28 +5,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/version.h"
 #include "database.h"
 #include "decode_functions.h"
 #include "ingest.h"
-#include "json_input.h"
+#include "json/json_input.h"
 #include "reindex.h"
+#include "ingest/up_axis_detection.h"
+#include "sql_translation.h"
 #include "sqlite_api.h"
-#include "up_axis_detection.h"
-#include "version.h"
 
 namespace posesketch {
 
 namespace {
-
-void result_error(sqlite3_context* ctx, const std::string& message) {
-    sqlite3_result_error(ctx, message.c_str(), static_cast<int>(message.size()));
-}
-
-std::string text_argument(sqlite3_value* value) {
-    const unsigned char* text = sqlite3_value_text(value);
-    return text ? std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_value_bytes(value)))
-                : std::string();
-}
 
 // SQLite opens no transaction or savepoint while a statement that writes is
 // running, so a clip cannot be written from inside INSERT ... SELECT
@@ -38,7 +29,7 @@ bool inside_a_writing_statement(sqlite3* db) {
 }
 
 const char* const kCallFromSelect =
-    ": cannot run inside a statement that writes (INSERT ... SELECT, UPDATE, ...); call it from a SELECT "
+    "cannot run inside a statement that writes (INSERT ... SELECT, UPDATE, ...); call it from a SELECT "
     "and store its result with a statement of its own";
 
 // A limit on the hierarchy (BvhLimits): a whole number from 1 up.
@@ -52,12 +43,7 @@ long parse_limit(const std::string& key, const nlohmann::json& value) {
 //  "max_joints": N, "max_depth": N}
 IngestOptions parse_import_options(const std::string& text) {
     IngestOptions options;
-    nlohmann::json doc;
-    try {
-        doc = parse_json_input(text, "JSON");
-    } catch (const nlohmann::json::exception& e) {
-        throw std::invalid_argument("not JSON: " + json_error_reason(e));
-    }
+    const nlohmann::json doc = read_json_input(text, "the text");
     if (!doc.is_object()) throw std::invalid_argument("expected a JSON object, got " + json_excerpt(doc));
     for (const auto& [key, value] : doc.items()) {
         if (key == "up") {
@@ -95,7 +81,7 @@ IngestOptions parse_import_options(const std::string& text) {
 bool read_only(sqlite3* db) { return sqlite3_db_readonly(db, "main") == 1; }
 
 const char* const kReadOnly =
-    ": the database is read-only (opened with mode=ro, or a file it cannot write)";
+    "the database is read-only (opened with mode=ro, or a file it cannot write)";
 
 void result_import(sqlite3_context* ctx, const IngestResult& result) {
     if (result.imported)
@@ -112,89 +98,81 @@ void bvh_import(sqlite3_context* ctx, int argc, sqlite3_value** argv) {
     sqlite3* db = sqlite3_context_db_handle(ctx);
     const int type = sqlite3_value_type(argv[0]);
     if (type == SQLITE_NULL) {
-        result_error(ctx, "bvh_import: path is NULL");
+        result_error(ctx, "bvh_import", "path is NULL");
         return;
     }
     IngestOptions options;
     if (argc > 1 && sqlite3_value_type(argv[1]) != SQLITE_NULL) {
-        try {
-            options = parse_import_options(text_argument(argv[1]));
-        } catch (const std::exception& e) {
-            result_error(ctx, std::string("bvh_import options: ") + e.what());
-            return;
-        }
+        bool parsed = false;
+        run_function(ctx, "bvh_import options", [&] {
+            options = parse_import_options(*text_argument(argv[1]));
+            parsed = true;
+        });
+        if (!parsed) return;
     }
     if (read_only(db)) {
-        result_error(ctx, std::string("bvh_import") + kReadOnly + "; no file was opened");
+        result_error(ctx, "bvh_import", std::string(kReadOnly) + "; no file was opened");
         return;
     }
     if (inside_a_writing_statement(db)) {
-        result_error(ctx, std::string("bvh_import") + kCallFromSelect);
+        result_error(ctx, "bvh_import", kCallFromSelect);
         return;
     }
     if (type == SQLITE_BLOB) {
         if (options.name.empty()) {
-            result_error(ctx, "bvh_import: BVH text given as a BLOB needs a clip name: bvh_import(data, '{\"name\": "
-                              "\"walk\"}')");
+            result_error(ctx, "bvh_import",
+                         "BVH text given as a BLOB needs a clip name: bvh_import(data, '{\"name\": \"walk\"}')");
             return;
         }
         const auto* data = static_cast<const char*>(sqlite3_value_blob(argv[0]));
         const std::string_view bvh(data ? data : "", static_cast<std::size_t>(sqlite3_value_bytes(argv[0])));
-        try {
+        // An import's errors name the file (or clip) first and stand alone.
+        run_function(ctx, "", [&] {
             Ingester ingester(db);
             result_import(ctx, ingester.ingest_bytes(bvh, options));
-        } catch (const std::exception& e) {
-            result_error(ctx, e.what());
-        }
+        });
         return;
     }
-    const std::string path = text_argument(argv[0]);
+    const std::string path = *text_argument(argv[0]);  // not NULL: refused above
     // SQLite text may hold a NUL, which would end the path early for open().
     if (path.find('\0') != std::string::npos) {
-        result_error(ctx, "bvh_import: the path holds a NUL byte (at byte " + std::to_string(path.find('\0')) + ")");
+        result_error(ctx, "bvh_import", "the path holds a NUL byte (at byte " + std::to_string(path.find('\0')) + ")");
         return;
     }
 #ifdef POSESKETCH_NO_FILE_ACCESS
-    result_error(ctx, "bvh_import: this build of posesketch has no file access; pass the BVH text as a BLOB: "
-                      "bvh_import(data, '{\"name\": \"walk\"}')");
+    result_error(ctx, "bvh_import",
+                 "this build of posesketch has no file access; pass the BVH text as a BLOB: "
+                 "bvh_import(data, '{\"name\": \"walk\"}')");
 #else
-    try {
+    run_function(ctx, "", [&] {
         Ingester ingester(db);
         result_import(ctx, ingester.ingest_file(path, options));
-    } catch (const std::exception& e) {
-        result_error(ctx, e.what());
-    }
+    });
 #endif
 }
 
 // posesketch_reindex(json): the number of frames re-indexed.
 void reindex_function(sqlite3_context* ctx, int, sqlite3_value** argv) {
-    const std::string changes = sqlite3_value_type(argv[0]) == SQLITE_NULL ? "{}" : text_argument(argv[0]);
+    const std::string changes = text_argument(argv[0]).value_or("{}");
     if (read_only(sqlite3_context_db_handle(ctx))) {
-        result_error(ctx, std::string("posesketch_reindex") + kReadOnly);
+        result_error(ctx, "posesketch_reindex", kReadOnly);
         return;
     }
     if (inside_a_writing_statement(sqlite3_context_db_handle(ctx))) {
-        result_error(ctx, std::string("posesketch_reindex") + kCallFromSelect);
+        result_error(ctx, "posesketch_reindex", kCallFromSelect);
         return;
     }
-    try {
-        sqlite3_result_int64(ctx, reindex(sqlite3_context_db_handle(ctx), changes));
-    } catch (const std::exception& e) {
-        result_error(ctx, std::string("posesketch_reindex: ") + e.what());
-    }
+    run_function(ctx, "posesketch_reindex",
+                 [&] { sqlite3_result_int64(ctx, reindex(sqlite3_context_db_handle(ctx), changes)); });
 }
 
 // posesketch_index_config(): the stored settings as canonical JSON.
 void index_config_function(sqlite3_context* ctx, int, sqlite3_value**) {
-    try {
+    run_function(ctx, "posesketch_index_config", [&] {
         sqlite3* db = sqlite3_context_db_handle(ctx);
         if (has_schema(db)) check_schema(db);
-        const std::string json = read_index_config_json(db);
-        sqlite3_result_text64(ctx, json.data(), json.size(), SQLITE_TRANSIENT, SQLITE_UTF8);
-    } catch (const std::exception& e) {
-        result_error(ctx, std::string("posesketch_index_config: ") + e.what());
-    }
+        result_text(ctx, read_index_config_json(db));
+    });
 }
 
 void version_function(sqlite3_context* ctx, int, sqlite3_value**) {

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "figure_svg.h"
-#include "function_arguments.h"
-#include "picture_options.h"
-#include "sketch.h"
+#include "pictures/figure_svg.h"
+#include "pictures/picture_options.h"
+#include "pictures/view_plane.h"
+#include "query/sketch.h"
+#include "sql_translation.h"
 #include "sqlite_api.h"
 #include "stored_clip.h"
-#include "view_plane.h"
 
 namespace posesketch {
 

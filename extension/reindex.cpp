@@ -3,12 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "clip_pipeline.h"
+#include "base/excerpt.h"
 #include "clip_writer.h"
 #include "database.h"
-#include "excerpt.h"
-#include "frame_encoding.h"
-#include "segment_index.h"
+#include "features/frame_encoding.h"
+#include "index/segment_index.h"
+#include "ingest/clip_pipeline.h"
+#include "sql_text.h"
 #include "statement.h"
 #include "transaction.h"
 
@@ -24,9 +25,7 @@ struct IndexedClip {
 };
 
 std::vector<IndexedClip> indexed_clips(sqlite3* db) {
-    Statement query(db,
-                    "SELECT c.clip_id, c.frame_count, c.frame_time, k.up_axis FROM clips AS c "
-                    "JOIN skeletons AS k USING (skeleton_id) WHERE k.indexed ORDER BY c.clip_id");
+    Statement query(db, sql::kIndexedClips);
     std::vector<IndexedClip> clips;
     while (query.step()) {
         const std::int64_t clip_id = query.column_int64(0);
@@ -49,8 +48,8 @@ std::vector<IndexedClip> indexed_clips(sqlite3* db) {
 }
 
 long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
-    exec_sql(db, "DELETE FROM frame_keys; DELETE FROM segments;");
-    Statement vectors(db, "SELECT frame, vectors FROM frame_vectors WHERE clip_id = ? ORDER BY frame", true);
+    exec_sql(db, sql::kDeleteIndex);
+    Statement vectors(db, sql::kVectorsOfClip, true);
     Statement insert_keys = prepare_frame_keys_insert(db);
     Statement insert_segments = prepare_segment_insert(db);
 

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "database.h"
-#include "frame_encoding.h"
+#include "features/frame_encoding.h"
+#include "index/inconsistent_index.h"
+#include "sql_text.h"
 
 namespace posesketch {
 
@@ -31,15 +33,15 @@ std::optional<DatabaseFileId> main_file_id(sqlite3* db) {
 
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
     auto index = std::make_shared<SegmentIndex>();
-    Statement rows(db, "SELECT part, key, clip_id, start_frame, end_frame, directions FROM segments");
+    Statement rows(db, sql::kAllSegments);
     std::vector<std::uint16_t> directions;
     while (rows.step()) {
         const std::int64_t part = rows.column_int64(0);
         if (part < 0 || part >= kPartCount) {
             const std::int64_t clip = rows.column_int64(2);
             rows.reset();
-            throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) +
-                                     " has part " + std::to_string(part) + "; rebuild the index");
+            throw InconsistentIndex("index is inconsistent: a segment of clip " + std::to_string(clip) + " has part " +
+                                    std::to_string(part));
         }
         const std::int64_t clip = rows.column_int64(2);
         // Checked before any arithmetic on them: a tampered row (an end frame
@@ -47,19 +49,19 @@ std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db) {
         const std::int64_t start = rows.column_int64(3), end = rows.column_int64(4);
         if (start < 0 || end < start || end > kMaxFrameNumber) {
             rows.reset();
-            throw std::runtime_error("index is inconsistent: a " + std::string(part_name(static_cast<Part>(part))) +
-                                     " segment of clip " + std::to_string(clip) + " has frames " +
-                                     std::to_string(start) + ".." + std::to_string(end) + " (a segment runs from 0 <= " +
-                                     "start <= end <= " + std::to_string(kMaxFrameNumber) + "); rebuild the index");
+            throw InconsistentIndex("index is inconsistent: a " + std::string(part_name(static_cast<Part>(part))) +
+                                    " segment of clip " + std::to_string(clip) + " has frames " +
+                                    std::to_string(start) + ".." + std::to_string(end) + " (a segment runs from 0 <= " +
+                                    "start <= end <= " + std::to_string(kMaxFrameNumber) + ")");
         }
         // Two direction cells a frame; anything else would misplace every bound.
         const std::int64_t bytes = rows.column_bytes(5);
         if (bytes != 4 * (end - start + 1)) {
             rows.reset();
-            throw std::runtime_error("index is inconsistent: a segment of clip " + std::to_string(clip) + " (frames " +
-                                     std::to_string(start) + ".." + std::to_string(end) + ") has " +
-                                     std::to_string(bytes) + " bytes of directions, not " +
-                                     std::to_string(4 * (end - start + 1)) + "; rebuild the index");
+            throw InconsistentIndex("index is inconsistent: a segment of clip " + std::to_string(clip) + " (frames " +
+                                    std::to_string(start) + ".." + std::to_string(end) + ") has " +
+                                    std::to_string(bytes) + " bytes of directions, not " +
+                                    std::to_string(4 * (end - start + 1)));
         }
         decode_direction_cells(rows.column_blob(5), static_cast<std::size_t>(bytes), directions);
         index->add(static_cast<Part>(part), rows.column_int64(1), clip, static_cast<long>(start), static_cast<long>(end),
@@ -85,7 +87,7 @@ void SegmentIndexCache::acquire() {
     if (!snapshot_) {
         check_schema(db_);  // the clear message for a database without the tables
         // Always one row, so that the read transaction stays open until release().
-        snapshot_.emplace(db_, "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp')", true);
+        snapshot_.emplace(db_, sql::kReadIndexStamp, true);
     }
     if (!file_checked_) {
         file_ = main_file_id(db_);

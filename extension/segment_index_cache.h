@@ -1,5 +1,5 @@
 // The segments of a connection's main database held in memory for
-// sketch_search (core/segment_index.h): one copy per database per process,
+// sketch_search (core/index/segment_index.h): one copy per database per process,
 // shared by every connection and thread that reads the same committed state
 // (shared_index_registry.h), read again only when the database changed.
 //
@@ -26,15 +26,15 @@
 #include <string>
 
 #include "database_stamp.h"
-#include "index_config.h"
-#include "segment_index.h"
+#include "features/index_config.h"
+#include "index/segment_index.h"
 #include "shared_index_registry.h"
 #include "sqlite_api.h"
 #include "statement.h"
 
 namespace posesketch {
 
-// Every row of the segments table. Throws std::runtime_error for a row that
+// Every row of the segments table. Throws InconsistentIndex for a row that
 // names no part, SqliteError when the table cannot be read.
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db);
 

@@ -25,8 +25,8 @@
 #include <mutex>
 #include <tuple>
 
-#include "index_config.h"
-#include "segment_index.h"
+#include "features/index_config.h"
+#include "index/segment_index.h"
 
 namespace posesketch {
 

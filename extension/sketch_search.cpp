@@ -23,14 +23,17 @@
 #include <unordered_map>
 #include <vector>
 
+#include "base/excerpt.h"
 #include "database.h"
-#include "excerpt.h"
-#include "frame_encoding.h"
-#include "ranking.h"
-#include "search.h"
+#include "features/frame_encoding.h"
+#include "index/inconsistent_index.h"
+#include "query/closest_frame.h"
+#include "query/search.h"
+#include "query/shape_score.h"
+#include "query/sketch.h"
 #include "segment_index_cache.h"
-#include "shape_score.h"
-#include "sketch.h"
+#include "sql_text.h"
+#include "sql_translation.h"
 #include "sqlite_api.h"
 #include "statement.h"
 
@@ -68,8 +71,8 @@ public:
             // A gap would shift every later frame onto the wrong number.
             if (frames_.column_int64(0) != expected) {
                 frames_.reset();
-                throw std::runtime_error("frame vectors of clip " + std::to_string(clip_id) + " lack frame " +
-                                         std::to_string(expected) + "; rebuild the index");
+                throw InconsistentIndex("frame vectors of clip " + std::to_string(clip_id) + " lack frame " +
+                                        std::to_string(expected));
             }
             out.push_back(decode_vectors(frames_.column_blob(1), frames_.column_bytes(1)));
             ++expected;
@@ -84,8 +87,7 @@ public:
         clip_.reset();
         clip_.bind(1, clip_id);
         if (!clip_.step())
-            throw std::runtime_error("clip " + std::to_string(clip_id) +
-                                     " has segments but no row in clips; rebuild the index");
+            throw InconsistentIndex("clip " + std::to_string(clip_id) + " has segments but no row in clips");
         ClipInfo info;
         info.frame_time = clip_.column_double(0);
         const std::string up = clip_.column_text(1);
@@ -121,15 +123,9 @@ public:
     SqlFrames& frames() {
         // Each one separately: a failure (a table missing) leaves the others for the next try.
         if (!frames_statement_)
-            frames_statement_.emplace(db_,
-                                      "SELECT frame, vectors FROM frame_vectors "
-                                      "WHERE clip_id = ?1 AND frame BETWEEN ?2 AND ?3 ORDER BY frame",
-                                      true);
+            frames_statement_.emplace(db_, sql::kVectorsOfClipBetween, true);
         if (!clip_statement_)
-            clip_statement_.emplace(db_,
-                                    "SELECT c.frame_time, k.up_axis FROM clips AS c "
-                                    "JOIN skeletons AS k ON k.skeleton_id = c.skeleton_id WHERE c.clip_id = ?1",
-                                    true);
+            clip_statement_.emplace(db_, sql::kClipTimeAndUpAxis, true);
         if (!frames_) frames_.emplace(*frames_statement_, *clip_statement_);
         if (frames_generation_ != index_.generation()) {
             frames_->forget_clips();
@@ -170,17 +166,7 @@ struct SearchCursor {
     CursorState* state;
 };
 
-void set_error(sqlite3_vtab* table, const std::string& message) {
-    sqlite3_free(table->zErrMsg);
-    table->zErrMsg = sqlite3_mprintf("sketch_search: %s", message.c_str());
-}
-
-std::optional<std::string> text_of(sqlite3_value* value) {
-    if (sqlite3_value_type(value) == SQLITE_NULL) return std::nullopt;
-    const unsigned char* text = sqlite3_value_text(value);
-    if (!text) return std::string();
-    return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_value_bytes(value)));
-}
+constexpr const char* kName = "sketch_search";
 
 int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
     int rc = sqlite3_declare_vtab(db, kDeclaration);
@@ -222,7 +208,7 @@ int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
         }
     }
     if (!joints_mentioned) {
-        set_error(vtab, "the sketch argument is missing: call sketch_search(joints_json [, options_json])");
+        set_table_error(vtab, kName, "the sketch argument is missing: call sketch_search(joints_json [, options_json])");
         return SQLITE_ERROR;
     }
     const int given = (joints >= 0 ? kHasJoints : 0) | (options >= 0 ? kHasOptions : 0);
@@ -301,31 +287,22 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     state.options.reset();
     state.drawing.reset();
     int next = 0;
-    if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
-    if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
+    if ((idx_num & kHasJoints) && next < argc) state.joints = text_argument(argv[next++]);
+    if ((idx_num & kHasOptions) && next < argc) state.options = text_argument(argv[next++]);
     // A NULL sketch is an error, not "no rows": an empty answer would read as
     // "nothing matches" (a lateral join over a table with a missing drawing).
     if (!state.joints) {
-        set_error(base->pVtab, "the sketch is NULL; pass a JSON object of joints");
+        set_table_error(base->pVtab, kName, "the sketch is NULL; pass a JSON object of joints");
         return SQLITE_ERROR;
     }
 
     auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
-    try {
+    return run_table_method(base->pVtab, kName, [&] {
         const SearchOptions options = parse_search_options(state.options.value_or(""));
         const Sketch sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
         state.drawing.emplace(sketch);
         state.rows = run_search(*table->state, sketch, options);
-    } catch (const SqliteError& e) {
-        set_error(base->pVtab, e.what());
-        return e.code() == SQLITE_OK ? SQLITE_ERROR : e.code();
-    } catch (const std::bad_alloc&) {
-        return SQLITE_NOMEM;
-    } catch (const std::exception& e) {
-        set_error(base->pVtab, e.what());
-        return SQLITE_ERROR;
-    }
-    return SQLITE_OK;
+    });
 }
 
 int search_next(sqlite3_vtab_cursor* base) {
@@ -357,13 +334,12 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
     if ((column == kScore || column == kBestFrame) && !row.scored) {
         try {
             score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, *state.drawing, row);
-        } catch (const std::bad_alloc&) {
-            sqlite3_result_error_nomem(ctx);
-            return SQLITE_NOMEM;
-        } catch (const std::exception& e) {
-            const std::string message = std::string("sketch_search: ") + e.what();
-            sqlite3_result_error(ctx, message.c_str(), static_cast<int>(message.size()));
-            return SQLITE_ERROR;
+        } catch (...) {
+            std::string message;
+            const int code = sqlite_code_of_current_exception(message);
+            if (code == SQLITE_NOMEM) sqlite3_result_error_nomem(ctx);
+            else result_error(ctx, kName, message);
+            return code;
         }
     }
     const SearchResult& r = row.result;

@@ -3,7 +3,9 @@
 #include <string_view>
 
 #include "database.h"
-#include "frame_encoding.h"
+#include "features/frame_encoding.h"
+#include "index/inconsistent_index.h"
+#include "sql_text.h"
 
 namespace posesketch {
 
@@ -13,9 +15,7 @@ namespace {
 // file's hierarchy that the writer and the kinematics rely on, so that a
 // damaged row is reported, not exported or drawn wrongly.
 void read_joints(sqlite3* db, StoredClip& clip, long channel_count) {
-    Statement rows(db,
-                   "SELECT joint_index, name, parent_index, offset_x, offset_y, offset_z, channels, first_channel, "
-                   "role FROM joints WHERE skeleton_id = ? ORDER BY joint_index");
+    Statement rows(db, sql::kJointsOfSkeleton);
     rows.bind(1, clip.skeleton_id);
     const std::string where = "skeleton " + std::to_string(clip.skeleton_id) + " of " + clip.label();
     Skeleton& skeleton = clip.skeleton;
@@ -97,9 +97,7 @@ void StoredClip::require_indexed(const std::string& what) const {
 
 StoredClip load_clip(sqlite3* db, std::int64_t clip_id) {
     check_schema(db);
-    Statement row(db,
-                  "SELECT c.name, c.frame_count, c.frame_time, c.skeleton_id, s.up_axis, s.indexed, s.missing_roles, "
-                  "s.channel_count FROM clips AS c JOIN skeletons AS s USING (skeleton_id) WHERE c.clip_id = ?");
+    Statement row(db, sql::kStoredClip);
     row.bind(1, clip_id);
     if (!row.step()) throw ClipRequestError("no clip " + std::to_string(clip_id) + " in this database");
     StoredClip clip;
@@ -151,9 +149,7 @@ ClipCache& clip_cache(sqlite3_context* ctx) { return **static_cast<std::shared_p
 FigureReader::FigureReader(sqlite3* db, const StoredClip& clip)
     : clip_(clip),
       kinematics_(clip.skeleton),
-      frame_(db,
-             "SELECT f.channels, v.vectors FROM frames AS f LEFT JOIN frame_vectors AS v USING (clip_id, frame) "
-             "WHERE f.clip_id = ? AND f.frame = ?") {}
+      frame_(db, sql::kFrameAndVectors) {}
 
 FigurePose FigureReader::figure(long frame) {
     frame_.bind(1, clip_.clip_id).bind(2, static_cast<std::int64_t>(frame));
@@ -162,8 +158,7 @@ FigurePose FigureReader::figure(long frame) {
     const std::vector<double> values = decode_channels(frame_.column_blob(0), frame_.column_bytes(0));
     if (frame_.column_is_null(1)) {
         frame_.reset();
-        throw std::runtime_error(clip_.label() + " has no frame vectors for frame " + std::to_string(frame) +
-                                 "; rebuild the index");
+        throw InconsistentIndex(clip_.label() + " has no frame vectors for frame " + std::to_string(frame));
     }
     const BoneFrame features = decode_vectors(frame_.column_blob(1), frame_.column_bytes(1));
     frame_.reset();

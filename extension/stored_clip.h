@@ -12,12 +12,12 @@
 #include <unordered_map>
 #include <vector>
 
-#include "body_frame.h"
+#include "bvh/skeleton.h"
 #include "database_stamp.h"
-#include "figure_pose.h"
-#include "kinematics.h"
-#include "rig_mapping.h"
-#include "skeleton.h"
+#include "features/body_frame.h"
+#include "features/kinematics.h"
+#include "pictures/figure_pose.h"
+#include "rig/rig_mapping.h"
 #include "sqlite_api.h"
 #include "statement.h"
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <thread>
 
-#include "clip_queue.h"
+#include "ingest/clip_queue.h"
 #include "statement.h"
 
 namespace posesketch {

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cstring>
 
-#include "up_axis_detection.h"
+#include "ingest/up_axis_detection.h"
 
 namespace posesketch {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "body_frame.h"
-#include "bvh_reader.h"
+#include "bvh/bvh_reader.h"
+#include "features/body_frame.h"
 
 namespace posesketch {
 

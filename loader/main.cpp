@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "background_checkpoint.h"
+#include "base/version.h"
 #include "batch_import.h"
 #include "bvh_export.h"
 #include "database.h"
@@ -21,7 +22,6 @@
 #include "reindex.h"
 #include "sqlite_api.h"
 #include "statement.h"
-#include "version.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error_message, const sqlite3_api_routines* api);
 

@@ -12,17 +12,18 @@
 #include <sstream>
 #include <vector>
 
+#include "base/version.h"
 #include "bvh_export.h"
 #include "database.h"
-#include "figure_pose.h"
+#include "json/json_input.h"
+#include "pictures/figure_pose.h"
+#include "pictures/view_plane.h"
 #include "playback.h"
-#include "search.h"
+#include "query/search.h"
+#include "query/sketch.h"
 #include "segment_index_cache.h"
-#include "sketch.h"
 #include "statement.h"
 #include "stored_clip.h"
-#include "version.h"
-#include "view_plane.h"
 
 namespace posesketch {
 
@@ -36,13 +37,6 @@ constexpr long kDefaultResults = 12;
 
 [[noreturn]] void bad_request(const std::string& message) { throw ApiError(400, message); }
 
-// nlohmann's message without its "[json.exception.parse_error.101] " tag.
-std::string json_reason(const std::exception& e) {
-    const std::string what = e.what();
-    const std::size_t tag = what.rfind("] ", what.find(' '));
-    return tag == std::string::npos ? what : what.substr(tag + 2);
-}
-
 json parse_body(const std::string& body) {
     if (body.find_first_not_of(" \t\r\n") == std::string::npos)
         bad_request("the request has no body: send a JSON object, e.g. {\"sketch\": {...}}");
@@ -50,14 +44,9 @@ json parse_body(const std::string& body) {
     try {
         // The parser itself is iterative, but dump() and the destructor are
         // not: a body of nested brackets is refused while it is read.
-        doc = json::parse(body, [](int depth, json::parse_event_t, json&) {
-            if (depth > kMostJsonDepth)
-                bad_request("the body nests arrays and objects more than " + std::to_string(kMostJsonDepth) +
-                            " levels deep");
-            return true;
-        });
-    } catch (const json::exception& e) {
-        bad_request("the body is not valid JSON: " + json_reason(e));
+        doc = read_json_input(body, "the body", kMostJsonDepth);
+    } catch (const std::invalid_argument& e) {
+        bad_request(e.what());
     }
     if (!doc.is_object()) bad_request("the body must be a JSON object, got " + std::string(doc.type_name()));
     return doc;

@@ -17,12 +17,12 @@
 #include <sqlite3.h>
 
 #include "api.h"
+#include "base/version.h"
 #include "connection_pool.h"
 #include "database.h"
 #include "http_server.h"
 #include "serve_options.h"
 #include "statement.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {

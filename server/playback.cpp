@@ -1,6 +1,6 @@
 #include "playback.h"
 
-#include "view_plane.h"
+#include "pictures/view_plane.h"
 
 namespace posesketch {
 

@@ -10,7 +10,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "roles.h"
+#include "rig/roles.h"
 #include "sqlite_api.h"
 #include "stored_clip.h"
 

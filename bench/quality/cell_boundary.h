@@ -11,8 +11,8 @@
 
 #include <glm/vec2.hpp>
 
-#include "index_config.h"
-#include "sketch.h"
+#include "features/index_config.h"
+#include "query/sketch.h"
 
 namespace posesketch::quality {
 

@@ -4,7 +4,7 @@
 #include <map>
 #include <utility>
 
-#include "search.h"
+#include "query/search.h"
 #include "search_backend.h"
 
 namespace posesketch::quality {

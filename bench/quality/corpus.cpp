@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "byte_source.h"
-#include "clip_pipeline.h"
-#include "kinematics.h"
+#include "base/byte_source.h"
+#include "features/kinematics.h"
+#include "ingest/clip_pipeline.h"
 
 namespace posesketch::quality {
 namespace {

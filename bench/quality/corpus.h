@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "body_frame.h"
-#include "index_config.h"
-#include "part_keys.h"
+#include "features/body_frame.h"
+#include "features/index_config.h"
+#include "features/part_keys.h"
+#include "features/segments.h"
 #include "query_generator.h"
-#include "segments.h"
 
 namespace posesketch::quality {
 

@@ -12,7 +12,7 @@
 
 #include "corpus.h"
 #include "quality_scores.h"
-#include "sketch.h"
+#include "query/sketch.h"
 
 namespace posesketch::quality {
 

@@ -41,8 +41,8 @@
 #include "corpus.h"
 #include "nearest_neighbour_scan.h"
 #include "quality_scores.h"
+#include "query/closest_frame.h"
 #include "query_set.h"
-#include "ranking.h"
 #include "search_backend.h"
 
 namespace {

@@ -12,10 +12,10 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-#include "body_frame.h"
 #include "deterministic_random.h"
-#include "roles.h"
-#include "sketch.h"
+#include "features/body_frame.h"
+#include "query/sketch.h"
+#include "rig/roles.h"
 
 namespace posesketch::quality {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "corpus.h"
-#include "index_config.h"
+#include "features/index_config.h"
 #include "quality_scores.h"
 #include "query_generator.h"
 

@@ -6,10 +6,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "body_frame.h"
-#include "frame_encoding.h"
+#include "features/body_frame.h"
+#include "features/frame_encoding.h"
 #include "query_generator.h"
-#include "roles.h"
+#include "rig/roles.h"
 #include "statement.h"
 
 namespace posesketch::search_bench {

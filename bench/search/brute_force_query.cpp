@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "part_keys.h"
+#include "features/part_keys.h"
 
 namespace posesketch::search_bench {
 

@@ -9,8 +9,8 @@
 
 #include <string>
 
-#include "index_config.h"
-#include "sketch.h"
+#include "features/index_config.h"
+#include "query/sketch.h"
 
 namespace posesketch::search_bench {
 

@@ -29,12 +29,12 @@
 
 #include "bench_sketches.h"
 #include "brute_force_query.h"
-#include "combination_index.h"
 #include "database.h"
+#include "index/combination_index.h"
 #include "latency_stats.h"
-#include "search.h"
+#include "query/search.h"
+#include "query/sketch.h"
 #include "segment_index_cache.h"
-#include "sketch.h"
 #include "statement.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error, const struct sqlite3_api_routines* api);

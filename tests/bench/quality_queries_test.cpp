@@ -14,8 +14,8 @@
 #include "deterministic_random.h"
 #include "nearest_neighbour_scan.h"
 #include "quality_scores.h"
+#include "query/closest_frame.h"
 #include "query_generator.h"
-#include "ranking.h"
 
 namespace posesketch::quality {
 namespace {

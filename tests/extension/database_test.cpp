@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "base/version.h"
 #include "schema_sql.h"
 #include "statement.h"
 #include "test_data.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "base/version.h"
 #include "test_clips.h"
 #include "test_data.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -176,12 +176,12 @@ TEST_F(IngestFunctionsTest, DeeplyNestedJsonIsAnErrorInEveryEntryPoint) {
         {"SELECT * FROM sketch_search('{\"head\": ' || " + closed + " || '}')", "sketch_search: sketch: " + bound},
         {"SELECT * FROM sketch_search('{\"neck\": [0, 0], \"head\": [0, 1]}', " + closed + ")",
          "sketch_search: search options: " + bound},
-        {"SELECT bvh_import(" + sql_text(a.string()) + ", " + open + ")", "bvh_import options: JSON: " + bound},
+        {"SELECT bvh_import(" + sql_text(a.string()) + ", " + open + ")", "bvh_import options: the text: " + bound},
         {"SELECT bvh_import(" + sql_text(a.string()) + ", '{\"up\": ' || " + closed + " || '}')",
-         "bvh_import options: JSON: " + bound},
+         "bvh_import options: the text: " + bound},
         {"SELECT bvh_import(" + sql_text(a.string()) + ", '{\"replace\": true, \"roles\": {\"head\": ' || " + closed +
              " || '}}')",
-         "bvh_import options: JSON: " + bound},
+         "bvh_import options: the text: " + bound},
         {"SELECT posesketch_reindex(" + closed + ")", "posesketch_reindex: index config: " + bound},
         {"SELECT posesketch_reindex('{\"torso\": {\"vertical_deg\": ' || " + closed + " || '}}')",
          "posesketch_reindex: index config: " + bound},

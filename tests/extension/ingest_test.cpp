@@ -13,8 +13,8 @@
 #include <gtest/gtest.h>
 
 #include "database.h"
-#include "frame_encoding.h"
-#include "part_keys.h"
+#include "features/frame_encoding.h"
+#include "features/part_keys.h"
 #include "statement.h"
 #include "test_clips.h"
 #include "test_data.h"

@@ -9,10 +9,10 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "bvh_reader.h"
-#include "kinematics.h"
-#include "rig_mapping.h"
-#include "sketch.h"
+#include "bvh/bvh_reader.h"
+#include "features/kinematics.h"
+#include "query/sketch.h"
+#include "rig/rig_mapping.h"
 #include "sql_connection.h"
 #include "svg_reader.h"
 #include "test_clips.h"

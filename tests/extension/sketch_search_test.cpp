@@ -18,15 +18,15 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "body_frame.h"
 #include "database.h"
-#include "frame_encoding.h"
-#include "frontal_projection.h"
-#include "part_keys.h"
-#include "search.h"
-#include "segments.h"
-#include "shape_score.h"
-#include "sketch.h"
+#include "features/body_frame.h"
+#include "features/frame_encoding.h"
+#include "features/frontal_projection.h"
+#include "features/part_keys.h"
+#include "features/segments.h"
+#include "query/search.h"
+#include "query/shape_score.h"
+#include "query/sketch.h"
 #include "statement.h"
 #include "test_data.h"
 

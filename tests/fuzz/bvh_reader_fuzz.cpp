@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "bvh_reader.h"
-#include "bvh_writer.h"
+#include "bvh/bvh_reader.h"
+#include "bvh/bvh_writer.h"
 #include "fuzz_targets.h"
 
 namespace {

@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "features/index_config.h"
+#include "features/part_keys.h"
 #include "fuzz_targets.h"
-#include "index_config.h"
-#include "part_keys.h"
 
 namespace posesketch::fuzz {
 

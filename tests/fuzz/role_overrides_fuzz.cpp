@@ -7,10 +7,10 @@
 #include <string>
 
 #include "../extension/test_clips.h"
-#include "bvh_reader.h"
+#include "bvh/bvh_reader.h"
 #include "fuzz_targets.h"
 #include "ingest.h"
-#include "rig_mapping.h"
+#include "rig/rig_mapping.h"
 
 namespace posesketch::fuzz {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "fuzz_targets.h"
-#include "search.h"
+#include "query/search.h"
 
 namespace posesketch::fuzz {
 

@@ -7,11 +7,11 @@
 #include <string>
 
 #include "../extension/test_clips.h"
-#include "clip_pipeline.h"
 #include "fuzz_targets.h"
-#include "search.h"
-#include "segment_index.h"
-#include "sketch.h"
+#include "index/segment_index.h"
+#include "ingest/clip_pipeline.h"
+#include "query/search.h"
+#include "query/sketch.h"
 
 namespace posesketch::fuzz {
 

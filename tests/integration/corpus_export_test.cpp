@@ -13,11 +13,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "bvh_reader.h"
-#include "clip_tables.h"
-#include "kinematics.h"
-#include "sql_connection.h"
 #include "../extension/test_clips.h"
+#include "bvh/bvh_reader.h"
+#include "clip_tables.h"
+#include "features/kinematics.h"
+#include "sql_connection.h"
 #include "test_data.h"
 
 namespace posesketch {

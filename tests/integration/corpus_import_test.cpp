@@ -15,8 +15,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "frame_encoding.h"
-#include "part_keys.h"
+#include "features/frame_encoding.h"
+#include "features/part_keys.h"
 #include "statement.h"
 #include "test_data.h"
 

@@ -11,11 +11,11 @@
 
 #include <gtest/gtest.h>
 
-#include "body_frame.h"
-#include "frame_encoding.h"
-#include "shape_score.h"
-#include "sql_connection.h"
 #include "../extension/test_clips.h"
+#include "features/body_frame.h"
+#include "features/frame_encoding.h"
+#include "query/shape_score.h"
+#include "sql_connection.h"
 #include "test_data.h"
 
 namespace posesketch {

@@ -13,8 +13,8 @@
 #include <sqlite3.h>
 
 #include "../extension/test_clips.h"
+#include "base/version.h"
 #include "test_data.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {

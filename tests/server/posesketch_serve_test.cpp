@@ -24,11 +24,11 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "base/sha256.h"
+#include "base/version.h"
 #include "demo_database.h"
-#include "sha256.h"
 #include "sql_connection.h"
 #include "test_data.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -312,7 +312,7 @@ TEST_F(ServeTest, BadSearchesGetAStatusAndAMessage) {
         {"limit", "{\"sketch\": " + sketch + ", \"options\": {\"limit\": 3}}", 400, "ask with offset and count"},
         {"count too large", "{\"sketch\": " + sketch + ", \"count\": 101}", 400, "count must be from 1 to 100, got 101"},
         {"offset not a number", "{\"sketch\": " + sketch + ", \"offset\": \"2\"}", 400, "offset must be a whole number"},
-        {"nested", std::string(5000, '[') + std::string(5000, ']'), 400, "more than 16 levels deep"},
+        {"nested", std::string(5000, '[') + std::string(5000, ']'), 400, "nest deeper than 16 levels"},
         {"not UTF-8", "{\"sketch\": \"\xff\xfe\"}", 400, "not valid JSON"},
         {"too large", "{\"sketch\": \"" + std::string(70000, ' ') + "\"}", 413, "larger than 65536 bytes"},
     };

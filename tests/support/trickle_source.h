@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <string_view>
 
-#include "byte_source.h"
+#include "base/byte_source.h"
 
 namespace posesketch::testing {
 

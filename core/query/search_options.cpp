@@ -1,0 +1,114 @@
+// The options object of a search (search_options.h): {"limit": 20,
+// "min_frames": 3, "tolerance_deg": 5, "rank": "paper", "y_down": true}.
+#include "query/search_options.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "json/json_input.h"
+
+namespace posesketch {
+namespace {
+
+constexpr long kMaxLimit = 100000;
+constexpr double kMaxToleranceDeg = 45.0;
+
+std::string describe(const nlohmann::json& v) { return describe_json_value(v); }
+
+// Accepts 20 and 20.0 alike (JavaScript clients send either), nothing else.
+long read_whole_number(const nlohmann::json& v, const char* name, long lo, long hi) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v.is_number())
+        throw std::invalid_argument(std::string("search option '") + name +
+                                    "' must be a whole number in " + range + ", got " + describe(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d != std::floor(d) || d < lo || d > hi)
+        throw std::invalid_argument(std::string("search option '") + name +
+                                    "' must be a whole number in " + range + ", got " + describe(v));
+    return static_cast<long>(d);
+}
+
+bool read_bool(const nlohmann::json& v, const char* name) {
+    if (!v.is_boolean())
+        throw std::invalid_argument(std::string("search option '") + name +
+                                    "' must be true or false, got " + describe(v));
+    return v.get<bool>();
+}
+
+}  // namespace
+
+const char* rank_mode_name(RankMode m) {
+    switch (m) {
+        case RankMode::paper: return "paper";
+        case RankMode::shape: return "shape";
+    }
+    return "unknown";
+}
+
+double default_tolerance_deg(RankMode rank) {
+    return rank == RankMode::shape ? 20.0 : 10.0;
+}
+
+SearchOptions default_search_options() {
+    SearchOptions options;
+    options.rank = RankMode::shape;
+    options.tolerance_deg = default_tolerance_deg(options.rank);
+    return options;
+}
+
+SearchOptions parse_search_options(const std::string& json_text) {
+    SearchOptions options = default_search_options();
+    if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return options;
+
+    const nlohmann::json doc = read_json_input(json_text, "search options");
+    if (doc.is_null()) return options;
+    if (!doc.is_object())
+        throw std::invalid_argument("search options must be a JSON object, got " + describe(doc));
+
+    const nlohmann::json* y_down = nullptr;
+    const nlohmann::json* canvas = nullptr;
+    bool tolerance_given = false;
+    for (const auto& [name, value] : doc.items()) {
+        if (name == "limit") {
+            options.limit = read_whole_number(value, "limit", 1, kMaxLimit);
+        } else if (name == "min_frames") {
+            options.min_frames = read_whole_number(value, "min_frames", 1, 1000000000L);
+        } else if (name == "tolerance_deg") {
+            const double t = value.is_number() ? value.get<double>() : -1.0;
+            if (!value.is_number() || !std::isfinite(t) || t < 0.0 || t > kMaxToleranceDeg)
+                throw std::invalid_argument(
+                    "search option 'tolerance_deg' must be a number of degrees in [0, 45], got " +
+                    describe(value));
+            options.tolerance_deg = t;
+            tolerance_given = true;
+        } else if (name == "rank") {
+            const std::string mode = value.is_string() ? value.get<std::string>() : "";
+            if (mode == "paper") options.rank = RankMode::paper;
+            else if (mode == "shape") options.rank = RankMode::shape;
+            else
+                throw std::invalid_argument(
+                    "search option 'rank' must be \"paper\" or \"shape\", got " +
+                    (value.is_string() ? json_excerpt(value) : describe(value)));
+        } else if (name == "y_down") {
+            y_down = &value;
+            options.canvas_coordinates = read_bool(value, "y_down");
+        } else if (name == "canvas") {
+            canvas = &value;
+            options.canvas_coordinates = read_bool(value, "canvas");
+        } else {
+            throw std::invalid_argument(
+                "unknown search option " + quoted_excerpt(name) +
+                "; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
+        }
+    }
+    if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);
+    if (y_down && canvas && y_down->get<bool>() != canvas->get<bool>())
+        throw std::invalid_argument(
+            "search options 'y_down' and 'canvas' mean the same and must not disagree");
+    return options;
+}
+
+}  // namespace posesketch
