@@ -47,6 +47,8 @@ public:
         int out[2];
         if (pipe(out) != 0) throw std::runtime_error("pipe");
         pid_ = fork();
+        // -1 must never reach kill(): kill(-1, ...) signals every process the user may signal.
+        if (pid_ < 0) throw std::runtime_error("fork");
         if (pid_ == 0) {
             dup2(out[1], STDOUT_FILENO);
             close(out[0]);
@@ -88,6 +90,7 @@ public:
     // -1 if it had to be killed or died of a signal.
     int stop(int signal) {
         stopped_ = true;
+        if (pid_ <= 0) return -1;
         kill(pid_, signal);
         for (int i = 0; i < 1000; ++i) {
             int status = 0;
