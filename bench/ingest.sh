@@ -40,17 +40,8 @@ die() { say "bench/ingest.sh: $*"; exit 1; }
 mkdir -p "$TMP"
 
 # ---- tools ---------------------------------------------------------------------
-scripts/setup-deps.sh
-extra=()
-[[ -x /usr/bin/time ]] || extra+=(time)
-command -v node >/dev/null || extra+=(nodejs)
-command -v npm >/dev/null || extra+=(npm)
-if ((${#extra[@]})); then
-  say "bench: installing ${extra[*]}"
-  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${extra[@]}" >/dev/null
-fi
+# /usr/bin/time for peak memory; node and npm (Debian's, where there are none) for three.js.
+scripts/setup-deps.sh time $(command -v node >/dev/null || echo nodejs) $(command -v npm >/dev/null || echo npm)
 say "bench: building posesketch-load and the stage benches in $BUILD_DIR"
 BUILD_DIR="$BUILD_DIR" scripts/build.sh --target posesketch-load posesketch-bench-ingest-stages posesketch-bench-ingest-writes \
   >"$TMP/build.log" 2>&1 || { tail -n 30 "$TMP/build.log" >&2; die "build failed"; }

@@ -35,11 +35,7 @@ CORPUS=$SHARED/data/bvh
 
 say() { printf '%s\n' "$*" >&2; }
 [[ -d $CORPUS ]] || { say "bench/serve.sh: corpus not found at $CORPUS (set POSESKETCH_SHARED_DIR)"; exit 1; }
-if ! command -v wrk >/dev/null || ! command -v sqlite3 >/dev/null; then
-  say "bench: installing wrk and sqlite3"
-  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
-  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq wrk sqlite3 >/dev/null
-fi
+scripts/setup-deps.sh wrk  # and sqlite3, which the build needs too
 mkdir -p "$TMP"
 
 say "bench: building posesketch-serve, posesketch-load and posesketch-bench-search in $BUILD_DIR"
