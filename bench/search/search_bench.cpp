@@ -1,6 +1,6 @@
 // posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING]...
 //                         [--label TEXT] [--per-sketch] [--dump-sketches FILE] [--profile NAME]
-//                         [--connections N]
+//                         [--connections N] [--cold-start N]
 //
 // Times sketch_search on one database over the fixed set of drawings
 // (bench_sketches.h), through SQL as a user calls it: with the default
@@ -17,8 +17,16 @@
 // hold: the resident memory one connection adds by searching every drawing,
 // against what N add, and whether each connection gives the same answers.
 // The connections share one index (extension/segment_index_cache.h).
+//
+// With --cold-start N it measures what a process that opens a connection per
+// request pays: N times, a new connection's first search (the default
+// options, then the paper ranking) with no other connection holding the
+// index, each connection closed before the next; beside it where that time
+// goes (reading the segments' rows, laying them out, the full-body
+// combination index) and the warm p50 of the same searches.
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +43,7 @@
 #include "query/search.h"
 #include "query/sketch.h"
 #include "segment_index_cache.h"
+#include "sql_text.h"
 #include "statement.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error, const struct sqlite3_api_routines* api);
@@ -58,6 +67,7 @@ struct Args {
     bool per_sketch = false;    // also one row per drawing
     std::string profile;        // run the core search of this drawing many times, for a profiler, and stop
     int connections = 0;        // measure the memory of this many connections, and stop
+    int cold_start = 0;         // time this many fresh connections' first searches, and stop
 };
 
 Args parse_args(int argc, char** argv) {
@@ -76,13 +86,14 @@ Args parse_args(int argc, char** argv) {
         else if (s == "--per-sketch") a.per_sketch = true;
         else if (s == "--profile") a.profile = value();
         else if (s == "--connections") a.connections = std::stoi(value());
+        else if (s == "--cold-start") a.cold_start = std::stoi(value());
         else if (!s.empty() && s[0] != '-' && a.db.empty()) a.db = s;
         else throw std::invalid_argument("unknown argument " + s);
     }
     if (a.db.empty() || a.repeat < 1 || a.brute_every < 1)
         throw std::invalid_argument(
             "usage: posesketch-bench-search DB [--repeat N] [--brute-every K] [--pragma SETTING] [--label TEXT] "
-            "[--per-sketch] [--dump-sketches FILE] [--profile NAME] [--connections N]");
+            "[--per-sketch] [--dump-sketches FILE] [--profile NAME] [--connections N] [--cold-start N]");
     return a;
 }
 
@@ -215,8 +226,92 @@ int run_connections(const Args& args) {
     return differing ? 2 : 0;
 }
 
+// | label | frames | segments | rows | load | full body | fresh first search median / min / max |
+//   then its paper search | warm shape p50 | warm paper p50 | index loads |
+int run_cold_start(const Args& args) {
+    std::vector<BenchSketch> sketches;
+    long frames = 0;
+    double rows_ms = 0, load_ms = 0, combination_ms = 0;
+    std::size_t segments = 0;
+    {
+        // Closed before the fresh connections: it must not hold the index they load.
+        sqlite3* setup = open_connection(args);
+        frames = long(single_int(setup, "SELECT count(*) FROM frame_keys"));
+        sketches = make_bench_sketches(setup, 40, 8, 375, 20260101u);
+        // The rows alone: every column read as the load reads it, nothing kept.
+        auto t = Clock::now();
+        {
+            Statement rows(setup, sql::kAllSegments);
+            std::int64_t sum = 0;
+            while (rows.step()) {
+                sum += rows.column_int64(0) + rows.column_int64(1) + rows.column_int64(2) + rows.column_int64(3) +
+                       rows.column_int64(4) + static_cast<std::int64_t>(rows.column_bytes(5));
+                if (rows.column_blob(5) == nullptr) ++sum;
+            }
+            if (sum == 42) std::fprintf(stderr, " ");
+        }
+        rows_ms = ms_since(t);
+        t = Clock::now();
+        auto index = load_segment_index(setup);
+        load_ms = ms_since(t);
+        segments = index->segment_count();
+        t = Clock::now();
+        index->combinations(0b11111);
+        combination_ms = ms_since(t);
+        sqlite3_close_v2(setup);
+    }
+    const char* shape_sql = "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)";
+    const char* paper_sql =
+        "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1, '{\"rank\": \"paper\"}')";
+    const std::uint64_t loads = segment_index_loads();
+    std::vector<double> first_ms, paper_first_ms;
+    for (int i = 0; i < args.cold_start; ++i) {
+        const auto t = Clock::now();
+        sqlite3* db = open_connection(args);
+        {
+            Statement shape(db, shape_sql);
+            shape.bind_text(1, sketches[0].joints_json);
+            run_to_end(shape);
+            first_ms.push_back(ms_since(t));
+            Statement paper(db, paper_sql);
+            paper.bind_text(1, sketches[0].joints_json);
+            const auto p = Clock::now();
+            run_to_end(paper);
+            paper_first_ms.push_back(ms_since(p));
+        }
+        sqlite3_close_v2(db);
+    }
+    const std::uint64_t fresh_loads = segment_index_loads() - loads;
+    // Warm: one connection, every drawing once untimed, then REPEAT passes.
+    sqlite3* db = open_connection(args);
+    std::vector<double> shape_ms, paper_ms;
+    {
+        Statement shape(db, shape_sql), paper(db, paper_sql);
+        for (int r = -1; r < args.repeat; ++r)
+            for (const auto& s : sketches)
+                for (auto [statement, times] : {std::pair{&shape, &shape_ms}, std::pair{&paper, &paper_ms}}) {
+                    statement->bind_text(1, s.joints_json);
+                    const auto t = Clock::now();
+                    run_to_end(*statement);
+                    if (r >= 0) times->push_back(ms_since(t));
+                }
+    }
+    sqlite3_close_v2(db);
+    const Latency first = summarize(first_ms);
+    std::printf("COLD| %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s | %s | %llu of %d |\n",
+                args.label.empty() ? args.db.c_str() : args.label.c_str(), grouped(frames).c_str(),
+                grouped(long(segments)).c_str(), fmt(rows_ms, 1).c_str(), fmt(load_ms, 1).c_str(),
+                fmt(combination_ms, 1).c_str(), fmt(first.p50, 1).c_str(),
+                fmt(*std::min_element(first_ms.begin(), first_ms.end()), 1).c_str(), fmt(first.max, 1).c_str(),
+                fmt(percentile(paper_first_ms, 0.5), 2).c_str(), fmt(percentile(shape_ms, 0.5), 3).c_str(),
+                fmt(percentile(paper_ms, 0.5), 3).c_str(), static_cast<unsigned long long>(fresh_loads),
+                args.cold_start);
+    return 0;
+}
+
 int run(const Args& args) {
     if (args.connections > 0) return run_connections(args);
+    if (args.cold_start > 0) return run_cold_start(args);
     sqlite3* db = open_connection(args);
 
     const long frames = long(single_int(db, "SELECT count(*) FROM frame_keys"));
