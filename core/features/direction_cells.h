@@ -60,6 +60,11 @@ struct AngleArc {
 // whole circle when a bone has no direction on some frame.
 AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride);
 
+// arc_of_cells of each of the ten bones over `frames` rows of kBoneCount
+// cells (Bone order), in one pass over the rows: what a run's arcs cost when
+// there are hundreds of thousands of short runs.
+void arcs_of_rows(const DirectionCell* rows, std::size_t frames, AngleArc* arcs);
+
 // A lower bound, in arc cells, of the angle between any direction of arc
 // cell `drawn` and any direction of the arc [start, start + extent]: a
 // direction of [d, d+1) cells past its start lies at least d - extent past

@@ -5,9 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
-#include "index/run_order.h"
 #include "index/segment_index.h"
 
 namespace posesketch {
@@ -26,10 +24,39 @@ struct KeysHash {
     }
 };
 
-// A combination's runs all have its frequency: the paper's order among them.
-bool longer_then_earlier(const CombinationRun& a, const CombinationRun& b) {
-    return paper_before(0, {a.clip, a.start_frame, a.frame_count()}, 0, {b.clip, b.start_frame, b.frame_count()});
-}
+// Each distinct Keys numbered in order of first appearance: an open-addressed
+// table of numbers into keys_of, for the join's one look-up a run.
+class KeysNumbers {
+public:
+    explicit KeysNumbers(std::vector<Keys>& keys_of) : keys_of_(keys_of), slots_(1024, kEmpty) {}
+
+    std::uint32_t number(const Keys& keys) {
+        if (2 * (keys_of_.size() + 1) > slots_.size()) grow();
+        for (std::size_t i = KeysHash{}(keys) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
+            const std::uint32_t slot = slots_[i];
+            if (slot == kEmpty) {
+                slots_[i] = static_cast<std::uint32_t>(keys_of_.size());
+                keys_of_.push_back(keys);
+                return slots_[i];
+            }
+            if (keys_of_[slot] == keys) return slot;
+        }
+    }
+
+private:
+    static constexpr std::uint32_t kEmpty = ~0u;
+    void grow() {
+        std::vector<std::uint32_t> slots(2 * slots_.size(), kEmpty);
+        for (std::uint32_t n = 0; n < keys_of_.size(); ++n) {
+            std::size_t i = KeysHash{}(keys_of_[n]) & (slots.size() - 1);
+            while (slots[i] != kEmpty) i = (i + 1) & (slots.size() - 1);
+            slots[i] = n;
+        }
+        slots_.swap(slots);
+    }
+    std::vector<Keys>& keys_of_;
+    std::vector<std::uint32_t> slots_;
+};
 
 }  // namespace
 
@@ -46,8 +73,15 @@ struct CombinationIndex::JoinedRuns {
 CombinationIndex::JoinedRuns CombinationIndex::join_segments(const SegmentIndex& segments,
                                                              const std::vector<Part>& members) {
     JoinedRuns joined;
-    std::unordered_map<Keys, std::uint32_t, KeysHash> numbers;
+    KeysNumbers numbers(joined.keys_of);
     const std::size_t n = members.size();
+    // Each run ends where a member's segment ends, and each segment's end ends one run at most.
+    std::size_t most = 0;
+    if (segments.clip_count() > 0)
+        for (Part part : members)
+            most += segments.end(part, static_cast<std::uint32_t>(segments.clip_count() - 1)) - segments.begin(part, 0);
+    joined.runs.reserve(most);
+    joined.combination_of.reserve(most);
     std::array<const IndexedSegment*, kPartCount> at{}, stop{};
     for (std::uint32_t clip = 0; clip < segments.clip_count(); ++clip) {
         bool empty = false;
@@ -66,10 +100,8 @@ CombinationIndex::JoinedRuns CombinationIndex::join_segments(const SegmentIndex&
             if (lo <= hi) {
                 Keys keys{};
                 for (std::size_t m = 0; m < n; ++m) keys[static_cast<int>(members[m])] = at[m]->key;
-                auto [it, added] = numbers.try_emplace(keys, static_cast<std::uint32_t>(joined.keys_of.size()));
-                if (added) joined.keys_of.push_back(keys);
                 joined.runs.push_back({clip, lo, hi});
-                joined.combination_of.push_back(it->second);
+                joined.combination_of.push_back(numbers.number(keys));
             }
             // Segments ending at hi cannot meet anything later; at least one does.
             bool done = false;
@@ -93,9 +125,13 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
     number_part_keys(members);
 }
 
-// Combinations in key order, each one's runs together (a counting sort), and
-// within a combination longest first: fills combinations_ and returns the
-// run numbers in their final places.
+// Combinations in key order, each one's runs together, and within a
+// combination longest first: fills combinations_ and returns the run numbers
+// in their final places. The runs come joined clip by clip in time order, so
+// a stable sort by length, then a stable counting sort by combination, puts
+// each combination's runs in the paper's order among runs of one frequency
+// (run_order.h's paper_before: longer, then earlier in the database) in
+// linear time.
 std::vector<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns& joined) {
     const std::vector<Keys>& keys_of = joined.keys_of;
     const std::vector<CombinationRun>& runs = joined.runs;
@@ -110,46 +146,68 @@ std::vector<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns
     combinations_.resize(keys_of.size());
     for (std::uint32_t i = 0; i < order.size(); ++i)
         combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i], 0};
+    // Longest first, stable: two passes of 16 bits over the complement of the
+    // length (lengths fit 31 bits, kMaxFrameNumber).
+    std::vector<std::uint32_t> by_length(runs.size()), scratch(runs.size());
+    std::iota(by_length.begin(), by_length.end(), 0u);
+    for (int shift = 0; shift < 32; shift += 16) {
+        std::vector<std::uint32_t> count((1u << 16) + 1, 0);
+        const auto digit = [&](std::uint32_t r) {
+            return (~static_cast<std::uint32_t>(runs[r].frame_count()) >> shift) & 0xffffu;
+        };
+        for (std::uint32_t r : by_length) ++count[digit(r) + 1];
+        for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+        for (std::uint32_t r : by_length) scratch[count[digit(r)]++] = r;
+        by_length.swap(scratch);
+    }
     std::vector<std::uint32_t> placed(runs.size());
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
-    for (std::uint32_t r = 0; r < runs.size(); ++r) placed[fill[position[joined.combination_of[r]]]++] = r;
-    for (Combination& c : combinations_)
-        std::sort(placed.begin() + c.first_run, placed.begin() + c.first_run + c.run_count,
-                  [&](std::uint32_t a, std::uint32_t b) { return longer_then_earlier(runs[a], runs[b]); });
+    for (std::uint32_t r : by_length) placed[fill[position[joined.combination_of[r]]]++] = r;
     return placed;
 }
 
 // The runs in their places, each with the arcs of the set's bones over its
-// frames (padded by a block), and each combination's shortest run.
+// frames (padded by a block), and each combination's shortest run. The arcs
+// are computed in the joined order, which reads the cells of each clip once
+// and in memory order, every bone in one pass, and written to their places.
 void CombinationIndex::store_runs(const SegmentIndex& segments, const std::vector<Part>& members,
                                   const std::vector<CombinationRun>& runs, const std::vector<std::uint32_t>& placed) {
-    runs_.reserve(runs.size());
+    const std::size_t n = runs.size();
+    runs_.resize(n);
+    std::vector<std::uint32_t> place_of(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        runs_[i] = runs[placed[i]];
+        place_of[placed[i]] = static_cast<std::uint32_t>(i);
+    }
     // Arcs for the set's own bones only: the bones of other parts would cost
     // as much memory again for a bound that only partial matches use.
-    std::vector<int> bones;
+    int bones[kBoneCount];
+    std::uint8_t* starts[kBoneCount];
+    std::uint8_t* extents[kBoneCount];
+    int width = 0;
     for (Part part : members)
-        for (Bone b : part_bones(part)) bones.push_back(static_cast<int>(b));
-    for (int b : bones) {
-        arc_starts_[b].reserve(runs.size() + kRunBlock);
-        arc_extents_[b].reserve(runs.size() + kRunBlock);
-        has_arcs_[b] = true;
-    }
-    for (std::uint32_t r : placed) {
-        const CombinationRun& run = runs[r];
-        runs_.push_back(run);
-        const bool directed = segments.has_directions(run.clip);
-        for (int b : bones) {
-            // Each bone's cells over the run's frames; the whole circle in a clip without them.
-            const AngleArc arc = directed ? arc_of_cells(segments.directions(run.clip, run.start_frame) + b,
-                                                         static_cast<std::size_t>(run.frame_count()), kBoneCount)
-                                          : AngleArc{};
-            arc_starts_[b].push_back(arc.start);
-            arc_extents_[b].push_back(arc.extent);
+        for (Bone bone : part_bones(part)) {
+            const int b = static_cast<int>(bone);
+            has_arcs_[b] = true;
+            arc_starts_[b].assign(n + kRunBlock, 0);
+            arc_extents_[b].assign(n + kRunBlock, 0);
+            bones[width] = b;
+            starts[width] = arc_starts_[b].data();
+            extents[width] = arc_extents_[b].data();
+            ++width;
         }
-    }
-    for (int b : bones) {
-        arc_starts_[b].resize(runs.size() + kRunBlock, 0);
-        arc_extents_[b].resize(runs.size() + kRunBlock, 0);
+    AngleArc arcs[kBoneCount];  // whole circles in clips without directions
+    for (std::size_t r = 0; r < n; ++r) {
+        const CombinationRun& run = runs[r];
+        if (segments.has_directions(run.clip))
+            arcs_of_rows(segments.directions(run.clip, run.start_frame), static_cast<std::size_t>(run.frame_count()), arcs);
+        else
+            std::fill(arcs, arcs + kBoneCount, AngleArc{});
+        const std::uint32_t i = place_of[r];
+        for (int k = 0; k < width; ++k) {
+            starts[k][i] = arcs[bones[k]].start;
+            extents[k][i] = arcs[bones[k]].extent;
+        }
     }
     for (Combination& c : combinations_)
         c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());

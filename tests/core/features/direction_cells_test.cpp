@@ -3,6 +3,7 @@
 // over directions.
 #include "features/direction_cells.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -80,6 +81,29 @@ TEST(ArcOfCells, EveryDirectionAddedLiesInTheArc) {
         for (double a : angles) cells.push_back(direction_cell(a));
         const AngleArc arc = arc_of(cells);
         for (double a : angles) ASSERT_TRUE(inside(arc, a)) << "trial " << trial << " angle " << a;
+    }
+}
+
+// The ten bones' arcs in one pass are each bone's arc_of_cells: rows of
+// every length from none on, turning slowly or fast, across the wrap, with
+// cells of no direction here and there.
+TEST(ArcsOfRows, EachBoneIsItsArcOfCells) {
+    std::mt19937 rng(17);
+    for (int trial = 0; trial < 3000; ++trial) {
+        const std::size_t frames = trial % 40;
+        const int spread = trial % 3 == 0 ? 40000 : trial % 3 == 1 ? 3000 : 200;
+        std::vector<DirectionCell> rows(std::max<std::size_t>(frames, 1) * kBoneCount);
+        for (int b = 0; b < kBoneCount; ++b) {
+            DirectionCell c = static_cast<DirectionCell>(rng());
+            for (std::size_t f = 0; f < frames; ++f) {
+                c = static_cast<DirectionCell>(c + static_cast<int>(rng() % (2 * spread + 1)) - spread);
+                rows[f * kBoneCount + b] = rng() % 97 == 0 ? kNoDirection : c;
+            }
+        }
+        AngleArc arcs[kBoneCount];
+        arcs_of_rows(rows.data(), frames, arcs);
+        for (int b = 0; b < kBoneCount; ++b)
+            ASSERT_EQ(arcs[b], arc_of_cells(rows.data() + b, frames, kBoneCount)) << "trial " << trial << " bone " << b;
     }
 }
 
