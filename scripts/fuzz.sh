@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-10}
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(bvh_reader ingest sketch search_options index_config role_overrides)
+((${#targets[@]})) || targets=(bvh_reader ingest sketch search_options index_config role_overrides index_image)
 BUILD_DIR=${BUILD_DIR:-build-fuzz}
 
 # libFuzzer comes with clang's runtime (Debian: libclang-rt-14-dev).

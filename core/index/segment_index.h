@@ -18,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "features/direction_cells.h"
@@ -27,6 +28,7 @@
 namespace posesketch {
 
 class CombinationIndex;  // index/combination_index.h, built from this index on demand
+class SegmentIndexImageReader;  // index/segment_index_image.h, which writes and reads a clip's part as bytes
 
 // The largest frame number an index holds: frame counts (end + 1) still fit
 // 32 bits.
@@ -88,6 +90,8 @@ public:
     std::size_t memory_bytes() const;
 
 private:
+    friend class SegmentIndexImageReader;
+    friend std::string encode_clip_image(const SegmentIndex& index, std::uint32_t clip);
     void lay_out_directions();
 
     struct Pending {

@@ -5,7 +5,7 @@
 #   build-fuzz/ingest_fuzz -max_total_time=600 <corpus dir>
 # scripts/fuzz.sh builds them all and runs each with seeds from
 # tests/fuzz/inputs and the shared corpus.
-set(POSESKETCH_FUZZ_TARGETS bvh_reader ingest sketch search_options index_config role_overrides)
+set(POSESKETCH_FUZZ_TARGETS bvh_reader ingest sketch search_options index_config role_overrides index_image)
 foreach(target ${POSESKETCH_FUZZ_TARGETS})
   add_executable(${target}_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_main.cpp
                  ${CMAKE_SOURCE_DIR}/tests/fuzz/${target}_fuzz.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_support.cpp)

@@ -30,6 +30,7 @@ struct Named {
 const Named kTargets[] = {
     {"bvh_reader", bvh_reader},         {"ingest", ingest},             {"sketch", sketch},
     {"search_options", search_options}, {"index_config", index_config}, {"role_overrides", role_overrides},
+    {"index_image", index_image},
 };
 
 std::string bytes_of(const fs::path& path) {

@@ -26,6 +26,9 @@ int search_options(const std::uint8_t* data, std::size_t size);
 int index_config(const std::uint8_t* data, std::size_t size);
 // Role overrides: read, written and read back, and a rig mapped with them.
 int role_overrides(const std::uint8_t* data, std::size_t size);
+// An index image as a database keeps it: decoded or refused; what decodes
+// searches and encodes back to the same bytes.
+int index_image(const std::uint8_t* data, std::size_t size);
 
 // Messages a user's input may produce are short (excerpts, never the input).
 void abort_if_long(const std::string& message);

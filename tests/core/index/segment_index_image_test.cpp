@@ -1,0 +1,192 @@
+// Index images: an index assembled from its clips' images is the index built
+// from the segments (every segment, arc, frame cell and the runs of every
+// part set), for random clips with and without directions; every kind of
+// damage is refused with BadIndexImage naming the clip, never read past.
+#include "index/segment_index_image.h"
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "index/combination_index.h"
+
+namespace posesketch {
+namespace {
+
+// Random clips with keys from a small alphabet, cells that turn a little
+// from frame to frame (now and then across the wrap, now and then none), and
+// with min_frames > 1 gaps where short runs leave no segment (no directions).
+std::shared_ptr<SegmentIndex> random_index(std::mt19937& rng) {
+    auto index = std::make_shared<SegmentIndex>();
+    std::int64_t id = 1 + rng() % 5;
+    const int clips = 1 + rng() % 6;
+    for (int c = 0; c < clips; ++c, id += 1 + rng() % 40) {
+        const long frames = 1 + rng() % 90;
+        const long min_frames = rng() % 4 == 0 ? 2 : 1;
+        for (int p = 0; p < kPartCount; ++p) {
+            std::vector<PartKey> keys(frames);
+            std::vector<std::uint16_t> cells(2 * frames);
+            PartKey key = 1 + rng() % 3;
+            std::uint16_t a = rng(), b = rng();
+            for (long f = 0; f < frames; ++f) {
+                if (rng() % 6 == 0) key = 1 + rng() % 3;
+                a += static_cast<std::uint16_t>(rng() % 2001) - 1000;
+                b += static_cast<std::uint16_t>(rng() % 301) - 150;
+                keys[f] = key;
+                cells[2 * f] = rng() % 50 == 0 ? 0 : a;
+                cells[2 * f + 1] = b ? b : 1;
+            }
+            for (long f = 0; f < frames;) {
+                long g = f;
+                while (g < frames && keys[g] == keys[f]) ++g;
+                if (g - f >= min_frames) index->add(Part(p), keys[f], id, f, g - 1, cells.data() + 2 * f);
+                f = g;
+            }
+        }
+    }
+    index->finish();
+    return index;
+}
+
+std::shared_ptr<SegmentIndex> from_images(const SegmentIndex& index) {
+    SegmentIndexImageReader reader;
+    for (std::uint32_t c = 0; c < index.clip_count(); ++c) {
+        const std::string image = encode_clip_image(index, c);
+        reader.add(index.clip_id(c), image.data(), image.size());
+    }
+    return reader.finish();
+}
+
+void expect_same(const SegmentIndex& built, const SegmentIndex& read) {
+    ASSERT_EQ(read.clip_count(), built.clip_count());
+    ASSERT_EQ(read.segment_count(), built.segment_count());
+    for (std::uint32_t c = 0; c < built.clip_count(); ++c) {
+        EXPECT_EQ(read.clip_id(c), built.clip_id(c));
+        ASSERT_EQ(read.has_directions(c), built.has_directions(c));
+        std::int32_t frames = 0;
+        for (int p = 0; p < kPartCount; ++p) {
+            ASSERT_EQ(read.end(Part(p), c) - read.begin(Part(p), c), built.end(Part(p), c) - built.begin(Part(p), c));
+            for (auto *r = read.begin(Part(p), c), *b = built.begin(Part(p), c); b != built.end(Part(p), c); ++r, ++b) {
+                EXPECT_EQ(r->start_frame, b->start_frame);
+                EXPECT_EQ(r->end_frame, b->end_frame);
+                EXPECT_EQ(r->key, b->key);
+                EXPECT_EQ(r->arcs, b->arcs);
+                frames = std::max(frames, b->end_frame + 1);
+            }
+        }
+        if (built.has_directions(c))
+            for (std::int32_t f = 0; f < frames; ++f)
+                for (int bone = 0; bone < kBoneCount; ++bone)
+                    ASSERT_EQ(read.directions(c, f)[bone], built.directions(c, f)[bone]) << "clip " << c << " frame " << f;
+    }
+    for (PartMask parts = 1; parts < 32; ++parts) {
+        const CombinationIndex &r = read.combinations(parts), &b = built.combinations(parts);
+        ASSERT_EQ(r.combination_count(), b.combination_count());
+        ASSERT_EQ(r.run_count(), b.run_count());
+    }
+}
+
+TEST(SegmentIndexImage, AssembledFromImagesIsTheIndexBuiltFromSegments) {
+    std::mt19937 rng(1717);
+    int with_directions = 0, without = 0;
+    for (int trial = 0; trial < 150; ++trial) {
+        const auto built = random_index(rng);
+        const auto read = from_images(*built);
+        expect_same(*built, *read);
+        for (std::uint32_t c = 0; c < built->clip_count(); ++c) (built->has_directions(c) ? with_directions : without)++;
+        // Images of what was read are the images it was read from.
+        for (std::uint32_t c = 0; c < built->clip_count(); ++c)
+            EXPECT_EQ(encode_clip_image(*read, c), encode_clip_image(*built, c));
+    }
+    EXPECT_GT(with_directions, 50);
+    EXPECT_GT(without, 50);
+}
+
+TEST(SegmentIndexImage, AnEmptyIndexHasNoImagesAndReadsBackEmpty) {
+    SegmentIndexImageReader reader;
+    const auto index = reader.finish();
+    EXPECT_EQ(index->clip_count(), 0u);
+    EXPECT_EQ(index->combinations(0b11111).run_count(), 0u);
+}
+
+// A clip of two parts' segments, with directions.
+std::string one_clip_image(std::int64_t clip_id = 7) {
+    SegmentIndex index;
+    const std::vector<std::uint16_t> cells(2 * 10, 300);
+    for (int p = 0; p < kPartCount; ++p) {
+        index.add(Part(p), 5, clip_id, 0, 3, cells.data());
+        index.add(Part(p), 6, clip_id, 4, 9, cells.data());
+    }
+    index.finish();
+    return encode_clip_image(index, 0);
+}
+
+// The image with its checksum made again, as a forger would.
+std::string with_checksum(std::string image) {
+    const std::uint64_t sum =
+        image_checksum(reinterpret_cast<const unsigned char*>(image.data()), image.size() - 8);
+    for (int i = 0; i < 8; ++i) image[image.size() - 8 + i] = static_cast<char>(sum >> (8 * i));
+    return image;
+}
+
+std::string refusal(const std::string& image, std::int64_t clip_id = 7, const std::string* before = nullptr) {
+    SegmentIndexImageReader reader;
+    try {
+        if (before) reader.add(clip_id, before->data(), before->size());
+        reader.add(clip_id, image.data(), image.size());
+    } catch (const BadIndexImage& e) {
+        return e.what();
+    }
+    return "(accepted)";
+}
+
+void put32(std::string& image, std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) image[at + i] = static_cast<char>(v >> (8 * i));
+}
+
+TEST(SegmentIndexImage, DamageIsRefusedNamingTheClip) {
+    const std::string good = one_clip_image();
+    EXPECT_EQ(refusal(good), "(accepted)");
+    // Header: magic 0..3, clip 4..11, frames 12..15, directed 16, counts 17..36; segments from 37.
+    std::string changed = good;
+    changed[40] ^= 1;
+    EXPECT_EQ(refusal(changed), "index image of clip 7 does not match its checksum");
+    EXPECT_EQ(refusal(good.substr(0, 20)), "index image of clip 7 has 20 bytes, too few for its header");
+    EXPECT_EQ(refusal(good.substr(0, good.size() - 1)), "index image of clip 7 does not match its checksum");
+    EXPECT_EQ(refusal(std::string()), "index image of clip 7 has 0 bytes, too few for its header");
+    EXPECT_EQ(refusal(good, 8), "index image of clip 8 names clip 7");
+    EXPECT_EQ(refusal(good, 7, &good), "index image of clip 7 comes after clip 7 (images go in increasing clip_id order)");
+
+    std::string forged = good;
+    forged[0] = 'X';
+    EXPECT_EQ(refusal(with_checksum(forged)), "index image of clip 7 does not start with PSI1");
+    forged = good;
+    forged[16] = 2;
+    EXPECT_EQ(refusal(with_checksum(forged)), "index image of clip 7 has directed flag 2");
+    forged = good;
+    put32(forged, 17, 0xffffffffu);  // more segments than bytes, without overflow
+    EXPECT_EQ(refusal(with_checksum(forged)), "index image of clip 7 counts more segments than its bytes hold");
+    forged = good;
+    put32(forged, 12, 11);  // one frame more than the cells held
+    EXPECT_EQ(refusal(with_checksum(forged)), "index image of clip 7 has 405 bytes, not the 425 its counts give");
+    forged = good;
+    put32(forged, 37 + 16, 3);  // the second right_arm segment starts inside the first
+    EXPECT_EQ(refusal(with_checksum(forged)),
+              "index image of clip 7 has a right_arm segment of frames 3..9 after one ending at 3");
+    forged = good;
+    put32(forged, 37 + 4, 2);  // the first ends early: a gap in a clip with directions
+    EXPECT_EQ(refusal(with_checksum(forged)),
+              "index image of clip 7 has directions but its right_arm segments cover 9 of its 10 frames");
+    forged = good;
+    put32(forged, 37, 0xfffffff0u);  // a negative start
+    EXPECT_EQ(refusal(with_checksum(forged)),
+              "index image of clip 7 has a right_arm segment of frames -16..3 after one ending at -1");
+    forged = good;
+    forged[16] = 0;  // no directions, yet frames of cells
+    EXPECT_EQ(refusal(with_checksum(forged)), "index image of clip 7 has 10 frames of cells but no directions");
+}
+
+}  // namespace
+}  // namespace posesketch
