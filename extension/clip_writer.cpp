@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "features/frame_encoding.h"
+#include "index_images.h"
 #include "sql_text.h"
 
 namespace posesketch {
@@ -94,6 +95,7 @@ void ClipWriter::start(const ClipIdentity& identity) {
     pending_.clear();
     pending_bytes_.clear();
     segments_.clear();
+    clip_index_ = std::make_unique<SegmentIndex>();
     frame_time_ = 0.0;
 }
 
@@ -240,6 +242,8 @@ void ClipWriter::write_pending_one_by_one() {
 }
 
 void ClipWriter::segment(const Segment& segment) {
+    clip_index_->add(segment.part, segment.key, identity_.clip_id, segment.start_frame, segment.end_frame,
+                     segment.directions.empty() ? nullptr : segment.directions.data());
     segments_.push_back(segment);
     if (segments_.size() >= kSegmentsPerBatch) write_segments();
 }
@@ -279,6 +283,8 @@ void ClipWriter::write_segments() {
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();
     write_segments();
+    clip_index_->finish();
+    write_index_images(db_, *clip_index_);
     Statement insert(db_, sql::kInsertClip);
     insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));

@@ -1,7 +1,7 @@
 // Writes one clip's rows as its events stream in: the skeleton (shared by
 // every clip of the same rig, up axis and role overrides), its joints and
-// roles, each frame's channels, vectors and keys, the segments, and last the
-// clips row and the clip's warnings. Statements are prepared once and reused for every clip; the
+// roles, each frame's channels, vectors and keys, the segments and the clip's
+// index image (index_images.h), and last the clips row and the clip's warnings. Statements are prepared once and reused for every clip; the
 // caller owns the transaction. Segments are held back and written in their
 // primary key's order, a batch at a time (see kSegmentsPerBatch).
 #pragma once
@@ -9,10 +9,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "features/frame_encoding.h"
+#include "index/segment_index.h"
 #include "ingest/clip_queue.h"
 #include "sqlite_api.h"
 #include "statement.h"
@@ -107,6 +109,8 @@ private:
 
     std::vector<Segment> segments_;
     std::vector<unsigned char> segment_bytes_;  // the batch's direction blobs, end to end
+    // The clip's segments as the in-memory index holds them, for its image.
+    std::unique_ptr<SegmentIndex> clip_index_;
 };
 
 }  // namespace posesketch

@@ -33,6 +33,13 @@ bool has_index_stamp(sqlite3* db) {
     return found;
 }
 
+bool has_index_images(sqlite3* db) {
+    Statement query(db, sql::kHasIndexImages);
+    const bool found = query.step();
+    query.reset();
+    return found;
+}
+
 // The stored schema_version, -1 when it is not an integer.
 std::int64_t stored_version(sqlite3* db) {
     Statement query(db, sql::kReadSchemaVersion);
@@ -127,6 +134,7 @@ void ensure_schema(sqlite3* db) {
     check_schema(db);
     if (stored_version(db) == kUpgradableVersion) upgrade_from_version_3(db);
     ensure_index_stamp(db);
+    ensure_index_images(db);
 }
 
 void ensure_index_stamp(sqlite3* db) {
@@ -138,6 +146,18 @@ void ensure_index_stamp(sqlite3* db) {
         transaction.commit();
     } catch (const SqliteError& e) {
         throw SchemaError(std::string("cannot add the index stamp to the posesketch schema: ") + e.what());
+    }
+}
+
+void ensure_index_images(sqlite3* db) {
+    if (has_index_images(db)) return;
+    try {
+        // Under the write lock and checked again, as the stamp above.
+        Transaction transaction(db, "posesketch_schema");
+        if (!has_index_images(db)) exec_sql(db, schema_section("index images").c_str());
+        transaction.commit();
+    } catch (const SqliteError& e) {
+        throw SchemaError(std::string("cannot add the index images to the posesketch schema: ") + e.what());
     }
 }
 

@@ -1,6 +1,7 @@
 // The posesketch tables of a connection's main database: creating them in a
-// database that has none, refusing a schema of another version, and the index
-// settings stored beside them.
+// database that has none, refusing a schema of another version, the sections
+// added in place to databases made before them, and the index settings
+// stored beside them.
 #pragma once
 
 #include <stdexcept>
@@ -27,8 +28,8 @@ void check_schema(sqlite3* db);
 
 // Creates the schema (sql/schema.sql and the default index settings) when the
 // database has none, switching a new file to WAL; upgrades a version-3
-// database in place (creates clip_warnings); then check_schema() and
-// ensure_index_stamp().
+// database in place (creates clip_warnings); then check_schema(),
+// ensure_index_stamp() and ensure_index_images().
 void ensure_schema(sqlite3* db);
 
 // Adds the index stamp and the triggers that move it (schema.sql's section
@@ -36,6 +37,11 @@ void ensure_schema(sqlite3* db);
 // Writers call it, so that the connections reading a database share one
 // index from then on (segment_index_cache.h).
 void ensure_index_stamp(sqlite3* db);
+
+// Adds the table of index images and the triggers that move the stamp with
+// its rows (schema.sql's section "index images", index_images.h) to a
+// database made before them, after the stamp; nothing when it has them.
+void ensure_index_images(sqlite3* db);
 
 // The settings the index was built with (posesketch_meta 'index_config');
 // the defaults when none are stored.

@@ -4,6 +4,7 @@
 
 #include "base/sha256.h"
 #include "database.h"
+#include "index_images.h"
 #include "json/json_input.h"
 #include "sql_text.h"
 #include "transaction.h"
@@ -218,6 +219,9 @@ IngestResult Ingester::ingest_clip(const std::string& path, const std::string& s
         if (read_index_config(db_) != config_)
             throw std::runtime_error("the index settings changed during the import (a re-index ran meanwhile); "
                                      "import the file again");
+        // Read under the write lock, before this clip changes anything
+        // (index_images.h).
+        const bool images_current = index_images_current(db_);
         next_clip_id_.step();
         identity.clip_id = next_clip_id_.column_int64(0);
         next_clip_id_.reset();
@@ -246,6 +250,11 @@ IngestResult Ingester::ingest_clip(const std::string& path, const std::string& s
             return skipped;
         }
         if (!sink.ended) throw std::logic_error("the clip's events ended before end_clip");
+        // The writer wrote this clip's image and removed a replaced one's.
+        if (images_current)
+            mark_index_images_current(db_);
+        else
+            rewrite_index_images(db_);
         transaction->commit();
         sink.result.clip_id = identity.clip_id;
         return sink.result;

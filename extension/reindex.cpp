@@ -8,6 +8,7 @@
 #include "database.h"
 #include "features/frame_encoding.h"
 #include "index/segment_index.h"
+#include "index_images.h"
 #include "ingest/clip_pipeline.h"
 #include "sql_text.h"
 #include "statement.h"
@@ -81,6 +82,8 @@ long reindex_in_transaction(sqlite3* db, const IndexConfig& config) {
         total += expected;
     }
     write_index_config(db, config);
+    // After the settings, whose write moves the stamp too.
+    rewrite_index_images(db);
     return total;
 }
 
@@ -90,6 +93,7 @@ long reindex(sqlite3* db, const std::string& changes_json) {
     check_schema(db);
     const IndexConfig config = apply_index_config_json(read_index_config(db), changes_json);
     ensure_index_stamp(db);
+    ensure_index_images(db);
     Transaction transaction(db, "posesketch_reindex");
     const long frames = reindex_in_transaction(db, config);
     transaction.commit();

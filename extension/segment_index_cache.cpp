@@ -10,6 +10,7 @@
 #include "database.h"
 #include "features/frame_encoding.h"
 #include "index/inconsistent_index.h"
+#include "index_images.h"
 #include "sql_text.h"
 
 namespace posesketch {
@@ -77,7 +78,9 @@ std::shared_ptr<const LoadedIndex> SegmentIndexCache::load() {
     check_schema(db_);
     auto loaded = std::make_shared<LoadedIndex>();
     loaded->config = read_index_config(db_);
-    loaded->segments = load_segment_index(db_);
+    // The images when they are current and whole, else every segment row.
+    loaded->segments = load_index_from_images(db_);
+    if (!loaded->segments) loaded->segments = load_segment_index(db_);
     ++loads_;
     index_loads.fetch_add(1, std::memory_order_relaxed);
     return loaded;

@@ -35,7 +35,9 @@
 namespace posesketch {
 
 // Every row of the segments table. Throws InconsistentIndex for a row that
-// names no part, SqliteError when the table cannot be read.
+// names no part, SqliteError when the table cannot be read. (A connection's
+// first search loads from the index images instead when they are current:
+// index_images.h.)
 std::shared_ptr<const SegmentIndex> load_segment_index(sqlite3* db);
 
 // Loads of a segment index from a database by any connection of this

@@ -11,6 +11,8 @@ namespace posesketch::sql {
 
 // --- database.cpp: the schema and the settings
 constexpr const char* kHasIndexStamp = "SELECT 1 FROM posesketch_meta WHERE key = 'index_stamp'";
+constexpr const char* kHasIndexImages =
+    "SELECT 1 FROM main.sqlite_schema WHERE type = 'table' AND name = 'segment_index_images'";
 constexpr const char* kReadSchemaVersion = "SELECT value FROM posesketch_meta WHERE key = 'schema_version'";
 constexpr const char* kHasMetaTable =
     "SELECT 1 FROM main.sqlite_schema WHERE type = 'table' AND name = 'posesketch_meta'";
@@ -64,7 +66,8 @@ constexpr const char* kSkeletonInUse = "SELECT 1 FROM clips WHERE skeleton_id = 
 constexpr const char* kDeleteClipRows[] = {
     "DELETE FROM frames WHERE clip_id = ?",        "DELETE FROM frame_vectors WHERE clip_id = ?",
     "DELETE FROM frame_keys WHERE clip_id = ?",    "DELETE FROM segments WHERE clip_id = ?",
-    "DELETE FROM clip_warnings WHERE clip_id = ?", "DELETE FROM clips WHERE clip_id = ?"};
+    "DELETE FROM clip_warnings WHERE clip_id = ?", "DELETE FROM segment_index_images WHERE clip_id = ?",
+    "DELETE FROM clips WHERE clip_id = ?"};
 constexpr const char* kDeleteSkeletonRows[] = {"DELETE FROM joints WHERE skeleton_id = ?",
                                                "DELETE FROM skeletons WHERE skeleton_id = ?"};
 
@@ -81,6 +84,18 @@ constexpr const char* kVectorsOfClip = "SELECT frame, vectors FROM frame_vectors
 constexpr const char* kAllSegments = "SELECT part, key, clip_id, start_frame, end_frame, directions FROM segments";
 // The stamp that the triggers on segments move (schema.sql, "index stamp").
 constexpr const char* kReadIndexStamp = "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp')";
+
+// --- index_images.cpp: the index kept as images (schema.sql, "index images")
+// One row, 1 when the images are current (their stamp is the index stamp); no row without either.
+constexpr const char* kIndexImagesCurrent =
+    "SELECT i.value = s.value FROM posesketch_meta AS i, posesketch_meta AS s "
+    "WHERE i.key = 'index_images_stamp' AND s.key = 'index_stamp'";
+constexpr const char* kMarkIndexImagesCurrent =
+    "INSERT OR REPLACE INTO posesketch_meta(key, value) "
+    "SELECT 'index_images_stamp', value FROM posesketch_meta WHERE key = 'index_stamp'";
+constexpr const char* kInsertIndexImage = "INSERT OR REPLACE INTO segment_index_images(clip_id, image) VALUES (?, ?)";
+constexpr const char* kDeleteIndexImages = "DELETE FROM segment_index_images";
+constexpr const char* kAllIndexImages = "SELECT clip_id, image FROM segment_index_images ORDER BY clip_id";
 
 // --- sketch_search.cpp: what a search reads beyond the segments
 // Frames first..last of a clip, for scoring a row.

@@ -15,7 +15,8 @@ CREATE TABLE posesketch_meta(
 ) WITHOUT ROWID;
 -- Rows: ('schema_version', 4), inserted below; ('index_config', canonical JSON of the settings
 -- the current index was built with: cell sizes, min segment duration, polar cap);
--- ('index_stamp', a count of the index's changes; see "index stamp" below).
+-- ('index_stamp', a count of the index's changes; see "index stamp" below);
+-- ('index_images_stamp', the index_stamp at which segment_index_images was last whole; "index images").
 INSERT INTO posesketch_meta VALUES ('schema_version', 4);
 
 -- Fixed vocabularies, so that SQL can name what the index stores as numbers.
@@ -181,6 +182,33 @@ BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; EN
 CREATE TRIGGER IF NOT EXISTS posesketch_stamp_settings_update AFTER UPDATE ON posesketch_meta WHEN NEW.key = 'index_config'
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
 -- end: index stamp
+
+-- begin: index images
+-- The in-memory index of sketch_search (core/index/segment_index.h) kept as
+-- bytes, one image per clip with segments (core/index/segment_index_image.h:
+-- its segments with their arcs, its frames' direction cells, a checksum), so
+-- that a new connection loads it with a few large reads instead of building
+-- it from every row of segments. Written in the transaction of the segments
+-- they describe, by every import and by posesketch_reindex; derived data,
+-- never the source of an answer on its own: posesketch_meta
+-- 'index_images_stamp' is the index_stamp at which they were last made
+-- whole, and a reader that finds another stamp builds the index from the
+-- segments instead. Any write of segments or of the settings moves the stamp
+-- (above), and so does any write of an image (below), whoever writes: an edit
+-- by hand makes the images stale until the next import or reindex makes them
+-- whole again. Added to a database made before them by the first import or
+-- reindex into it, as the stamp is; it may run twice.
+CREATE TABLE IF NOT EXISTS segment_index_images(
+  clip_id INTEGER PRIMARY KEY,
+  image   BLOB NOT NULL
+);
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_image_insert AFTER INSERT ON segment_index_images
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_image_delete AFTER DELETE ON segment_index_images
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+CREATE TRIGGER IF NOT EXISTS posesketch_stamp_image_update AFTER UPDATE ON segment_index_images
+BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;
+-- end: index images
 
 -- ---- views -----------------------------------------------------------------
 

@@ -78,6 +78,19 @@ add_index_stamp() {
   sed -n '/^-- begin: index stamp$/,/^-- end: index stamp$/p' "$(dirname "$0")/../../sql/schema.sql" | sqlite3 "$1"
 }
 
+# A database whose index images are not current (schema.sql's section "index
+# images": copies duplicated in SQL, or a database kept from before them)
+# gets them from a re-index with its own settings, which writes the same
+# segments again: its connections then load the index as an imported
+# database's do (a few seconds a million frames).
+add_index_images() {
+  local current
+  current=$(sqlite3 "$1" "SELECT i.value = s.value FROM posesketch_meta AS i, posesketch_meta AS s
+                         WHERE i.key = 'index_images_stamp' AND s.key = 'index_stamp'")
+  [[ $current == 1 ]] && return 0
+  "$LOADER" --reindex '{}' "$1" >&2
+}
+
 for copies in "$@"; do
   db="$WORK/db-${copies}x.db"
   if [[ ! -f $db.done ]]; then
@@ -101,5 +114,6 @@ for copies in "$@"; do
     touch "$db.done"
   fi
   add_index_stamp "$db"
+  add_index_images "$db"
   echo "$db"
 done
