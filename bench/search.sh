@@ -17,13 +17,18 @@
 #    number of full matches, checked against the scan's;
 #  - latency by answer size: drawings grouped by their number of full matches;
 #  - the memory of 8 connections in one process against one's, and whether
-#    they all answer alike (they share one index in memory).
+#    they all answer alike (they share one index in memory);
+#  - cold start: COLD_STARTS (7) times, a new connection's first search with
+#    no other connection holding the index (the index loaded from the
+#    database's index images), beside reading the segment rows, building the
+#    index from them and the full-body combination index alone.
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
 # PRAGMAS (settings for the timed connection, ';'-separated, e.g.
 # "mmap_size = 4000000000"; default none: SQLite's 2 MB page cache),
 # REPEAT (5: timed passes over the drawings), CONNECTIONS (8: connections whose
-# memory is measured against one's; they share one index), LOADER_COPIES (12: copies parsed
+# memory is measured against one's; they share one index), COLD_STARTS (7: fresh
+# connections timed), LOADER_COPIES (12: copies parsed
 # by the loader; LOADER_COPIES=120 builds the 10M database with the loader
 # alone, which takes one to two hours on two shared cores), COMPARE_EXTENSION
 # (a posesketch.so of another commit: its p50/p95/p99 beside this one's, through
@@ -35,6 +40,7 @@ BUILD_DIR=${BUILD_DIR:-build}
 TMP=${BENCH_TMP:-/tmp/posesketch-bench-search}
 REPEAT=${REPEAT:-5}
 CONNECTIONS=${CONNECTIONS:-8}
+COLD_STARTS=${COLD_STARTS:-7}
 LOADER_COPIES=${LOADER_COPIES:-12}
 SHARED=${POSESKETCH_SHARED_DIR:-$(cd .. && pwd)/shared}
 CORPUS=$SHARED/data/bvh
@@ -74,6 +80,9 @@ for i in "${!COPIES[@]}"; do
     --label "${copies}×" --per-sketch >>"$results"
   say "bench: $CONNECTIONS connections of one process on ${db##*/}"
   "$BUILD_DIR/posesketch-bench-search" "$db" --connections "$CONNECTIONS" "${pragmas[@]}" --label "${copies}×" >>"$results"
+  say "bench: $COLD_STARTS fresh connections' first searches on ${db##*/}"
+  "$BUILD_DIR/posesketch-bench-search" "$db" --cold-start "$COLD_STARTS" --repeat 2 "${pragmas[@]}" \
+    --label "${copies}×" >>"$results"
 done
 
 frames_header='| corpus copies | frames | clips | segments | index MB | load ms | cold ms'
@@ -89,6 +98,12 @@ echo
 echo "| corpus copies | connections | one connection | all of them | all / one | index loads | answers |"
 echo "|---|---:|---:|---:|---:|---:|---|"
 grep '^CONNECTIONS|' "$results" | sed 's/^CONNECTIONS|/|/'
+echo
+echo "### Cold start: a new connection's first search, no other connection holding the index (ms; $COLD_STARTS connections)"
+echo
+echo "| corpus copies | frames | segments | segment rows read | index built from them | full-body combination index | first search median / min / max | its CPU time | then the paper ranking | warm shape p50 | warm paper p50 | index loads |"
+echo "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---|"
+grep '^COLD|' "$results" | sed 's/^COLD|/|/'
 echo
 echo "### Search p50 (ms) by number of full matches"
 echo

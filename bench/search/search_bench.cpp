@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -38,6 +39,7 @@
 #include "bench_sketches.h"
 #include "brute_force_query.h"
 #include "database.h"
+#include "index_images.h"
 #include "index/combination_index.h"
 #include "latency_stats.h"
 #include "query/search.h"
@@ -55,6 +57,14 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// The process's CPU time, in milliseconds: on a shared machine, what a
+// measurement cost without the time it waited for a core.
+double cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
 }
 
 struct Args {
@@ -227,7 +237,7 @@ int run_connections(const Args& args) {
 }
 
 // | label | frames | segments | rows | load | full body | fresh first search median / min / max |
-//   then its paper search | warm shape p50 | warm paper p50 | index loads |
+//   its CPU time median | then its paper search | warm shape p50 | warm paper p50 | index loads |
 int run_cold_start(const Args& args) {
     std::vector<BenchSketch> sketches;
     long frames = 0;
@@ -263,16 +273,18 @@ int run_cold_start(const Args& args) {
     const char* shape_sql = "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1)";
     const char* paper_sql =
         "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1, '{\"rank\": \"paper\"}')";
-    const std::uint64_t loads = segment_index_loads();
-    std::vector<double> first_ms, paper_first_ms;
+    const std::uint64_t loads = segment_index_loads(), image_loads = index_image_loads();
+    std::vector<double> first_ms, first_cpu_ms, paper_first_ms;
     for (int i = 0; i < args.cold_start; ++i) {
         const auto t = Clock::now();
+        const double cpu = cpu_ms();
         sqlite3* db = open_connection(args);
         {
             Statement shape(db, shape_sql);
             shape.bind_text(1, sketches[0].joints_json);
             run_to_end(shape);
             first_ms.push_back(ms_since(t));
+            first_cpu_ms.push_back(cpu_ms() - cpu);
             Statement paper(db, paper_sql);
             paper.bind_text(1, sketches[0].joints_json);
             const auto p = Clock::now();
@@ -282,6 +294,7 @@ int run_cold_start(const Args& args) {
         sqlite3_close_v2(db);
     }
     const std::uint64_t fresh_loads = segment_index_loads() - loads;
+    const std::uint64_t from_images = index_image_loads() - image_loads;
     // Warm: one connection, every drawing once untimed, then REPEAT passes.
     sqlite3* db = open_connection(args);
     std::vector<double> shape_ms, paper_ms;
@@ -298,14 +311,14 @@ int run_cold_start(const Args& args) {
     }
     sqlite3_close_v2(db);
     const Latency first = summarize(first_ms);
-    std::printf("COLD| %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s | %s | %llu of %d |\n",
+    std::printf("COLD| %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s | %s | %s | %llu of %d (%llu from images) |\n",
                 args.label.empty() ? args.db.c_str() : args.label.c_str(), grouped(frames).c_str(),
                 grouped(long(segments)).c_str(), fmt(rows_ms, 1).c_str(), fmt(load_ms, 1).c_str(),
                 fmt(combination_ms, 1).c_str(), fmt(first.p50, 1).c_str(),
                 fmt(*std::min_element(first_ms.begin(), first_ms.end()), 1).c_str(), fmt(first.max, 1).c_str(),
-                fmt(percentile(paper_first_ms, 0.5), 2).c_str(), fmt(percentile(shape_ms, 0.5), 3).c_str(),
+                fmt(percentile(first_cpu_ms, 0.5), 1).c_str(), fmt(percentile(paper_first_ms, 0.5), 2).c_str(), fmt(percentile(shape_ms, 0.5), 3).c_str(),
                 fmt(percentile(paper_ms, 0.5), 3).c_str(), static_cast<unsigned long long>(fresh_loads),
-                args.cold_start);
+                args.cold_start, static_cast<unsigned long long>(from_images));
     return 0;
 }
 
