@@ -100,6 +100,13 @@ std::string images_from_segments(sqlite3* db) {
     return out;
 }
 
+// The low byte of clip 2's first segment's key (bytes 46..49 from 1, after
+// the 37 bytes of the header and the segment's start and end), changed by
+// hand; || makes text, so the result is made a blob again.
+const char* const kChangeOneByte =
+    "UPDATE segment_index_images SET image = CAST(substr(image, 1, 45) || x'7f' || substr(image, 47) AS BLOB) "
+    "WHERE clip_id = 2";
+
 class IndexImagesTest : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -191,8 +198,13 @@ TEST_F(IndexImagesTest, AnImageChangedByHandIsNeverReadEvenWithTheStampSetToHide
     ASSERT_EQ(good.from_images, 1u);
     SqlConnection db(path_);
     // One byte of a segment's key changed: the write moves the stamp.
-    db.value("UPDATE segment_index_images SET image = substr(image, 1, 45) || x'7f' || substr(image, 47) "
-             "WHERE clip_id = 2");
+    const std::string before = db.value("SELECT hex(image) FROM segment_index_images WHERE clip_id = 2");
+    db.value(kChangeOneByte);
+    EXPECT_EQ(db.value("SELECT typeof(image) FROM segment_index_images WHERE clip_id = 2"), "blob");
+    const std::string after = db.value("SELECT hex(image) FROM segment_index_images WHERE clip_id = 2");
+    ASSERT_EQ(after.size(), before.size());
+    EXPECT_EQ(after.substr(90, 2), "7F");
+    EXPECT_NE(after, before);
     EXPECT_FALSE(index_images_current(db.get()));
     Answers tampered = search_all(path_);
     EXPECT_EQ(tampered.from_images, 0u);
@@ -201,8 +213,7 @@ TEST_F(IndexImagesTest, AnImageChangedByHandIsNeverReadEvenWithTheStampSetToHide
     EXPECT_FALSE(index_images_current(db.get()));
     EXPECT_EQ(search_all(path_).from_images, 0u);
     rewrite_index_images(db.get());
-    db.value("UPDATE segment_index_images SET image = substr(image, 1, 45) || x'7f' || substr(image, 47) "
-             "WHERE clip_id = 2");
+    db.value(kChangeOneByte);
     // The stamp set by hand to say they are current: the checksum refuses the image.
     db.value("UPDATE posesketch_meta SET value = (SELECT value FROM posesketch_meta WHERE key = 'index_stamp') "
              "WHERE key = 'index_images_stamp'");
