@@ -40,6 +40,20 @@ bool has_index_images(sqlite3* db) {
     return found;
 }
 
+// Adds schema.sql's section `name` to a database made before it (present()
+// false), under the write lock and checked again there, as the upgrade
+// below: two writers may meet the same older database.
+void add_section(sqlite3* db, const char* name, bool (*present)(sqlite3*)) {
+    if (present(db)) return;
+    try {
+        Transaction transaction(db, "posesketch_schema");
+        if (!present(db)) exec_sql(db, schema_section(name).c_str());
+        transaction.commit();
+    } catch (const SqliteError& e) {
+        throw SchemaError(std::string("cannot add the ") + name + " to the posesketch schema: " + e.what());
+    }
+}
+
 // The stored schema_version, -1 when it is not an integer.
 std::int64_t stored_version(sqlite3* db) {
     Statement query(db, sql::kReadSchemaVersion);
@@ -125,6 +139,9 @@ void ensure_schema(sqlite3* db) {
             if (!has_schema(db)) {
                 exec_sql(db, kSchemaSql);
                 write_index_config(db, IndexConfig{});
+                // No segments, no images: they are whole, and the first import
+                // writes only its own clip's.
+                exec_sql(db, sql::kMarkIndexImagesCurrent);
             }
             transaction.commit();
         } catch (const SqliteError& e) {
@@ -137,29 +154,9 @@ void ensure_schema(sqlite3* db) {
     ensure_index_images(db);
 }
 
-void ensure_index_stamp(sqlite3* db) {
-    if (has_index_stamp(db)) return;
-    try {
-        // Under the write lock and checked again, as the upgrade above.
-        Transaction transaction(db, "posesketch_schema");
-        if (!has_index_stamp(db)) exec_sql(db, schema_section("index stamp").c_str());
-        transaction.commit();
-    } catch (const SqliteError& e) {
-        throw SchemaError(std::string("cannot add the index stamp to the posesketch schema: ") + e.what());
-    }
-}
+void ensure_index_stamp(sqlite3* db) { add_section(db, "index stamp", has_index_stamp); }
 
-void ensure_index_images(sqlite3* db) {
-    if (has_index_images(db)) return;
-    try {
-        // Under the write lock and checked again, as the stamp above.
-        Transaction transaction(db, "posesketch_schema");
-        if (!has_index_images(db)) exec_sql(db, schema_section("index images").c_str());
-        transaction.commit();
-    } catch (const SqliteError& e) {
-        throw SchemaError(std::string("cannot add the index images to the posesketch schema: ") + e.what());
-    }
-}
+void ensure_index_images(sqlite3* db) { add_section(db, "index images", has_index_images); }
 
 std::string read_index_config_json(sqlite3* db) {
     if (!has_schema(db)) return IndexConfig{}.to_json();

@@ -170,6 +170,9 @@ CREATE TABLE segments(
 -- of the change, whoever writes, SQL typed by hand included. A database made
 -- before the stamp (version 3, or 4 from before it) gets this section from the
 -- first import or reindex into it; it may run twice (two writers adding it at once).
+-- A stamp added again starts again from 0: index images (below) made at an
+-- earlier stamp could meet their number again, so they are stale from here.
+DELETE FROM posesketch_meta WHERE key = 'index_images_stamp';
 INSERT OR IGNORE INTO posesketch_meta VALUES ('index_stamp', 0);
 CREATE TRIGGER IF NOT EXISTS posesketch_stamp_segment_insert AFTER INSERT ON segments
 BEGIN UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'; END;

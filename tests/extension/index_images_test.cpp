@@ -124,6 +124,13 @@ protected:
     }
     void TearDown() override { fs::remove_all(dir_); }
 
+    // The first n files, imported on a connection of their own.
+    void import_first(int n) {
+        SqlConnection db(path_);
+        Ingester ingester(db.get());
+        for (int i = 0; i < n; ++i) ingester.ingest_file(files_[i], {});
+    }
+
     void expect_whole(sqlite3* db) {
         EXPECT_TRUE(index_images_current(db));
         EXPECT_EQ(stored_images(db), images_from_segments(db));
@@ -159,11 +166,7 @@ TEST_F(IndexImagesTest, EveryImportLeavesThemWholeAndSearchesLoadFromThem) {
 }
 
 TEST_F(IndexImagesTest, ASegmentEditedByHandIsSeenAndTheNextImportMakesThemWholeAgain) {
-    {
-        SqlConnection db(path_);
-        Ingester ingester(db.get());
-        for (int i = 0; i < 2; ++i) ingester.ingest_file(files_[i], {});
-    }
+    import_first(2);
     const Answers before = search_all(path_);
     EXPECT_EQ(before.from_images, 1u);
     SqlConnection db(path_);
@@ -189,11 +192,7 @@ TEST_F(IndexImagesTest, ASegmentEditedByHandIsSeenAndTheNextImportMakesThemWhole
 }
 
 TEST_F(IndexImagesTest, AnImageChangedByHandIsNeverReadEvenWithTheStampSetToHideIt) {
-    {
-        SqlConnection db(path_);
-        Ingester ingester(db.get());
-        for (int i = 0; i < 3; ++i) ingester.ingest_file(files_[i], {});
-    }
+    import_first(3);
     const Answers good = search_all(path_);
     ASSERT_EQ(good.from_images, 1u);
     SqlConnection db(path_);
@@ -240,12 +239,15 @@ TEST_F(IndexImagesTest, AnImageChangedByHandIsNeverReadEvenWithTheStampSetToHide
 }
 
 TEST_F(IndexImagesTest, ReindexWritesThemAndADatabaseMadeBeforeThemGetsThemFromItsNextImport) {
+    import_first(2);
     SqlConnection db(path_);
-    {
-        Ingester ingester(db.get());
-        for (int i = 0; i < 2; ++i) ingester.ingest_file(files_[i], {});
-    }
     reindex(db.get(), R"({"all": {"horizontal_deg": 45}})");
+    expect_whole(db.get());
+    // A stamp deleted and added again starts from 0 and could meet the images' number again.
+    db.value("DELETE FROM posesketch_meta WHERE key = 'index_stamp'");
+    ensure_index_stamp(db.get());
+    EXPECT_FALSE(index_images_current(db.get()));
+    rewrite_index_images(db.get());
     expect_whole(db.get());
     // As a database written only by a posesketch from before the images.
     db.value("DROP TRIGGER posesketch_stamp_image_insert");
