@@ -26,14 +26,14 @@ double between(double a, double b) {
 
 }  // namespace
 
-NearestNeighbourScan::NearestNeighbourScan(const Corpus& corpus) {
+NearestNeighbourScan::NearestNeighbourScan(const Corpus& corpus, double turn_deg) {
     for (int c = 0; c < static_cast<int>(corpus.clips.size()); ++c) {
         const auto& clip = corpus.clips[c];
         clip_offset_.push_back(static_cast<long>(frames_.size()));
         window_.push_back(hit_window_frames(clip.frame_time));
         for (long f = 0; f < static_cast<long>(clip.poses.size()); ++f) {
             frames_.push_back({c, f});
-            const auto projected = frontal_projection(clip.poses[f].frame, clip.up, 0.0);
+            const auto projected = frontal_projection(clip.poses[f].frame, clip.up, turn_deg);
             for (const auto& p : projected)
                 angle_.push_back(p.x == 0.0 && p.y == 0.0 ? std::numeric_limits<double>::quiet_NaN()
                                                           : angle_deg(p));

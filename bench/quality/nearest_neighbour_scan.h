@@ -18,7 +18,9 @@ namespace posesketch::quality {
 
 class NearestNeighbourScan {
 public:
-    explicit NearestNeighbourScan(const Corpus& corpus);
+    // turn_deg: every frame's body turned by it about the up axis before it
+    // is projected (query_generator.h), for drawings seen from another view.
+    explicit NearestNeighbourScan(const Corpus& corpus, double turn_deg = 0.0);
 
     // The `count` closest frames that lie at least 0.25 s apart within a clip
     // (a closer frame of the same clip as one already taken is passed over),

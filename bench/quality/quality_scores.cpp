@@ -36,14 +36,20 @@ int first_shape_hit(const std::vector<RankedResult>& results, int depth) {
 
 double label_precision(const std::vector<RankedResult>& results, const QueryTarget& target,
                        const std::vector<std::string>& labels, int depth) {
-    if (depth < 1) throw std::invalid_argument("label precision: depth must be at least 1");
     const std::string& wanted = labels.at(static_cast<std::size_t>(target.clip));
     if (wanted.empty()) throw std::invalid_argument("label precision: the query's clip has no label");
+    return label_precision(results, target.clip, wanted, labels, depth);
+}
+
+double label_precision(const std::vector<RankedResult>& results, int query_clip, const std::string& wanted,
+                       const std::vector<std::string>& labels, int depth) {
+    if (depth < 1) throw std::invalid_argument("label precision: depth must be at least 1");
+    if (wanted.empty()) throw std::invalid_argument("label precision: no label to look for");
     const int n = std::min<int>(depth, static_cast<int>(results.size()));
     int relevant = 0;
     for (int i = 0; i < n; ++i) {
         const int clip = results[i].clip;
-        if (clip != target.clip && labels.at(static_cast<std::size_t>(clip)) == wanted) ++relevant;
+        if (clip != query_clip && labels.at(static_cast<std::size_t>(clip)) == wanted) ++relevant;
     }
     return static_cast<double>(relevant) / depth;
 }

@@ -20,6 +20,7 @@ struct RankedResult {
     long end_frame = 0;  // inclusive
     long best_frame = 0;
     int matched_parts = 0;
+    bool mirrored = false;  // found through the drawing's mirror ("mirror": true)
     double best_frame_distance_deg = 0.0;  // shape distance of best_frame to the drawing
 };
 
@@ -47,6 +48,11 @@ int first_shape_hit(const std::vector<RankedResult>& results, int depth);
 // misses). labels[clip] is empty for an unlabelled clip; the query's label
 // must not be empty.
 double label_precision(const std::vector<RankedResult>& results, const QueryTarget& target,
+                       const std::vector<std::string>& labels, int depth);
+
+// The same for a given label (not empty): results among the first `depth`
+// from a clip other than query_clip that carries `wanted`, divided by depth.
+double label_precision(const std::vector<RankedResult>& results, int query_clip, const std::string& wanted,
                        const std::vector<std::string>& labels, int depth);
 
 // The first `count` results, passing over any whose best frame lies within

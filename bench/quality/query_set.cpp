@@ -2,7 +2,10 @@
 
 #include <set>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
+
+#include <nlohmann/json.hpp>
 
 namespace posesketch::quality {
 namespace {
@@ -21,6 +24,26 @@ std::vector<QueryLevel> standard_levels() {
         {"turn 15°, jitter 10°", 10.0, false, 15.0},
         {"turn 30°, jitter 10°", 10.0, false, 30.0},
     };
+}
+
+std::vector<QueryLevel> added_levels() {
+    QueryLevel turn15{"turn 15°, jitter 10°, view tolerance 30°", 10.0, false, 15.0};
+    turn15.search_options = "\"view_tolerance_deg\":30";
+    turn15.needs_option = "view_tolerance_deg";
+    turn15.drawings_of = 4;
+    QueryLevel turn30 = turn15;
+    turn30.name = "turn 30°, jitter 10°, view tolerance 30°";
+    turn30.turn_deg = 30.0;
+    turn30.drawings_of = 5;
+    QueryLevel side{"side view (turn 90°), jitter 10°, view_deg 90", 10.0, false, -90.0};
+    side.fixed_turn = true;
+    side.search_options = "\"view_deg\":90";
+    side.needs_option = "view_deg";
+    return {turn15, turn30, side};
+}
+
+double query_turn_deg(const QuerySource& source, const QueryLevel& level) {
+    return level.fixed_turn ? level.turn_deg : source.turn_sign * level.turn_deg;
 }
 
 SampledSources sample_sources(const Corpus& corpus, int count, std::uint64_t seed,
@@ -71,7 +94,7 @@ Query make_query(const Corpus& corpus, const QuerySource& source, int index, con
     DrawingStyle style;
     style.jitter_deg = level.jitter_deg;
     style.normal_jitter = level.normal_jitter;
-    style.turn_deg = source.turn_sign * level.turn_deg;
+    style.turn_deg = query_turn_deg(source, level);
     DeterministicRandom random(
         mix_seed(seed, (static_cast<std::uint64_t>(level_index + 1) << 32) + static_cast<std::uint64_t>(index)));
     auto drawn = draw_query(clip.poses.at(source.frame), clip.up, style, random);
@@ -81,6 +104,73 @@ Query make_query(const Corpus& corpus, const QuerySource& source, int index, con
     q.target = {source.clip, source.frame, hit_window_frames(clip.frame_time)};
     q.drawn = std::move(*drawn);
     return q;
+}
+
+std::string right_hand_label(const std::string& left_hand_label) {
+    static const std::string left = "-left-hand";
+    if (left_hand_label.size() <= left.size() ||
+        left_hand_label.compare(left_hand_label.size() - left.size(), left.size(), left) != 0)
+        return "";
+    return left_hand_label.substr(0, left_hand_label.size() - left.size()) + "-right-hand";
+}
+
+SampledSources sample_mirror_sources(const Corpus& corpus, int count, std::uint64_t seed) {
+    std::set<std::string> labels;
+    for (const auto& c : corpus.clips) labels.insert(c.content_label);
+    std::vector<int> clips;
+    for (int c = 0; c < static_cast<int>(corpus.clips.size()); ++c) {
+        const std::string right = right_hand_label(corpus.clips[c].content_label);
+        if (!right.empty() && labels.count(right)) clips.push_back(c);
+    }
+    SampledSources out;
+    if (clips.empty()) return out;
+    DeterministicRandom random(mix_seed(seed, 0x3144205ull));
+    std::set<std::pair<int, long>> taken;
+    std::size_t next = random.below(clips.size());
+    for (int i = 0; i < count; ++i, ++next) {
+        const int c = clips[next % clips.size()];
+        const auto& clip = corpus.clips[c];
+        for (long tries = 0;; ++tries) {
+            if (tries > kMaxTriesPerSource)
+                throw std::runtime_error(clip.name + " has too few drawable frames for the mirror queries");
+            QuerySource s;
+            s.clip = c;
+            s.frame = static_cast<long>(random.below(clip.poses.size()));
+            if (taken.count({s.clip, s.frame})) continue;
+            if (!drawable(clip.poses[s.frame], clip.up, 0.0)) {
+                ++out.rejected_frames;
+                continue;
+            }
+            taken.insert({s.clip, s.frame});
+            out.sources.push_back(s);
+            break;
+        }
+    }
+    return out;
+}
+
+DrawnQuery mirrored_drawing(const DrawnQuery& drawn) {
+    // Role names pair up as left_x / right_x.
+    const auto counterpart = [](std::string_view name) -> std::string {
+        if (name.rfind("left_", 0) == 0) return "right_" + std::string(name.substr(5));
+        if (name.rfind("right_", 0) == 0) return "left_" + std::string(name.substr(6));
+        return std::string(name);
+    };
+    Sketch mirror;
+    for (int r = 0; r < kRoleCount; ++r) {
+        const auto& p = drawn.sketch.joints[r];
+        if (!p) continue;
+        const auto other = role_from_name(counterpart(role_name(static_cast<Role>(r))));
+        if (!other) throw std::logic_error("a role without a counterpart name");
+        mirror.joints[static_cast<int>(*other)] = glm::dvec2(-p->x, p->y);
+    }
+    nlohmann::ordered_json doc = nlohmann::ordered_json::object();
+    for (int r = 0; r < kRoleCount; ++r)
+        if (const auto& p = mirror.joints[r]) doc[role_name(static_cast<Role>(r))] = {p->x, p->y};
+    DrawnQuery out;
+    out.joints_json = doc.dump();
+    out.sketch = parse_sketch_json(out.joints_json);
+    return out;
 }
 
 }  // namespace posesketch::quality

@@ -61,9 +61,16 @@ public:
                                      " clips, the corpus " + std::to_string(corpus.clips.size()) +
                                      "; rebuild the database");
 
-        search_ = prepare(
-            "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame "
-            "FROM sketch_search(?1, ?2) ORDER BY rank");
+        // A build without the mirrored column reads every result as unmirrored.
+        if (sqlite3_prepare_v2(db_,
+                               "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, mirrored "
+                               "FROM sketch_search(?1, ?2) ORDER BY rank",
+                               -1, &search_, nullptr) != SQLITE_OK) {
+            sqlite3_finalize(search_);
+            search_ = prepare(
+                "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, 0 "
+                "FROM sketch_search(?1, ?2) ORDER BY rank");
+        }
     }
 
     ~SqlBackend() override { sqlite3_finalize(search_); }
@@ -83,6 +90,7 @@ public:
             r.end_frame = static_cast<long>(sqlite3_column_int64(search_, 2));
             r.matched_parts = sqlite3_column_int(search_, 3);
             r.best_frame = static_cast<long>(sqlite3_column_int64(search_, 4));
+            r.mirrored = sqlite3_column_int(search_, 5) != 0;
             out.push_back(r);
         }
         if (rc != SQLITE_DONE) fail("sketch_search");

@@ -644,6 +644,259 @@ TEST(SketchSearchSqlNoSchema, ErrorInADatabaseWithoutPosesketchTables) {
     fs::remove_all(dir);
 }
 
+// ---- filters, mirror, views, what the drawing leaves out --------------------------
+
+// The rows of a search but its rank, in rank order.
+Rows without_rank(Rows rows) {
+    for (auto& r : rows) r.erase(r.begin());
+    return rows;
+}
+
+// A constraint on clip_id is applied while searching: `limit` counts only the
+// allowed clips, and the rows are those of an unlimited search filtered to
+// them, in the same order, cut at the limit.
+TEST_F(SketchSearchSql, ClipIdFilterMatchesFilteringAnUnlimitedSearch) {
+    Db db(path_);
+    query(db.db, "CREATE TABLE my_takes(clip_id INTEGER PRIMARY KEY, keep INTEGER)");
+    std::vector<std::int64_t> allowed;
+    for (std::size_t i = 0; i < clips_.size(); ++i) {
+        const bool keep = i % 3 == 1;
+        if (keep) allowed.push_back(clips_[i].id);
+        query(db.db, "INSERT INTO my_takes VALUES (?, ?)", {std::to_string(clips_[i].id), keep ? "1" : "0"});
+    }
+    ASSERT_EQ(allowed.size(), 3u);
+    const std::string columns = "rank, clip_id, start_frame, end_frame, matched_parts, parts, frequency, score, best_frame";
+    struct Case {
+        std::string options, unlimited;
+        long limit;
+    };
+    const std::vector<Case> cases = {
+        {"{}", "{\"limit\": 100000}", 100},
+        {"{\"limit\": 5}", "{\"limit\": 100000}", 5},
+        {"{\"rank\": \"paper\", \"limit\": 4}", "{\"rank\": \"paper\", \"limit\": 100000}", 4},
+        {"{\"rank\": \"paper\"}", "{\"rank\": \"paper\", \"limit\": 100000}", 100},
+        {"{\"min_frames\": 3, \"limit\": 6}", "{\"min_frames\": 3, \"limit\": 100000}", 6},
+        {"{\"limit\": 1}", "{\"limit\": 100000}", 1}};
+    long compared = 0;
+    int i = 0;
+    for (const std::string& joints : sketches(24, 51)) {
+        const Case& c = cases[i++ % cases.size()];
+        const std::string& opts = c.options;
+        const std::string& unlimited = c.unlimited;
+        const long limit = c.limit;
+        Rows expected;
+        for (const auto& r : query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) ORDER BY rank", {joints, unlimited})) {
+            if (static_cast<long>(expected.size()) == limit) break;
+            if (std::find(allowed.begin(), allowed.end(), std::stoll(*r[1])) != allowed.end()) expected.push_back(r);
+        }
+        // The IN list through sqlite3_vtab_in, a subquery, and a single clip.
+        const Rows in_subquery = query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) AS s WHERE s.clip_id IN "
+                                              "(SELECT clip_id FROM my_takes WHERE keep) ORDER BY rank", {joints, opts});
+        EXPECT_EQ(without_rank(in_subquery), without_rank(expected)) << joints << " " << opts;
+        for (std::size_t k = 0; k < in_subquery.size(); ++k)
+            EXPECT_EQ(in_subquery[k][0], Value(std::to_string(k + 1))) << "ranks count the allowed results only";
+        const std::string list = std::to_string(allowed[0]) + ", " + std::to_string(allowed[1]) + ", " +
+                                 std::to_string(allowed[2]);
+        EXPECT_EQ(query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) WHERE clip_id IN (" + list +
+                                   ") ORDER BY rank", {joints, opts}),
+                  in_subquery);
+        Rows one;
+        for (const auto& r : query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) ORDER BY rank", {joints, unlimited}))
+            if (*r[1] == std::to_string(allowed[1]) && static_cast<long>(one.size()) < limit) one.push_back(r);
+        EXPECT_EQ(without_rank(query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) WHERE clip_id = ? ORDER BY rank",
+                                     {joints, opts, std::to_string(allowed[1])})),
+                  without_rank(one)) << joints << " " << opts;
+        compared += static_cast<long>(expected.size());
+    }
+    EXPECT_GT(compared, 100);
+    // No allowed clip: no rows, not an error.
+    EXPECT_TRUE(query(db.db, "SELECT * FROM sketch_search(?) WHERE clip_id IN (SELECT clip_id FROM my_takes WHERE 0)",
+                      {sketches(1, 52)[0]}).empty());
+    // The filter is taken by the search, not left to run after it.
+    std::string plan;
+    for (const auto& r : query(db.db, "EXPLAIN QUERY PLAN SELECT * FROM sketch_search(?) WHERE clip_id IN "
+                                      "(SELECT clip_id FROM my_takes WHERE keep)", {sketches(1, 53)[0]}))
+        plan += *r.back() + "\n";
+    EXPECT_NE(plan.find("VIRTUAL TABLE INDEX"), std::string::npos) << plan;
+}
+
+// The drawing's left-right mirror (left and right joints swapped, x negated).
+std::map<Role, glm::dvec2> mirror_of(const std::map<Role, glm::dvec2>& joints) {
+    std::map<Role, glm::dvec2> out;
+    for (const auto& [role, p] : joints) {
+        std::string name = role_name(role);
+        if (name.rfind("left_", 0) == 0) name = "right_" + name.substr(5);
+        else if (name.rfind("right_", 0) == 0) name = "left_" + name.substr(6);
+        out[*role_from_name(name)] = {-p.x, p.y};
+    }
+    return out;
+}
+
+std::map<Role, glm::dvec2> parsed_joints(const std::string& joints) {
+    const Sketch s = parse_sketch_json(joints);
+    std::map<Role, glm::dvec2> out;
+    for (int r = 0; r < kRoleCount; ++r)
+        if (s.joints[r]) out[Role(r)] = *s.joints[r];
+    return out;
+}
+
+// "mirror": true searches the drawing and its mirror together: its unmirrored
+// rows are the drawing's own search, its mirrored rows the mirror's search,
+// and the merged list is ranked by score.
+TEST_F(SketchSearchSql, MirrorSearchesTheDrawingAndItsMirrorTogether) {
+    Db db(path_);
+    const std::string columns = "clip_id, start_frame, end_frame, matched_parts, parts, score, best_frame";
+    long mirrored_rows = 0;
+    for (const std::string& joints : sketches(10, 61)) {
+        const std::string mirror = sketch_json(mirror_of(parsed_joints(joints)));
+        const std::string all = "{\"limit\": 100000, \"distinct_s\": 0}";
+        const Rows plain = query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) ORDER BY rank", {joints, all});
+        const Rows of_mirror = query(db.db, "SELECT " + columns + " FROM sketch_search(?, ?) ORDER BY rank", {mirror, all});
+        const std::string both = "{\"limit\": 100000, \"distinct_s\": 0, \"mirror\": true}";
+        Rows unmirrored_half, mirrored_half;
+        for (const auto& r : query(db.db, "SELECT mirrored, " + columns + " FROM sketch_search(?, ?) ORDER BY rank",
+                                   {joints, both})) {
+            ASSERT_TRUE(r[0] == Value("0") || r[0] == Value("1"));
+            (r[0] == Value("1") ? mirrored_half : unmirrored_half).push_back(std::vector<Value>(r.begin() + 1, r.end()));
+        }
+        EXPECT_EQ(unmirrored_half, plain) << joints;
+        EXPECT_EQ(mirrored_half, of_mirror) << joints;
+        mirrored_rows += static_cast<long>(mirrored_half.size());
+        // Ranked together: matched parts first, then score.
+        const Rows ranked = query(db.db, "SELECT matched_parts, score FROM sketch_search(?, ?) ORDER BY rank",
+                                  {joints, "{\"mirror\": true, \"limit\": 50}"});
+        for (std::size_t k = 1; k < ranked.size(); ++k) {
+            const int a = std::stoi(*ranked[k - 1][0]), b = std::stoi(*ranked[k][0]);
+            EXPECT_TRUE(a > b || (a == b && std::stod(*ranked[k - 1][1]) <= std::stod(*ranked[k][1])))
+                << joints << " row " << k;
+        }
+        // Without the option every row is unmirrored.
+        for (const auto& r : query(db.db, "SELECT mirrored FROM sketch_search(?)", {joints})) EXPECT_EQ(r[0], Value("0"));
+    }
+    EXPECT_GT(mirrored_rows, 50);
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"mirror\": 1}')", {sketches(1, 62)[0]})
+                  .find("search option 'mirror' must be true or false"),
+              std::string::npos);
+}
+
+// The drawing of a frame seen from view psi (METHOD §7): x = cos psi left -
+// sin psi forward, y = up; empty when a bone points along the line of sight.
+std::optional<std::map<Role, glm::dvec2>> drawing_from_view(const BoneFrame& frame, UpAxis up_axis, double view_deg) {
+    const glm::dvec3 up = up_of(up_axis);
+    glm::dvec3 forward(frame.root_vector);
+    forward = glm::normalize(forward - up * glm::dot(forward, up));
+    const glm::dvec3 left = glm::cross(up, forward);
+    const double psi = view_deg * M_PI / 180.0;
+    const glm::dvec3 x = std::cos(psi) * left - std::sin(psi) * forward;
+    std::map<Role, glm::dvec2> joints;
+    joints[Role::pelvis] = {0.0, 0.0};
+    joints[Role::right_hip] = joints[Role::left_hip] = {0.0, 0.0};
+    bool ok = true;
+    auto place = [&](Bone b) {
+        const glm::dvec3 v(frame.bones[int(b)]);
+        const glm::dvec2 p(glm::dot(v, x), glm::dot(v, up));
+        if (glm::length(p) < 0.2 * glm::length(v)) ok = false;
+        joints[bone_to(b)] = joints.at(bone_from(b)) + p;
+    };
+    place(Bone::torso);
+    place(Bone::head);
+    joints[Role::right_shoulder] = joints[Role::left_shoulder] = joints[Role::neck];
+    for (Bone b : {Bone::right_upper_arm, Bone::right_forearm, Bone::left_upper_arm, Bone::left_forearm,
+                   Bone::right_thigh, Bone::right_shin, Bone::left_thigh, Bone::left_shin})
+        place(b);
+    if (!ok) return std::nullopt;
+    return joints;
+}
+
+// A drawing made from a frame seen from the side, searched with view_deg 90,
+// finds that frame as a whole-body match scored near 0; one seen from 20°,
+// searched from the front with a view tolerance of 30°, too. view_deg 0 is
+// the frontal search.
+TEST_F(SketchSearchSql, ViewDegReadsADrawingSeenFromThatView) {
+    Db db(path_);
+    std::mt19937 rng(71);
+    int checked = 0;
+    for (int attempt = 0; attempt < 200 && checked < 12; ++attempt) {
+        const auto& clip = clips_[rng() % clips_.size()];
+        const long frame = rng() % clip.frames.size();
+        const double view = attempt % 2 ? 90.0 : 20.0;
+        const auto joints = drawing_from_view(clip.frames[frame], clip.up, view);
+        if (!joints) continue;
+        const std::string options = view == 90.0 ? "{\"view_deg\": 90, \"limit\": 100000}"
+                                                 : "{\"view_tolerance_deg\": 30, \"limit\": 100000}";
+        const Rows hits = query(db.db,
+                                "SELECT matched_parts, score FROM sketch_search(?, ?) "
+                                "WHERE clip_id = ? AND start_frame <= ? AND end_frame >= ?",
+                                {sketch_json(*joints), options, std::to_string(clip.id), std::to_string(frame),
+                                 std::to_string(frame)});
+        ASSERT_EQ(hits.size(), 1u) << "clip " << clip.id << " frame " << frame << " view " << view;
+        EXPECT_EQ(hits[0][0], Value("5"));
+        EXPECT_LT(std::stod(*hits[0][1]), 0.5) << "the frame fits its own drawing from that view";
+        ++checked;
+    }
+    EXPECT_GE(checked, 12);
+    const std::string joints = sketches(1, 72)[0];
+    EXPECT_EQ(query(db.db, "SELECT rank, clip_id, start_frame, score FROM sketch_search(?, '{\"view_deg\": 0}')", {joints}),
+              query(db.db, "SELECT rank, clip_id, start_frame, score FROM sketch_search(?)", {joints}));
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"view_tolerance_deg\": 200}')", {joints})
+                  .find("search option 'view_tolerance_deg' must be"),
+              std::string::npos);
+}
+
+// A part drawn in part constrains nothing, and the column says so; a joint
+// given twice is an error.
+TEST_F(SketchSearchSql, IncompletePartsAreNamedAndDuplicateJointsRefused) {
+    Db db(path_);
+    // The torso drawn whole; the right arm without its wrist, the left leg without its ankle.
+    const std::string joints = R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14], "right_shoulder": [-2, 9],)"
+                               R"( "right_elbow": [-6, 5], "left_hip": [2, 0], "left_knee": [2, -8]})";
+    const Rows rows = query(db.db, "SELECT parts, incomplete_parts FROM sketch_search(?, '{\"limit\": 3}')", {joints});
+    ASSERT_FALSE(rows.empty());
+    for (const auto& r : rows) {
+        EXPECT_EQ(r[0], Value("torso"));
+        EXPECT_EQ(r[1], Value("right_arm,left_leg"));
+    }
+    const std::string whole = R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14]})";
+    for (const auto& r : query(db.db, "SELECT incomplete_parts FROM sketch_search(?, '{\"limit\": 3}')", {whole}))
+        EXPECT_EQ(r[0], Value(""));
+    const std::string twice = R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14], "head": [2, 14]})";
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?)", {twice}).find("'head' is given twice"),
+              std::string::npos)
+        << error_of(db.db, "SELECT * FROM sketch_search(?)", {twice});
+}
+
+// The default ranking passes over a result whose best frame lies within
+// distinct_s seconds of a higher-ranked result's in the same clip;
+// "distinct_s": 0 turns that off and gives the shape ranking's plain list,
+// which the default list is cut from.
+TEST_F(SketchSearchSql, DefaultRankingReturnsOneResultPerMoment) {
+    Db db(path_);
+    long passed_over = 0;
+    for (const std::string& joints : sketches(12, 81)) {
+        const Rows plain = query(db.db, "SELECT clip_id, best_frame, score, start_frame FROM sketch_search(?, ?) ORDER BY rank",
+                                 {joints, "{\"distinct_s\": 0, \"limit\": 100000}"});
+        Rows expected;
+        for (const auto& r : plain) {
+            if (expected.size() == 10) break;
+            // 0.25 s as a whole number of frames of the clip, as the benchmark counts it.
+            const long window = std::lround(0.25 / index_->frame_time(std::stoll(*r[0])));
+            bool repeats = false;
+            for (const auto& k : expected)
+                repeats = repeats || (*k[0] == *r[0] && std::labs(std::stol(*k[1]) - std::stol(*r[1])) < window);
+            if (!repeats) expected.push_back(r);
+            else ++passed_over;
+        }
+        EXPECT_EQ(query(db.db, "SELECT clip_id, best_frame, score, start_frame FROM sketch_search(?, '{\"limit\": 10}') ORDER BY rank",
+                        {joints}),
+                  expected)
+            << joints;
+    }
+    EXPECT_GT(passed_over, 0) << "some results should repeat a moment";
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"distinct_s\": -1}')", {sketches(1, 82)[0]})
+                  .find("search option 'distinct_s' must be"),
+              std::string::npos);
+}
+
 // ---- clips imported from the corpus ----------------------------------------------
 
 // A drawing made from a frame's own vectors: that frame's keys are candidates
