@@ -139,12 +139,20 @@ bool projected_angle_range(double lambda_lo, double lambda_hi, double phi_lo, do
     return any;
 }
 
+// Whether [lo, hi] holds an angle congruent to `at` modulo 360.
+bool holds_angle(double lo, double hi, double at) {
+    const double k = std::ceil((lo - at) / 360.0);
+    return at + 360.0 * k <= hi;
+}
+
+// The range of sin θ over θ in [theta_lo, theta_hi] (any degrees: a view's
+// turn may take them past 0 or 360).
 void sine_range(double theta_lo, double theta_hi, double& lo, double& hi) {
     const double a = sin_deg(theta_lo), b = sin_deg(theta_hi);
     lo = std::min(a, b);
     hi = std::max(a, b);
-    if (theta_lo <= 90.0 && 90.0 <= theta_hi) hi = 1.0;
-    if (theta_lo <= 270.0 && 270.0 <= theta_hi) lo = -1.0;
+    if (holds_angle(theta_lo, theta_hi, 90.0)) hi = 1.0;
+    if (holds_angle(theta_lo, theta_hi, 270.0)) lo = -1.0;
 }
 
 // Whether directions of θ in [theta_lo, theta_hi] and φ in [phi_lo, phi_hi]
@@ -173,6 +181,33 @@ bool region_meets_wedge(double theta_lo, double theta_hi, double phi_lo, double 
 }
 
 }  // namespace
+
+bool Sketch::incomplete(Part p) const {
+    const auto bones = part_bones(p);
+    int drawn = 0;
+    for (Role r : {bone_from(bones[0]), bone_to(bones[0]), bone_from(bones[1]), bone_to(bones[1])})
+        drawn += joints[static_cast<int>(r)] ? 1 : 0;
+    // A part's two bones share their middle joint: four ends, three joints.
+    return drawn > 0 && !constrained(p);
+}
+
+Sketch mirror_sketch(const Sketch& sketch) {
+    // Role names pair up as left_x and right_x.
+    const auto counterpart = [](Role r) {
+        const std::string name = role_name(r);
+        std::string other = name;
+        if (name.rfind("left_", 0) == 0) other = "right_" + name.substr(5);
+        else if (name.rfind("right_", 0) == 0) other = "left_" + name.substr(6);
+        const auto role = role_from_name(other);
+        if (!role) throw std::logic_error("role " + name + " has no counterpart " + other);
+        return *role;
+    };
+    Sketch out;
+    for (int r = 0; r < kRoleCount; ++r)
+        if (const auto& p = sketch.joints[r])
+            out.joints[static_cast<int>(counterpart(static_cast<Role>(r)))] = glm::dvec2(-p->x, p->y);
+    return out;
+}
 
 std::optional<glm::dvec2> Sketch::bone(Bone b) const {
     const auto& from = joints[static_cast<int>(bone_from(b))];
@@ -274,11 +309,19 @@ std::string sketch_to_json(const Sketch& sketch) {
 }
 
 std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCells& cells,
-                                                double polar_cap_deg, double tolerance_deg) {
+                                                double polar_cap_deg, double tolerance_deg,
+                                                const SketchView& view) {
     if (!std::isfinite(drawn.x) || !std::isfinite(drawn.y) || (drawn.x == 0.0 && drawn.y == 0.0))
         throw std::invalid_argument("a drawn bone needs a finite, non-zero direction");
     if (!(tolerance_deg >= 0.0 && tolerance_deg <= 180.0))
         throw std::invalid_argument("tolerance_deg must lie in [0, 180]");
+    if (!std::isfinite(view.view_deg) || !(view.tolerance_deg >= 0.0 && view.tolerance_deg <= 180.0))
+        throw std::invalid_argument("a view needs finite degrees and a tolerance in [0, 180]");
+    // A cell of θ ∈ [θa, θb] seen from view ψ holds what the frontal cell
+    // [θa − ψ, θb − ψ] would; over every view within the tolerance t, the
+    // union of those, [θa − ψ − t, θb − ψ + t].
+    const double theta_shift = -view.view_deg;
+    const double theta_widen = view.tolerance_deg;
 
     const double psi0 = std::atan2(drawn.y, drawn.x) * 180.0 / kPi;
     const AngleRange wedge{psi0 - tolerance_deg, psi0 + tolerance_deg};
@@ -297,8 +340,9 @@ std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCell
         const double open_lo = cap > 0.0 ? std::max(phi_lo, cap) : phi_lo;
         const double open_hi = cap > 0.0 ? std::min(phi_hi, 180.0 - cap) : phi_hi;
         for (int h = 0; h < h_count; ++h) {
-            const double theta_lo = h * a;
-            const double theta_hi = h == h_count - 1 ? 360.0 : std::min((h + 1) * a, 360.0);
+            double theta_lo = h * a + theta_shift - theta_widen;
+            double theta_hi = (h == h_count - 1 ? 360.0 : std::min((h + 1) * a, 360.0)) + theta_shift + theta_widen;
+            if (theta_hi - theta_lo >= 360.0) theta_lo = 0.0, theta_hi = 360.0;
             if (region_meets_wedge(theta_lo, theta_hi, open_lo, open_hi, wedge)) out.push_back({h, v});
         }
         if (cap > 0.0) {
@@ -313,14 +357,14 @@ std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCell
 }
 
 std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
-                                    double tolerance_deg) {
+                                    double tolerance_deg, const SketchView& view) {
     if (!sketch.constrained(part)) return {};
     const auto bones = part_bones(part);
     const auto& part_cells = config.cells[static_cast<int>(part)];
     // The same part's cap as part_key, or the polar cells would not line up.
     const double cap = config.polar_cap_for(part);
-    const auto first = candidate_cells(*sketch.bone(bones[0]), part_cells[0], cap, tolerance_deg);
-    const auto second = candidate_cells(*sketch.bone(bones[1]), part_cells[1], cap, tolerance_deg);
+    const auto first = candidate_cells(*sketch.bone(bones[0]), part_cells[0], cap, tolerance_deg, view);
+    const auto second = candidate_cells(*sketch.bone(bones[1]), part_cells[1], cap, tolerance_deg, view);
     if (first.size() * second.size() > kMaxCandidateKeys)
         throw std::invalid_argument(
             std::string("the drawn ") + part_name(part) + " stands for " +

@@ -27,6 +27,21 @@ struct Sketch {
     std::optional<glm::dvec2> bone(Bone b) const;
     // A part is constrained when all of its joints are drawn.
     bool constrained(Part p) const;
+    // A part is incomplete when some of its joints are drawn but not all: it
+    // constrains nothing, and the search says so.
+    bool incomplete(Part p) const;
+};
+
+// The drawing's left-right mirror (METHOD §7): every left joint moved to its
+// right counterpart and the other way round, x negated.
+Sketch mirror_sketch(const Sketch& sketch);
+
+// Where a drawing is seen from (METHOD §7): view_deg ψ about the up axis (0
+// the front, 90 the performer's left side, 180 the back), and every view
+// within tolerance_deg of it.
+struct SketchView {
+    double view_deg = 0.0;
+    double tolerance_deg = 0.0;
 };
 
 struct SketchParseOptions {
@@ -57,18 +72,21 @@ constexpr std::size_t kMaxCandidateKeys = 250000;
 // keys it. Sorted, without duplicates; empty when the part is not
 // constrained. Throws std::invalid_argument beyond kMaxCandidateKeys.
 std::vector<PartKey> candidate_keys(const Sketch& sketch, Part part, const IndexConfig& config,
-                                    double tolerance_deg);
+                                    double tolerance_deg, const SketchView& view = {});
 
 // The cells (θ cell, φ cell) one drawn 2D bone direction (left, up) may fall
 // in: every cell that holds a 3D direction whose frontal projection lies
 // within tolerance_deg of the drawn one (the whole wedge between the half
 // circles of the direction turned by -tolerance and +tolerance), computed
-// exactly (sketch.cpp). Cells count as closed: one that only touches that set
+// exactly (sketch.cpp). Seen from view ψ the set is the frontal one turned by
+// ψ about the up axis (θ + ψ); over a range of views, every cell some view of
+// the range reaches. Cells count as closed: one that only touches that set
 // on an edge, at a pole or at the front/back point is included. The polar cell
 // (horizontal index = horizontal_cell_count) comes in when the cap is on and
 // the set reaches into it. Sorted. Throws std::invalid_argument for a zero or
 // non-finite direction or a tolerance outside [0, 180].
 std::vector<std::array<int, 2>> candidate_cells(glm::dvec2 drawn, const BoneCells& cells,
-                                                double polar_cap_deg, double tolerance_deg);
+                                                double polar_cap_deg, double tolerance_deg,
+                                                const SketchView& view = {});
 
 }  // namespace posesketch

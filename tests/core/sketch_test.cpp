@@ -98,6 +98,29 @@ TEST(ParseSketch, PartWithMissingJointIsUnconstrained) {
     EXPECT_FALSE(s.constrained(Part::right_leg));
 }
 
+TEST(Sketch, IncompletePartsAreTheOnesDrawnInPart) {
+    const Sketch s = parse_sketch_json(R"({"pelvis": [0, 0], "neck": [0, 10], "head": [1, 14],
+        "right_shoulder": [-2, 9], "right_elbow": [-6, 5], "left_hip": [2, 0]})");
+    EXPECT_TRUE(s.incomplete(Part::right_arm));
+    EXPECT_TRUE(s.incomplete(Part::left_leg));
+    EXPECT_FALSE(s.incomplete(Part::torso)) << "drawn whole";
+    EXPECT_FALSE(s.incomplete(Part::left_arm)) << "not drawn at all";
+    EXPECT_FALSE(s.incomplete(Part::right_leg));
+}
+
+TEST(Sketch, MirrorSwapsLeftAndRightAndNegatesX) {
+    const Sketch s = parse_sketch_json(R"({"pelvis": [0, 0], "neck": [1, 10], "head": [2, 14],
+        "right_shoulder": [-2, 9], "right_elbow": [-6, 5], "right_wrist": [-7, 1]})");
+    const Sketch m = mirror_sketch(s);
+    EXPECT_EQ(*m.joints[int(Role::neck)], glm::dvec2(-1, 10));
+    EXPECT_EQ(*m.joints[int(Role::left_elbow)], glm::dvec2(6, 5));
+    EXPECT_EQ(*m.joints[int(Role::left_wrist)], glm::dvec2(7, 1));
+    EXPECT_FALSE(m.joints[int(Role::right_elbow)]);
+    EXPECT_TRUE(m.constrained(Part::left_arm));
+    EXPECT_FALSE(m.constrained(Part::right_arm));
+    EXPECT_EQ(sketch_to_json(mirror_sketch(m)), sketch_to_json(s));
+}
+
 TEST(ParseSketch, IntegerAndFractionalCoordinates) {
     const Sketch s = parse_sketch_json(R"({"pelvis": [0.5, -2], "neck": [1.5e0, 3], "head": [1, 4.25]})");
     EXPECT_DOUBLE_EQ(s.bone(Bone::torso)->x, 1.0);
@@ -378,6 +401,91 @@ TEST(CandidateCells, HoldNoCellFarFromTheTolerance) {
                                << " holds no direction within " << widened << " degrees";
         }
     }
+}
+
+// Seen from the performer's left side (view 90), the viewer's right is the
+// performer's back: a bone drawn up and to the right points up and backward,
+// into back-left or back-right.
+TEST(CandidateCells, SideViewReadsTheViewersRightAsBackward) {
+    const BoneCells c{90, 90};
+    EXPECT_EQ(candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{90.0, 0.0}), (Cells{{1, 0}, {2, 0}}));
+    EXPECT_EQ(candidate_cells({1.0, 1.0}, c, 0.0, 0.0), (Cells{{0, 0}, {1, 0}}));
+    // From behind, left and right swap: up and to the right is the performer's right.
+    EXPECT_EQ(candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{180.0, 0.0}), (Cells{{2, 0}, {3, 0}}));
+    EXPECT_EQ(candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{-90.0, 0.0}),
+              candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{270.0, 0.0}));
+    // A view tolerance that reaches past a cell edge takes the cells beyond it.
+    EXPECT_EQ(candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{0.0, 10.0}), (Cells{{0, 0}, {1, 0}, {2, 0}, {3, 0}}));
+    EXPECT_THROW(candidate_cells({1.0, 1.0}, c, 0.0, 0.0, SketchView{0.0, -1.0}), std::invalid_argument);
+}
+
+// Every 3D direction whose projection on some view within the range lies
+// within the tolerance of the drawn direction falls in a candidate cell; and
+// every candidate cell holds a direction within a degree more of both.
+TEST(CandidateCells, SeenFromARangeOfViewsCoverEveryDirectionAndNoFarCell) {
+    std::mt19937 rng(17);
+    std::normal_distribution<double> gauss;
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const auto cases = cell_cases();
+    long checked = 0;
+    for (std::size_t n = 0; n < cases.size(); n += 7) {
+        const CellCase& k = cases[n];
+        const double view = -180.0 + 360.0 * unit(rng);
+        const double spread = std::array<double, 3>{0.0, 15.0, 30.0}[n % 3];
+        const double dr = k.drawn_deg * kPi / 180.0;
+        const Cells got = candidate_cells({std::cos(dr), std::sin(dr)}, k.cells, k.cap, k.tolerance,
+                                          SketchView{view, spread});
+        const std::set<std::array<int, 2>> candidates(got.begin(), got.end());
+        // The smallest angle to the drawn direction over views of [lo, hi], by steps of 0.25°.
+        const auto nearest = [&](double left, double up, double front, double lo, double hi) {
+            double best = 180.0;
+            for (double v = lo; v <= hi + 1e-9; v += 0.25) {
+                const double psi = v * kPi / 180.0;
+                const double x = std::cos(psi) * left - std::sin(psi) * front;
+                if (x == 0.0 && up == 0.0) continue;
+                best = std::min(best, plane_angle(std::cos(dr), std::sin(dr), x, up));
+            }
+            return best;
+        };
+        for (int i = 0; i < 1500; ++i) {
+            const double left = float(gauss(rng)), up = float(gauss(rng)), front = float(gauss(rng));
+            if (nearest(left, up, front, view - spread, view + spread) > k.tolerance) continue;
+            const auto cell = cell_of(left, up, front, k.cells, k.cap);
+            ASSERT_TRUE(candidates.count(cell)) << describe(k) << " view " << view << "±" << spread << ": ("
+                                                << left << ", " << up << ", " << front << ") in cell " << cell[0]
+                                                << "," << cell[1] << " is missing";
+            ++checked;
+        }
+        const int h_count = horizontal_cell_count(k.cells.horizontal_deg);
+        for (const auto& cell : got) {
+            const bool polar = cell[0] == h_count;
+            const double theta_lo = polar ? 0.0 : cell[0] * k.cells.horizontal_deg;
+            const double theta_hi = polar ? 360.0 : std::min(360.0, theta_lo + k.cells.horizontal_deg);
+            const double phi_lo = cell[1] * k.cells.vertical_deg;
+            const double phi_hi = std::min(180.0, phi_lo + k.cells.vertical_deg);
+            // Crowded toward the cell's edges, where a cell that only touches the set is met.
+            const auto toward_edges = [&](double lo, double hi) {
+                const double u = unit(rng);
+                switch (rng() % 3) {
+                    case 0: return lo + (hi - lo) * u;
+                    case 1: return lo + (hi - lo) * std::pow(u, 6.0);
+                    default: return hi - (hi - lo) * std::pow(u, 6.0);
+                }
+            };
+            bool found = false;
+            for (int i = 0; i < 20000 && !found; ++i) {
+                const double theta = toward_edges(theta_lo, theta_hi) * kPi / 180.0;
+                const double phi = toward_edges(phi_lo, phi_hi) * kPi / 180.0;
+                const double left = std::sin(phi) * std::sin(theta), up = std::cos(phi),
+                             front = std::sin(phi) * std::cos(theta);
+                if (cell_of(left, up, front, k.cells, k.cap) != cell) continue;
+                found = nearest(left, up, front, view - spread - 1.0, view + spread + 1.0) <= k.tolerance + 1.0;
+            }
+            EXPECT_TRUE(found) << describe(k) << " view " << view << "±" << spread << ": candidate cell "
+                               << cell[0] << "," << cell[1] << " holds no direction near the drawing";
+        }
+    }
+    EXPECT_GT(checked, 5000);
 }
 
 TEST(CandidateKeys, AreTheProductOfBothBonesCells) {
