@@ -13,7 +13,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <iterator>
 #include <limits>
+#include <unordered_map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +26,7 @@
 
 #include "combination_index.h"
 #include "ranking.h"
+#include "view_score.h"
 
 namespace posesketch {
 namespace {
@@ -63,13 +68,14 @@ struct Candidates {
     }
 };
 
-Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, double tolerance_deg) {
+Candidates candidates_of(const Sketch& sketch, const IndexConfig& config, const SearchOptions& options) {
     Candidates c;
+    const SketchView view{options.view_deg, options.view_tolerance_deg};
     for (int p = 0; p < kPartCount; ++p) {
         const auto part = static_cast<Part>(p);
         if (!sketch.constrained(part)) continue;
         c.drawn |= part_bit(part);
-        c.keys[p] = candidate_keys(sketch, part, config, tolerance_deg);
+        c.keys[p] = candidate_keys(sketch, part, config, options.tolerance_deg, view);
     }
     if (!c.drawn) throw std::invalid_argument("sketch has nothing to match: no part is fully drawn");
     return c;
@@ -101,10 +107,17 @@ private:
 
 class IndexSearch {
 public:
+    // allowed: a flag per dense clip number, empty for every clip (AllowedClips::dense_flags).
     IndexSearch(const Sketch& sketch, const SearchOptions& options, const Candidates& candidates,
-                const SegmentIndex& index, FrameSource* frames)
-        : options_(options), candidates_(candidates), index_(index), drawing_(sketch) {
+                const SegmentIndex& index, FrameSource* frames, const std::vector<std::uint8_t>& allowed)
+        : options_(options), candidates_(candidates), index_(index), allowed_(allowed), frames_(frames),
+          drawing_(sketch) {
         if (frames) scorer_.emplace(drawing_, index, *frames);
+        if (!options.frontal()) viewed_.emplace(sketch, options.view_deg, options.view_tolerance_deg);
+        PartMask incomplete = 0;
+        for (int p = 0; p < kPartCount; ++p)
+            if (sketch.incomplete(static_cast<Part>(p))) incomplete |= 1u << p;
+        incomplete_ = part_names(incomplete);
         for (int i = 0; i < drawing_.count(); ++i)
             for (int p = 0; p < kPartCount; ++p) {
                 const auto bones = part_bones(static_cast<Part>(p));
@@ -135,6 +148,16 @@ public:
     }
 
 private:
+    bool allowed(std::uint32_t clip) const { return allowed_.empty() || allowed_[clip]; }
+
+    // A combination's first n runs that come from allowed clips.
+    long allowed_runs(const CombinationIndex& combos, const Combination& c, std::size_t n) const {
+        if (allowed_.empty()) return static_cast<long>(n);
+        long k = 0;
+        for (auto r = combos.runs_begin(c), e = r + n; r != e; ++r) k += allowed(r->clip) ? 1 : 0;
+        return k;
+    }
+
     SearchResult make(PartMask parts, const CombinationRun& run, long frequency) const {
         SearchResult r;
         r.clip_id = index_.clip_id(run.clip);
@@ -182,7 +205,10 @@ private:
     void closest_full_matches(const CombinationIndex& combos, const std::vector<Group>& groups, long total) {
         const std::size_t keep = std::min<std::size_t>(room(), static_cast<std::size_t>(total));
         if (keep == 0) return;
-        std::vector<std::uint16_t> bounds(static_cast<std::size_t>(total) + kRunBlock);
+        // Bounds for every run (total counts only the allowed clips' runs).
+        std::size_t runs = 0;
+        for (const Group& g : groups) runs += static_cast<std::size_t>(g.frequency);
+        std::vector<std::uint16_t> bounds(runs + kRunBlock);
         const ArcBones bones = arc_bones(combos);
         std::vector<long> frequency;
         std::vector<std::uint32_t> count(255u * static_cast<unsigned>(bones.count) + 1, 0);  // runs per bound
@@ -191,7 +217,9 @@ private:
             const auto n = static_cast<std::size_t>(g.frequency);
             // Blocks past this group's runs are overwritten by the next group's.
             run_bounds(combos, bones, *g.combination, n, bounds.data() + at);
-            for (std::size_t r = at; r < at + n; ++r) ++count[bounds[r]];
+            const CombinationRun* run = combos.runs_begin(*g.combination);
+            for (std::size_t r = at; r < at + n; ++r, ++run)
+                if (allowed(run->clip)) ++count[bounds[r]];
             at += n;
             frequency.push_back(g.frequency);
         }
@@ -216,7 +244,7 @@ private:
             for (std::uint32_t number = 0; number < groups.size(); ++number) {
                 const CombinationRun* r = combos.runs_begin(*groups[number].combination);
                 for (const CombinationRun* e = r + groups[number].frequency; r != e; ++r, ++i)
-                    if (bounds[i] >= low && bounds[i] <= high)
+                    if (bounds[i] >= low && bounds[i] <= high && allowed(r->clip))
                         pieces[next[bounds[i] - low]++] = {r->clip, r->start_frame, r->end_frame, number, bounds[i]};
             }
             selection.offer(pieces);
@@ -234,16 +262,25 @@ private:
         found_.clear();
         combos.matching(candidates_.pointers(), found_);
         std::vector<Group> groups;
-        long total = 0;
+        long total = 0;  // of the allowed clips
         for (const Combination* c : found_) {
-            const long n = static_cast<long>(combos.runs_at_least(*c, options_.min_frames));
+            const std::size_t n = combos.runs_at_least(*c, options_.min_frames);
             if (n == 0) continue;
-            groups.push_back({c, n});
-            total += n;
+            groups.push_back({c, static_cast<long>(n)});
+            total += allowed_runs(combos, *c, n);
         }
 
         std::vector<SearchResult> level;
         std::vector<PartMask> masks;
+        if (viewed_ && options_.rank == RankMode::shape) {
+            for (const Group& g : groups)
+                for (auto r = combos.runs_begin(*g.combination), e = r + g.frequency; r != e; ++r)
+                    if (allowed(r->clip)) level.push_back(make(drawn, *r, g.frequency));
+            score_viewed(level);
+            masks.assign(level.size(), drawn);
+            take(level, masks);
+            return total;
+        }
         if (options_.rank == RankMode::shape) {
             closest_full_matches(combos, groups, total);
             return total;
@@ -263,8 +300,12 @@ private:
             level.clear();
             while (heap_end != groups.begin() && groups.front().frequency == frequency) {
                 const Combination& c = *groups.front().combination;
-                for (auto r = combos.runs_begin(c), e = r + per_group; r != e; ++r)
+                std::size_t taken = 0;
+                for (auto r = combos.runs_begin(c), e = r + frequency; r != e && taken < per_group; ++r) {
+                    if (!allowed(r->clip)) continue;
                     level.push_back(make(drawn, *r, frequency));
+                    ++taken;
+                }
                 std::pop_heap(groups.begin(), heap_end, lower);
                 --heap_end;
             }
@@ -418,7 +459,8 @@ private:
             found_.clear();
             combos.matching(candidates_.pointers(), found_);
             const PartMask others = drawn & ~subset;
-            const bool shape = options_.rank == RankMode::shape;
+            // Run bounds are frontal: a search from another view scores every piece.
+            const bool shape = options_.rank == RankMode::shape && !viewed_;
             const ArcBones bones = arc_bones(combos);
             for (const Combination* c : found_) {
                 const std::size_t first = pieces.size();
@@ -437,7 +479,23 @@ private:
                 mask_of.push_back(subset);
             }
         }
+        // Frequencies count every clip; only allowed clips' pieces compete.
+        if (!allowed_.empty())
+            pieces.erase(std::remove_if(pieces.begin(), pieces.end(), [&](const Piece& p) { return !allowed(p.clip); }),
+                         pieces.end());
         const long n = static_cast<long>(pieces.size());
+        if (viewed_ && options_.rank == RankMode::shape) {
+            std::vector<SearchResult> level;
+            std::vector<PartMask> masks;
+            for (const Piece& piece : pieces) {
+                level.push_back(make(mask_of[piece.combination], CombinationRun{piece.clip, piece.start_frame, piece.end_frame},
+                                     frequency[piece.combination]));
+                masks.push_back(mask_of[piece.combination]);
+            }
+            score_viewed(level);
+            take(level, masks);
+            return n;
+        }
         if (options_.rank == RankMode::shape) {
             sort_by_bound(pieces);
             ClosestSelection selection(*this, std::min(room(), pieces.size()), frequency, mask_of);
@@ -465,6 +523,29 @@ private:
             out_masks_.push_back(mask_of[piece.combination]);
         }
         return n;
+    }
+
+    // Seen from another view: each result's best frame and score from its
+    // frames' vectors (view_score.h), the earliest frame on ties.
+    void score_viewed(std::vector<SearchResult>& results) {
+        for (SearchResult& r : results) {
+            buffer_.clear();
+            frames_->frames(r.clip_id, r.start_frame, r.end_frame, buffer_);
+            if (static_cast<long>(buffer_.size()) != r.end_frame - r.start_frame + 1)
+                throw std::runtime_error("frame vectors of clip " + std::to_string(r.clip_id) + " lack frames of " +
+                                         std::to_string(r.start_frame) + ".." + std::to_string(r.end_frame) +
+                                         "; rebuild the index");
+            const UpAxis up = frames_->up_axis(r.clip_id);
+            r.score = std::numeric_limits<double>::infinity();
+            for (std::size_t f = 0; f < buffer_.size(); ++f) {
+                const double score = viewed_->fit(buffer_[f], up).score;
+                if (score < r.score) {
+                    r.score = score;
+                    r.best_frame = r.start_frame + static_cast<long>(f);
+                }
+            }
+            ++scored_;
+        }
     }
 
     // The least arc distance, in arc cells, of the drawn bones of part q to
@@ -531,6 +612,7 @@ private:
             r.rank = static_cast<long>(i) + 1;
             r.parts = part_names(out_masks_[i]);
             r.unconstrained = unconstrained;
+            r.incomplete = incomplete_;
             if (options_.rank == RankMode::paper && scorer_) scorer_->score(r);
         }
         return std::move(out_);
@@ -539,12 +621,17 @@ private:
     const SearchOptions& options_;
     const Candidates& candidates_;
     const SegmentIndex& index_;
+    const std::vector<std::uint8_t>& allowed_;
+    FrameSource* frames_;
     std::optional<ShapeScorer> scorer_;
+    std::optional<ViewedDrawing> viewed_;  // when seen from another view than the front
+    std::vector<BoneFrame> buffer_;
     std::vector<SearchResult> out_;
     std::vector<PartMask> out_masks_;
     std::vector<const Combination*> found_;
     std::vector<std::pair<std::int32_t, std::int32_t>> covered_;
     DrawingCells drawing_;
+    std::string incomplete_;  // the sketch's parts drawn in part
     // Per part, its drawn bones of some length (as DrawingCells numbers them)
     // and their places in part_bones: what the part's segments' arcs bound.
     struct PartBones {
@@ -561,41 +648,117 @@ void check_frames(const SearchOptions& options, const FrameSource* frames) {
             "rank \"shape\" needs the frames' bone vectors, and none are available");
 }
 
+// One search of one drawing (the drawing itself or its mirror), `limit` deep.
+using Pass = std::function<std::vector<SearchResult>(const Sketch&, long limit)>;
+
+// What the options ask beyond one plain search: the drawing's mirror searched
+// too and the two lists ranked together, and repeats of one moment passed
+// over. Both halves are searched `depth` deep: the first `depth` of the merged
+// list are then exact, and passing over repeats, which looks only at the
+// results ranked higher, gives the same first results on them as on the
+// whole list; when that leaves fewer than `limit`, deeper.
+std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOptions& options, FrameSource* frames,
+                                          const Pass& pass) {
+    constexpr long kMaxDepth = 100000;
+    const long limit = options.limit;
+    const bool distinct = options.distinct_s > 0.0;
+    // Repeats are common (a held pose cut by key changes): start well past the limit.
+    long depth = distinct ? std::min(kMaxDepth, std::max(limit * 4, limit + 40)) : limit;
+    // The mirror constrains the parts the drawing does, left and right swapped.
+    std::optional<Sketch> mirror;
+    if (options.mirror) mirror = mirror_sketch(sketch);
+    std::unordered_map<std::int64_t, long> window;  // per clip, frames within distinct_s
+    const auto window_of = [&](std::int64_t clip) {
+        auto it = window.find(clip);
+        if (it == window.end())
+            it = window.emplace(clip, std::lround(options.distinct_s / frames->frame_time(clip))).first;
+        return it->second;
+    };
+    for (;;) {
+        std::vector<SearchResult> merged = pass(sketch, depth);
+        bool complete = static_cast<long>(merged.size()) < depth;
+        if (mirror) {
+            std::vector<SearchResult> other = pass(*mirror, depth);
+            complete = complete && static_cast<long>(other.size()) < depth;
+            for (auto& r : other) r.mirrored = true;
+            std::vector<SearchResult> both;
+            both.reserve(merged.size() + other.size());
+            // Each list is in rank order; the drawing's own result first on a tie.
+            std::merge(merged.begin(), merged.end(), other.begin(), other.end(), std::back_inserter(both),
+                       [&](const SearchResult& a, const SearchResult& b) { return ranks_before(a, b, options.rank); });
+            if (static_cast<long>(both.size()) > depth) both.resize(static_cast<std::size_t>(depth));
+            merged.swap(both);
+        }
+        std::vector<SearchResult> out;
+        for (auto& r : merged) {
+            if (static_cast<long>(out.size()) == limit) break;
+            bool repeats = false;
+            if (distinct) {
+                const long w = window_of(r.clip_id);
+                for (const auto& k : out)
+                    if (k.clip_id == r.clip_id && std::labs(k.best_frame - r.best_frame) < w) {
+                        repeats = true;
+                        break;
+                    }
+            }
+            if (!repeats) out.push_back(std::move(r));
+        }
+        if (static_cast<long>(out.size()) >= limit || complete || depth >= kMaxDepth) {
+            for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<long>(i) + 1;
+            return out;
+        }
+        depth = std::min(kMaxDepth, depth * 4);
+    }
+}
+
+bool plain(const SearchOptions& options) { return !options.mirror && options.distinct_s == 0.0; }
+
 }  // namespace
 
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, const SegmentIndex& index,
-                                 FrameSource* frames, SearchCounts* counts) {
+                                 FrameSource* frames, SearchCounts* counts, const AllowedClips& allowed) {
     check_options(options);
     check_frames(options, frames);
-    const Candidates candidates = candidates_of(sketch, config, options.tolerance_deg);
+    const std::vector<std::uint8_t> flags = allowed.dense_flags(index);
     SearchCounts seen;
-    auto results = IndexSearch(sketch, options, candidates, index, frames).run(seen);
+    const Pass pass = [&](const Sketch& drawing, long limit) {
+        SearchOptions one = options;
+        one.limit = limit;
+        const Candidates candidates = candidates_of(drawing, config, one);
+        return IndexSearch(drawing, one, candidates, index, frames, flags).run(seen);
+    };
+    auto results = plain(options) ? pass(sketch, options.limit) : combined_passes(sketch, options, frames, pass);
     if (counts) *counts = seen;
     return results;
 }
 
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
-                                 FrameSource* frames) {
+                                 FrameSource* frames, const AllowedClips& allowed) {
     check_options(options);
     check_frames(options, frames);
-    const Candidates candidates = candidates_of(sketch, config, options.tolerance_deg);
-    // Only candidate segments can take part in a match or cover a frame.
-    SegmentIndex index;
-    std::vector<ClipInterval> found;
-    for (int p = 0; p < kPartCount; ++p) {
-        for (PartKey key : candidates.keys[p]) {
-            found.clear();
-            segments.lookup(static_cast<Part>(p), key, found);
-            for (const ClipInterval& s : found)
-                index.add(static_cast<Part>(p), s.key, s.clip_id, s.start_frame, s.end_frame,
-                          s.directions.empty() ? nullptr : s.directions.data());
+    const Pass pass = [&](const Sketch& drawing, long limit) {
+        SearchOptions one = options;
+        one.limit = limit;
+        const Candidates candidates = candidates_of(drawing, config, one);
+        // Only candidate segments can take part in a match or cover a frame.
+        SegmentIndex index;
+        std::vector<ClipInterval> found;
+        for (int p = 0; p < kPartCount; ++p) {
+            for (PartKey key : candidates.keys[p]) {
+                found.clear();
+                segments.lookup(static_cast<Part>(p), key, found);
+                for (const ClipInterval& s : found)
+                    index.add(static_cast<Part>(p), s.key, s.clip_id, s.start_frame, s.end_frame,
+                              s.directions.empty() ? nullptr : s.directions.data());
+            }
         }
-    }
-    index.finish();
-    SearchCounts seen;
-    return IndexSearch(sketch, options, candidates, index, frames).run(seen);
+        index.finish();
+        SearchCounts seen;
+        return IndexSearch(drawing, one, candidates, index, frames, allowed.dense_flags(index)).run(seen);
+    };
+    return plain(options) ? pass(sketch, options.limit) : combined_passes(sketch, options, frames, pass);
 }
 
 }  // namespace posesketch

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "allowed_clips.h"
 #include "body_frame.h"
 #include "index_config.h"
 #include "part_keys.h"
@@ -59,6 +60,18 @@ struct SearchOptions {
     double tolerance_deg = 10.0;
     RankMode rank = RankMode::paper;
     bool canvas_coordinates = false;
+    // A result whose best frame lies within this many seconds of a
+    // higher-ranked result's best frame in the same clip is passed over (one
+    // result per moment); 0 keeps every result. Shape ranking only.
+    double distinct_s = 0.0;
+    // Search the drawing's left-right mirror too (mirror_sketch), ranked together.
+    bool mirror = false;
+    // Where the drawing is seen from (METHOD §7), and every view within
+    // view_tolerance_deg of it.
+    double view_deg = 0.0;
+    double view_tolerance_deg = 0.0;
+
+    bool frontal() const { return view_deg == 0.0 && view_tolerance_deg == 0.0; }
 };
 
 // The default ranking is the shape ranking: it finds drawn frames several
@@ -73,10 +86,18 @@ struct SearchOptions {
 double default_tolerance_deg(RankMode rank);
 SearchOptions default_search_options();
 
+// The default ranking also passes over repeats of one moment: distinct_s
+// 0.25, the quality benchmark's "shape distinct" rule (docs/quality-bench.md:
+// at or above the shape ranking on every level). The paper ranking keeps
+// every result (METHOD §5).
+double default_distinct_s(RankMode rank);
+
 // Parses {"limit": 20, "min_frames": 3, "tolerance_deg": 5, "rank": "paper",
-// "y_down": true} onto default_search_options(); without tolerance_deg the
-// tolerance is the rank's default. Throws std::invalid_argument on unknown
-// options or values of the wrong type or range.
+// "y_down": true, "distinct_s": 0, "mirror": true, "view_deg": 90,
+// "view_tolerance_deg": 30} onto default_search_options(); without
+// tolerance_deg (distinct_s) it is the rank's default. Throws
+// std::invalid_argument on unknown options or values of the wrong type or
+// range.
 SearchOptions parse_search_options(const std::string& json_text);
 
 struct SearchResult {
@@ -87,6 +108,8 @@ struct SearchResult {
     int matched_parts = 0;
     std::string parts;   // matched part names, comma-separated, in Part order
     std::string unconstrained;  // parts the sketch did not draw
+    std::string incomplete;     // parts drawn in part, which constrained nothing (Sketch::incomplete)
+    bool mirrored = false;      // found through the drawing's mirror (SearchOptions::mirror)
     long frequency = 0;  // results sharing this matched key combination
     // Shape score of best_frame: mean angle in degrees between the drawn
     // bones and the frame's projected ones, as its direction cells keep them
@@ -119,9 +142,19 @@ struct SearchResult {
 //
 // This form looks up every candidate key of every drawn part and indexes only
 // those segments for this one search.
+//
+// Only clips `allowed` allows are searched: `limit` counts only them, and the
+// results are those of the unfiltered search that come from them, in the same
+// order (frequency still counts over the whole database).
+//
+// distinct_s, mirror and views: the list is made by searching the drawing
+// (and its mirror) deep enough that passing over repeats of a moment leaves
+// `limit` results; seen from a view other than the front (or with a view
+// tolerance), the shape ranking scores from the frames' vectors (FrameSource),
+// every result, the best over the views in range.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
-                                 FrameSource* frames);
+                                 FrameSource* frames, const AllowedClips& allowed = {});
 
 // What a search saw, for benchmarks and diagnostics.
 struct SearchCounts {
@@ -136,6 +169,7 @@ struct SearchCounts {
 // the number of results at the levels it enumerates, not the database's size.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, const SegmentIndex& index,
-                                 FrameSource* frames, SearchCounts* counts = nullptr);
+                                 FrameSource* frames, SearchCounts* counts = nullptr,
+                                 const AllowedClips& allowed = {});
 
 }  // namespace posesketch

@@ -1,6 +1,7 @@
 // The options object of a search: {"limit": 20, "min_frames": 3,
 // "tolerance_deg": 5, "rank": "paper", "y_down": true}.
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,19 @@ namespace {
 
 constexpr long kMaxLimit = 100000;
 constexpr double kMaxToleranceDeg = 45.0;
+constexpr double kMaxDistinctSeconds = 60.0;
+constexpr double kMaxViewToleranceDeg = 90.0;
+
+double read_number(const nlohmann::json& v, const char* name, double lo, double hi, const char* unit) {
+    const double d = v.is_number() ? v.get<double>() : 0.0;
+    if (!v.is_number() || !std::isfinite(d) || d < lo || d > hi) {
+        char range[64];
+        std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+        throw std::invalid_argument(std::string("search option '") + name + "' must be a number of " + unit +
+                                    " in " + range + ", got " + describe_json_value(v));
+    }
+    return d;
+}
 
 std::string describe(const nlohmann::json& v) { return describe_json_value(v); }
 
@@ -51,10 +65,13 @@ double default_tolerance_deg(RankMode rank) {
     return rank == RankMode::shape ? 20.0 : 10.0;
 }
 
+double default_distinct_s(RankMode rank) { return rank == RankMode::shape ? 0.25 : 0.0; }
+
 SearchOptions default_search_options() {
     SearchOptions options;
     options.rank = RankMode::shape;
     options.tolerance_deg = default_tolerance_deg(options.rank);
+    options.distinct_s = default_distinct_s(options.rank);
     return options;
 }
 
@@ -77,6 +94,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
     const nlohmann::json* y_down = nullptr;
     const nlohmann::json* canvas = nullptr;
     bool tolerance_given = false;
+    bool distinct_given = false;
     for (const auto& [name, value] : doc.items()) {
         if (name == "limit") {
             options.limit = read_whole_number(value, "limit", 1, kMaxLimit);
@@ -98,6 +116,16 @@ SearchOptions parse_search_options(const std::string& json_text) {
                 throw std::invalid_argument(
                     "search option 'rank' must be \"paper\" or \"shape\", got " +
                     (value.is_string() ? json_excerpt(value) : describe(value)));
+        } else if (name == "distinct_s") {
+            options.distinct_s = read_number(value, "distinct_s", 0.0, kMaxDistinctSeconds, "seconds");
+            distinct_given = true;
+        } else if (name == "mirror") {
+            options.mirror = read_bool(value, "mirror");
+        } else if (name == "view_deg") {
+            options.view_deg = read_number(value, "view_deg", -360.0, 360.0, "degrees");
+        } else if (name == "view_tolerance_deg") {
+            options.view_tolerance_deg =
+                read_number(value, "view_tolerance_deg", 0.0, kMaxViewToleranceDeg, "degrees");
         } else if (name == "y_down") {
             y_down = &value;
             options.canvas_coordinates = read_bool(value, "y_down");
@@ -107,10 +135,16 @@ SearchOptions parse_search_options(const std::string& json_text) {
         } else {
             throw std::invalid_argument(
                 "unknown search option " + quoted_excerpt(name) +
-                "; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
+                "; the options are limit, min_frames, tolerance_deg, rank, distinct_s, mirror, view_deg, "
+                "view_tolerance_deg, y_down (or canvas)");
         }
     }
     if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);
+    if (!distinct_given) options.distinct_s = default_distinct_s(options.rank);
+    if (options.distinct_s > 0.0 && options.rank != RankMode::shape)
+        throw std::invalid_argument(
+            "search option 'distinct_s' needs the shape ranking, which finds each result's best frame; "
+            "with \"rank\": \"paper\" every result is kept");
     if (y_down && canvas && y_down->get<bool>() != canvas->get<bool>())
         throw std::invalid_argument(
             "search options 'y_down' and 'canvas' mean the same and must not disagree");

@@ -8,10 +8,11 @@ SQLITE_EXTENSION_INIT1
 
 namespace {
 // The oldest SQLite whose API table holds every routine the extension calls:
-// sqlite3_total_changes64 came in 3.37.0. Through an older library's shorter
-// table that call would jump past its end, so such a library is refused.
-constexpr int kOldestSqlite = 3037000;
-constexpr const char* kOldestSqliteText = "3.37.0";
+// sqlite3_vtab_in and sqlite3_vtab_in_first/next (sketch_search's clip_id IN
+// lists) came in 3.38.0. Through an older library's shorter table those calls
+// would jump past its end, so such a library is refused.
+constexpr int kOldestSqlite = 3038000;
+constexpr const char* kOldestSqliteText = "3.38.0";
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) int sqlite3_posesketch_init(

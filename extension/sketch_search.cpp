@@ -5,6 +5,11 @@
 //   SELECT * FROM sketch_search(?);
 //   SELECT s.rank, c.name FROM sketch_search(?, '{"limit": 10}') AS s JOIN clips AS c USING (clip_id);
 //   SELECT q.id, s.* FROM sketches AS q, sketch_search(q.joints) AS s;
+//   SELECT * FROM sketch_search(?) WHERE clip_id IN (SELECT clip_id FROM my_takes WHERE ...);
+//
+// A constraint clip_id = ? or clip_id IN (...) is taken by the search
+// (xBestIndex; an IN list all at once through sqlite3_vtab_in) and applied
+// while it selects, so that `limit` counts only those clips.
 //
 // A NULL or bad sketch is an SQL error naming the problem, never an empty
 // answer that would read as "no match". Each call runs the whole search in xFilter and
@@ -39,17 +44,21 @@ namespace {
 
 enum Column {
     kRank, kClipId, kStartFrame, kEndFrame, kFrameCount, kStartSeconds, kDurationSeconds,
-    kMatchedParts, kParts, kFrequency, kScore, kBestFrame, kJointsArgument, kOptionsArgument,
+    kMatchedParts, kParts, kFrequency, kScore, kBestFrame, kMirrored, kIncompleteParts,
+    kJointsArgument, kOptionsArgument,
 };
 
 constexpr const char* kDeclaration =
     "CREATE TABLE x(rank INTEGER, clip_id INTEGER, start_frame INTEGER, end_frame INTEGER, "
     "frame_count INTEGER, start_s REAL, duration_s REAL, matched_parts INTEGER, parts TEXT, "
-    "frequency INTEGER, score REAL, best_frame INTEGER, joints_json HIDDEN, options HIDDEN)";
+    "frequency INTEGER, score REAL, best_frame INTEGER, mirrored INTEGER, incomplete_parts TEXT, "
+    "joints_json HIDDEN, options HIDDEN)";
 
 // idxNum bits: which arguments xFilter receives, in this order.
 constexpr int kHasJoints = 1;
 constexpr int kHasOptions = 2;
+constexpr int kHasClipFilter = 4;  // clip_id = value
+constexpr int kHasClipList = 8;    // clip_id IN (...), all values at once
 
 struct ClipInfo {
     double frame_time = 0.0;
@@ -207,11 +216,13 @@ int search_disconnect(sqlite3_vtab* vtab) {
 }
 
 int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
-    int joints = -1, options = -1;
+    int joints = -1, options = -1, clip = -1;
     int unusable = 0;
     bool joints_mentioned = false;
     for (int i = 0; i < info->nConstraint; ++i) {
         const auto& c = info->aConstraint[i];
+        // The first usable clip_id = (or IN) constraint filters the search.
+        if (c.iColumn == kClipId && c.usable && c.op == SQLITE_INDEX_CONSTRAINT_EQ && clip < 0) clip = i;
         if (c.iColumn != kJointsArgument && c.iColumn != kOptionsArgument) continue;
         const int bit = c.iColumn == kJointsArgument ? kHasJoints : kHasOptions;
         if (c.iColumn == kJointsArgument && c.op == SQLITE_INDEX_CONSTRAINT_EQ) joints_mentioned = true;
@@ -231,12 +242,15 @@ int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     if (unusable & ~given) return SQLITE_CONSTRAINT;
 
     int next_argument = 1;
-    for (int i : {joints, options}) {
+    for (int i : {joints, options, clip}) {
         if (i < 0) continue;
         info->aConstraintUsage[i].argvIndex = next_argument++;
         info->aConstraintUsage[i].omit = 1;
     }
-    info->idxNum = given;
+    int filter = 0;
+    // An IN list comes whole to one xFilter rather than one value a call.
+    if (clip >= 0) filter = sqlite3_vtab_in(info, clip, 1) ? kHasClipList : kHasClipFilter;
+    info->idxNum = given | filter;
     // One search per call, returning up to `limit` (default 100) rows.
     info->estimatedCost = 10000.0;
     info->estimatedRows = 100;
@@ -268,12 +282,14 @@ int search_close(sqlite3_vtab_cursor* base) {
 // when its score or best_frame column is read; from the index's direction
 // cells, so that it reads frame vectors only for a clip the index holds no
 // cells of.
-std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options) {
+std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options,
+                                  const AllowedClips& allowed) {
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
     const bool shape = options.rank == RankMode::shape;
     std::vector<ResultRow> rows;
-    for (auto& r : search(sketch, options, table.index().config(), table.index().index(), shape ? &frames : nullptr)) {
+    for (auto& r : search(sketch, options, table.index().config(), table.index().index(),
+                          shape ? &frames : nullptr, nullptr, allowed)) {
         const double frame_time = frames.frame_time(r.clip_id);
         rows.push_back({std::move(r), frame_time, shape});
     }
@@ -303,6 +319,30 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     int next = 0;
     if ((idx_num & kHasJoints) && next < argc) state.joints = text_of(argv[next++]);
     if ((idx_num & kHasOptions) && next < argc) state.options = text_of(argv[next++]);
+    AllowedClips allowed;
+    if ((idx_num & (kHasClipFilter | kHasClipList)) && next < argc) {
+        std::vector<std::int64_t> ids;
+        // What compares equal to an INTEGER clip_id: whole numbers (3, 3.0,
+        // '3'); NULL and anything else match no clip.
+        const auto add = [&](sqlite3_value* v) {
+            const int type = sqlite3_value_numeric_type(v);
+            if (type == SQLITE_INTEGER) ids.push_back(sqlite3_value_int64(v));
+            else if (type == SQLITE_FLOAT) {
+                const double d = sqlite3_value_double(v);
+                if (d == std::floor(d) && std::fabs(d) < 9.2e18) ids.push_back(static_cast<std::int64_t>(d));
+            }
+        };
+        sqlite3_value* argument = argv[next++];
+        if (idx_num & kHasClipList) {
+            sqlite3_value* v = nullptr;
+            int rc = sqlite3_vtab_in_first(argument, &v);
+            for (; rc == SQLITE_OK && v; rc = sqlite3_vtab_in_next(argument, &v)) add(v);
+            if (rc != SQLITE_OK && rc != SQLITE_DONE) return rc;
+        } else {
+            add(argument);
+        }
+        allowed = AllowedClips::only(std::move(ids));
+    }
     // A NULL sketch is an error, not "no rows": an empty answer would read as
     // "nothing matches" (a lateral join over a table with a missing drawing).
     if (!state.joints) {
@@ -315,7 +355,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
         const SearchOptions options = parse_search_options(state.options.value_or(""));
         const Sketch sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
         state.drawing.emplace(sketch);
-        state.rows = run_search(*table->state, sketch, options);
+        state.rows = run_search(*table->state, sketch, options, allowed);
     } catch (const SqliteError& e) {
         set_error(base->pVtab, e.what());
         return e.code() == SQLITE_OK ? SQLITE_ERROR : e.code();
@@ -384,6 +424,10 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
             else sqlite3_result_double(ctx, r.score);
             break;
         case kBestFrame: sqlite3_result_int64(ctx, r.best_frame); break;
+        case kMirrored: sqlite3_result_int(ctx, r.mirrored ? 1 : 0); break;
+        case kIncompleteParts:
+            sqlite3_result_text(ctx, r.incomplete.c_str(), static_cast<int>(r.incomplete.size()), SQLITE_TRANSIENT);
+            break;
         default: sqlite3_result_null(ctx);
     }
     return SQLITE_OK;

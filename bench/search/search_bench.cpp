@@ -329,6 +329,32 @@ int run(const Args& args) {
             time(all, sketches[i].joints_json, all_ms, all_by_sketch[i]);
         }
 
+    // The default search filtered to 1% and 30% of the clips (every 100th
+    // clip and three of every ten, by clip_id) through clip_id IN (SELECT
+    // ...): timed in the same passes' way, against the unfiltered search.
+    exec_sql(db, "CREATE TEMP TABLE bench_allowed_1(clip_id INTEGER PRIMARY KEY)");
+    exec_sql(db, "CREATE TEMP TABLE bench_allowed_30(clip_id INTEGER PRIMARY KEY)");
+    exec_sql(db, "INSERT INTO bench_allowed_1 SELECT clip_id FROM clips WHERE clip_id % 100 = 0");
+    exec_sql(db, "INSERT INTO bench_allowed_30 SELECT clip_id FROM clips WHERE clip_id % 10 < 3");
+    Statement filtered_1(db, "SELECT rank, clip_id, start_frame, end_frame, score FROM sketch_search(?1) "
+                             "WHERE clip_id IN (SELECT clip_id FROM bench_allowed_1)");
+    Statement filtered_30(db, "SELECT rank, clip_id, start_frame, end_frame, score FROM sketch_search(?1) "
+                              "WHERE clip_id IN (SELECT clip_id FROM bench_allowed_30)");
+    std::vector<double> filtered_1_ms, filtered_30_ms, unfiltered_ms;
+    {
+        std::vector<double> ignored;
+        for (const auto& sk : sketches) {
+            time(filtered_1, sk.joints_json, ignored, ignored);
+            time(filtered_30, sk.joints_json, ignored, ignored);
+        }
+        for (int r = 0; r < args.repeat; ++r)
+            for (const auto& sk : sketches) {
+                time(shape, sk.joints_json, unfiltered_ms, ignored);
+                time(filtered_1, sk.joints_json, filtered_1_ms, ignored);
+                time(filtered_30, sk.joints_json, filtered_30_ms, ignored);
+            }
+    }
+
     // The scans, once per drawing (every K-th one on large databases), at
     // each ranking's tolerance: their rows are exactly the full matches.
     struct Scan {
@@ -388,6 +414,14 @@ int run(const Args& args) {
                 grouped(long(percentile(full_sizes, 1.0))).c_str(),
                 comparable ? (std::to_string(checked - mismatched) + " of " + std::to_string(checked) + " equal").c_str()
                            : "n/a (min segment duration)");
+
+    {
+        const Latency u = summarize(unfiltered_ms), f1 = summarize(filtered_1_ms), f30 = summarize(filtered_30_ms);
+        // FILTER| db | unfiltered p50 | 1% p50 / p95 | 1% / unfiltered | 30% p50 / p95 | 30% / unfiltered |
+        std::printf("FILTER| %s | %s | %s / %s | %s× | %s / %s | %s× |\n", label.c_str(), fmt(u.p50, 3).c_str(),
+                    fmt(f1.p50, 3).c_str(), fmt(f1.p95, 3).c_str(), fmt(f1.p50 / u.p50, 2).c_str(),
+                    fmt(f30.p50, 3).c_str(), fmt(f30.p95, 3).c_str(), fmt(f30.p50 / u.p50, 2).c_str());
+    }
 
     // By answer size: median over the drawings of each one's median latency.
     const auto by_answer_size = [&](const char* ranking, const std::vector<SearchCounts>& of,

@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 
 using InitFunction = int (*)(sqlite3*, char**, const sqlite3_api_routines*);
 
-const char* old_libversion() { return "3.36.0"; }
-int old_libversion_number() { return 3036000; }
+const char* old_libversion() { return "3.37.2"; }
+int old_libversion_number() { return 3037002; }
 
 TEST(EntryPoint, RefusesAnSqliteOlderThanItsApi) {
     const char* env = std::getenv("POSESKETCH_EXTENSION");
@@ -30,7 +30,7 @@ TEST(EntryPoint, RefusesAnSqliteOlderThanItsApi) {
     const auto init = reinterpret_cast<InitFunction>(dlsym(module, "sqlite3_posesketch_init"));
     ASSERT_NE(init, nullptr) << dlerror();
 
-    // SQLite 3.36's table: every routine of 3.37 and later is missing (null
+    // SQLite 3.37's table: every routine of 3.38 and later is missing (null
     // here, past the end there); only what the refusal needs is filled in.
     sqlite3_api_routines api{};
     api.libversion = old_libversion;
@@ -39,7 +39,7 @@ TEST(EntryPoint, RefusesAnSqliteOlderThanItsApi) {
     char* message = nullptr;
     EXPECT_EQ(init(nullptr, &message, &api), SQLITE_ERROR);
     ASSERT_NE(message, nullptr);
-    EXPECT_STREQ(message, "posesketch needs SQLite 3.37.0 or later; this program runs SQLite 3.36.0");
+    EXPECT_STREQ(message, "posesketch needs SQLite 3.38.0 or later; this program runs SQLite 3.37.2");
     sqlite3_free(message);
     dlclose(module);
 }
