@@ -526,9 +526,13 @@ private:
     }
 
     // Seen from another view: each result's best frame and score from its
-    // frames' vectors (view_score.h), the earliest frame on ties.
+    // frames' vectors (view_score.h), the earliest frame on ties. Over a range
+    // of views every frame is first sifted at views 10° apart (a score never
+    // below the finer one), and only the results that sift best, a few times
+    // the room left, are scored finely; the rest keep their sifted score,
+    // which ranks them no higher than they would be.
     void score_viewed(std::vector<SearchResult>& results) {
-        for (SearchResult& r : results) {
+        const auto score_all = [&](SearchResult& r, bool fine) {
             buffer_.clear();
             frames_->frames(r.clip_id, r.start_frame, r.end_frame, buffer_);
             if (static_cast<long>(buffer_.size()) != r.end_frame - r.start_frame + 1)
@@ -538,14 +542,23 @@ private:
             const UpAxis up = frames_->up_axis(r.clip_id);
             r.score = std::numeric_limits<double>::infinity();
             for (std::size_t f = 0; f < buffer_.size(); ++f) {
-                const double score = viewed_->fit(buffer_[f], up).score;
+                const double score = (fine ? viewed_->fit(buffer_[f], up) : viewed_->coarse_fit(buffer_[f], up)).score;
                 if (score < r.score) {
                     r.score = score;
                     r.best_frame = r.start_frame + static_cast<long>(f);
                 }
             }
             ++scored_;
-        }
+        };
+        const bool sift = viewed_->has_range();
+        for (SearchResult& r : results) score_all(r, !sift);
+        if (!sift) return;
+        const std::size_t refine = std::min(results.size(), 4 * room() + 40);
+        std::vector<std::size_t> order(results.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::partial_sort(order.begin(), order.begin() + static_cast<long>(refine), order.end(),
+                          [&](std::size_t a, std::size_t b) { return ranks_before(results[a], results[b], RankMode::shape); });
+        for (std::size_t i = 0; i < refine; ++i) score_all(results[order[i]], true);
     }
 
     // The least arc distance, in arc cells, of the drawn bones of part q to

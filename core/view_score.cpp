@@ -11,8 +11,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Views are tried this far apart over the tolerance, then the best one again
 // in finer steps around it.
-constexpr double kCoarseStepDeg = 2.0;
-constexpr double kFineStepDeg = 0.25;
+constexpr double kCoarseStepDeg = 10.0;
+constexpr double kFineStepDeg = 1.0;
 
 // The angle between two directions given in radians, in degrees [0, 180].
 double between_deg(double a, double b) {
@@ -40,7 +40,10 @@ double ViewedDrawing::at_view(const double* left, const double* forward, const d
     return bones_.empty() ? 0.0 : total / static_cast<double>(bones_.size());
 }
 
-ViewedDrawing::Fit ViewedDrawing::fit(const BoneFrame& frame, UpAxis up_axis) const {
+ViewedDrawing::Fit ViewedDrawing::fit(const BoneFrame& frame, UpAxis up) const { return best(frame, up, true); }
+ViewedDrawing::Fit ViewedDrawing::coarse_fit(const BoneFrame& frame, UpAxis up) const { return best(frame, up, false); }
+
+ViewedDrawing::Fit ViewedDrawing::best(const BoneFrame& frame, UpAxis up_axis, bool refine) const {
     const glm::dvec3 up = up_axis == UpAxis::z ? glm::dvec3(0, 0, 1) : glm::dvec3(0, 1, 0);
     glm::dvec3 forward(frame.root_vector);
     forward -= up * glm::dot(forward, up);
@@ -63,6 +66,7 @@ ViewedDrawing::Fit ViewedDrawing::fit(const BoneFrame& frame, UpAxis up_axis) co
     const double lo = view_deg_ - tolerance_deg_, hi = view_deg_ + tolerance_deg_;
     for (double v = lo; v < hi; v += kCoarseStepDeg) try_view(v);
     try_view(hi);
+    if (!refine) return best;
     const double centre = best.view_deg;
     for (double v = std::max(lo, centre - kCoarseStepDeg); v <= std::min(hi, centre + kCoarseStepDeg); v += kFineStepDeg)
         try_view(v);

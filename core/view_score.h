@@ -25,9 +25,14 @@ public:
         double view_deg = 0.0;
     };
     Fit fit(const BoneFrame& frame, UpAxis up) const;
+    // The same over views kCoarseStepDeg apart only: never below fit's score,
+    // and cheap enough to sift every frame with before fit ranks the best.
+    Fit coarse_fit(const BoneFrame& frame, UpAxis up) const;
+    bool has_range() const { return tolerance_deg_ > 0.0; }
 
 private:
     double at_view(const double* left, const double* forward, const double* up, double view_deg) const;
+    Fit best(const BoneFrame& frame, UpAxis up, bool refine) const;
 
     std::vector<int> bones_;       // drawn bones
     std::vector<double> drawn_;    // their drawn angles, radians

@@ -36,6 +36,7 @@ public:
             x.end_frame = r.end_frame;
             x.best_frame = r.best_frame;
             x.matched_parts = r.matched_parts;
+            x.mirrored = r.mirrored;
             out.push_back(x);
         }
         return out;

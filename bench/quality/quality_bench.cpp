@@ -182,12 +182,12 @@ BoneFrame turned_frame(const BoneFrame& frame, UpAxis up, double turn_deg) {
 // keys: exactly when the frame lies inside a full-match result of an
 // unlimited search (min_frames 1).
 bool keys_reach_frame(const Query& q, const Corpus& corpus, const IndexConfig& config,
-                      double tolerance_deg) {
+                      double tolerance_deg, const SketchView& view = {}) {
     const auto& keys = corpus.clips[q.target.clip].keys[q.target.frame];
     for (int p = 0; p < kPartCount; ++p) {
         const auto part = static_cast<Part>(p);
         if (!q.drawn.sketch.constrained(part)) continue;
-        const auto candidates = candidate_keys(q.drawn.sketch, part, config, tolerance_deg);
+        const auto candidates = candidate_keys(q.drawn.sketch, part, config, tolerance_deg, view);
         if (!std::binary_search(candidates.begin(), candidates.end(), keys[p])) return false;
     }
     return true;
@@ -321,8 +321,10 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const NearestNei
 
     o.no_result = results[kPaper].empty();
     o.partial_only = !o.no_result && results[kPaper].front().matched_parts < parts;
-    o.recall_known = standard;
-    o.reached = standard && keys_reach_frame(q, s.corpus, config, recall_tolerance);
+    // Key recall at the view the level's search is told.
+    o.recall_known = true;
+    o.reached = keys_reach_frame(q, s.corpus, config, recall_tolerance,
+                                 SketchView{level.view_deg, level.view_tolerance_deg});
     if (standard && !o.reached) {
         o.missed_bones = missed_bones(q, s.corpus, config, recall_tolerance);
         const auto& clip = s.corpus.clips[q.target.clip];
@@ -643,7 +645,7 @@ std::string render(const Args& args, const Corpus& corpus, const IndexConfig& co
     }
     o << "\nPercentages of queries; MRR over the first 10 results (0 without a hit there). Key recall: the "
          "source frame lies inside a full-match result of an unlimited search (every drawn part's key is "
-         "among its candidates; standard levels only). default: `sketch_search` without a rank; shape: `\"rank\": "
+         "among its candidates, at the view the level's search is told). default: `sketch_search` without a rank; shape: `\"rank\": "
          "\"shape\"`" << (undistinct_note.empty() ? "" : undistinct_note) << ".";
     for (std::size_t l = standard_count; l < levels.size(); ++l) {
         if (!notes[l].not_run.empty()) o << " Not run: " << levels[l].name << " (" << notes[l].not_run << ").";

@@ -31,6 +31,7 @@ std::vector<QueryLevel> added_levels() {
     turn15.search_options = "\"view_tolerance_deg\":30";
     turn15.needs_option = "view_tolerance_deg";
     turn15.drawings_of = 4;
+    turn15.view_tolerance_deg = 30.0;
     QueryLevel turn30 = turn15;
     turn30.name = "turn 30°, jitter 10°, view tolerance 30°";
     turn30.turn_deg = 30.0;
@@ -39,6 +40,7 @@ std::vector<QueryLevel> added_levels() {
     side.fixed_turn = true;
     side.search_options = "\"view_deg\":90";
     side.needs_option = "view_deg";
+    side.view_deg = 90.0;
     return {turn15, turn30, side};
 }
 

@@ -33,6 +33,9 @@ struct QueryLevel {
     std::string search_options{};  // members added to every search's options: "\"view_deg\":90"
     std::string needs_option{};  // the search option it needs; skipped with a message while unknown
     int drawings_of = -1;        // searches again the drawings of this standard level
+    // The view the search is told (the same as search_options says), for key recall.
+    double view_deg = 0.0;
+    double view_tolerance_deg = 0.0;
 };
 
 // The turn a query of `level` drawn from `source` is drawn with.
