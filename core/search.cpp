@@ -470,10 +470,13 @@ private:
                     bounds.resize(usable + kRunBlock);
                     run_bounds(combos, bones, *c, usable, bounds.data());
                 }
-                for (std::size_t i = 0; i < usable; ++i)
-                    // A piece lies inside its run, so the run's bound holds for it.
-                    pieces_outside(combos.runs_begin(*c)[i], others, number, shape ? bounds[i] : std::uint16_t(0),
-                                   shape ? ~subset & kAllParts : 0, pieces);
+                for (std::size_t i = 0; i < usable; ++i) {
+                    const CombinationRun& run = combos.runs_begin(*c)[i];
+                    // A piece lies inside its run, so the run's bound holds for it. A
+                    // clip filtered out only counts toward the frequency: no tighter bound.
+                    pieces_outside(run, others, number, shape ? bounds[i] : std::uint16_t(0),
+                                   shape && allowed(run.clip) ? ~subset & kAllParts : 0, pieces);
+                }
                 if (pieces.size() == first) continue;
                 frequency.push_back(static_cast<long>(pieces.size() - first));
                 mask_of.push_back(subset);
