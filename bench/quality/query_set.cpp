@@ -2,10 +2,7 @@
 
 #include <set>
 #include <stdexcept>
-#include <string_view>
 #include <utility>
-
-#include <nlohmann/json.hpp>
 
 namespace posesketch::quality {
 namespace {
@@ -152,26 +149,9 @@ SampledSources sample_mirror_sources(const Corpus& corpus, int count, std::uint6
 }
 
 DrawnQuery mirrored_drawing(const DrawnQuery& drawn) {
-    // Role names pair up as left_x / right_x.
-    const auto counterpart = [](std::string_view name) -> std::string {
-        if (name.rfind("left_", 0) == 0) return "right_" + std::string(name.substr(5));
-        if (name.rfind("right_", 0) == 0) return "left_" + std::string(name.substr(6));
-        return std::string(name);
-    };
-    Sketch mirror;
-    for (int r = 0; r < kRoleCount; ++r) {
-        const auto& p = drawn.sketch.joints[r];
-        if (!p) continue;
-        const auto other = role_from_name(counterpart(role_name(static_cast<Role>(r))));
-        if (!other) throw std::logic_error("a role without a counterpart name");
-        mirror.joints[static_cast<int>(*other)] = glm::dvec2(-p->x, p->y);
-    }
-    nlohmann::ordered_json doc = nlohmann::ordered_json::object();
-    for (int r = 0; r < kRoleCount; ++r)
-        if (const auto& p = mirror.joints[r]) doc[role_name(static_cast<Role>(r))] = {p->x, p->y};
     DrawnQuery out;
-    out.joints_json = doc.dump();
-    out.sketch = parse_sketch_json(out.joints_json);
+    out.sketch = mirror_sketch(drawn.sketch);
+    out.joints_json = sketch_to_json(out.sketch);  // reads back to exactly out.sketch
     return out;
 }
 

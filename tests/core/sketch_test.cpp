@@ -362,21 +362,24 @@ TEST(CandidateCells, CoverEveryDirectionWithinTheTolerance) {
     }
 }
 
+// A number in [lo, hi], crowded toward its ends: where a cell that only
+// touches the set of directions is met.
+double toward_edges_of(std::mt19937& rng, double lo, double hi) {
+    const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+    switch (rng() % 3) {
+        case 0: return lo + (hi - lo) * u;
+        case 1: return lo + (hi - lo) * std::pow(u, 6.0);
+        default: return hi - (hi - lo) * std::pow(u, 6.0);
+    }
+}
+
 // No candidate cell is superfluous: each one holds a direction within the
 // tolerance widened by one degree (the computation treats cells as closed, so
 // a cell that only touches the wedge on an edge, or at a pole, is included).
 // Directions are sampled inside each candidate cell, crowded toward its edges.
 TEST(CandidateCells, HoldNoCellFarFromTheTolerance) {
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    auto toward_edges = [&](double lo, double hi) {
-        const double u = unit(rng);
-        switch (rng() % 3) {
-            case 0: return lo + (hi - lo) * u;
-            case 1: return lo + (hi - lo) * std::pow(u, 6.0);
-            default: return hi - (hi - lo) * std::pow(u, 6.0);
-        }
-    };
+    const auto toward_edges = [&](double lo, double hi) { return toward_edges_of(rng, lo, hi); };
     for (const CellCase& k : cell_cases()) {
         const double dr = k.drawn_deg * kPi / 180.0;
         const Cells got = candidate_cells({std::cos(dr), std::sin(dr)}, k.cells, k.cap, k.tolerance);
@@ -463,15 +466,7 @@ TEST(CandidateCells, SeenFromARangeOfViewsCoverEveryDirectionAndNoFarCell) {
             const double theta_hi = polar ? 360.0 : std::min(360.0, theta_lo + k.cells.horizontal_deg);
             const double phi_lo = cell[1] * k.cells.vertical_deg;
             const double phi_hi = std::min(180.0, phi_lo + k.cells.vertical_deg);
-            // Crowded toward the cell's edges, where a cell that only touches the set is met.
-            const auto toward_edges = [&](double lo, double hi) {
-                const double u = unit(rng);
-                switch (rng() % 3) {
-                    case 0: return lo + (hi - lo) * u;
-                    case 1: return lo + (hi - lo) * std::pow(u, 6.0);
-                    default: return hi - (hi - lo) * std::pow(u, 6.0);
-                }
-            };
+            const auto toward_edges = [&](double lo, double hi) { return toward_edges_of(rng, lo, hi); };
             bool found = false;
             for (int i = 0; i < 20000 && !found; ++i) {
                 const double theta = toward_edges(theta_lo, theta_hi) * kPi / 180.0;
