@@ -24,11 +24,11 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "base/sha256.h"
+#include "base/version.h"
 #include "demo_database.h"
-#include "sha256.h"
 #include "sql_connection.h"
 #include "test_data.h"
-#include "version.h"
 
 namespace posesketch {
 namespace {
@@ -47,6 +47,8 @@ public:
         int out[2];
         if (pipe(out) != 0) throw std::runtime_error("pipe");
         pid_ = fork();
+        // -1 must never reach kill(): kill(-1, ...) signals every process the user may signal.
+        if (pid_ < 0) throw std::runtime_error("fork");
         if (pid_ == 0) {
             dup2(out[1], STDOUT_FILENO);
             close(out[0]);
@@ -88,6 +90,7 @@ public:
     // -1 if it had to be killed or died of a signal.
     int stop(int signal) {
         stopped_ = true;
+        if (pid_ <= 0) return -1;
         kill(pid_, signal);
         for (int i = 0; i < 1000; ++i) {
             int status = 0;
@@ -312,7 +315,7 @@ TEST_F(ServeTest, BadSearchesGetAStatusAndAMessage) {
         {"limit", "{\"sketch\": " + sketch + ", \"options\": {\"limit\": 3}}", 400, "ask with offset and count"},
         {"count too large", "{\"sketch\": " + sketch + ", \"count\": 101}", 400, "count must be from 1 to 100, got 101"},
         {"offset not a number", "{\"sketch\": " + sketch + ", \"offset\": \"2\"}", 400, "offset must be a whole number"},
-        {"nested", std::string(5000, '[') + std::string(5000, ']'), 400, "more than 16 levels deep"},
+        {"nested", std::string(5000, '[') + std::string(5000, ']'), 400, "nest deeper than 16 levels"},
         {"not UTF-8", "{\"sketch\": \"\xff\xfe\"}", 400, "not valid JSON"},
         {"too large", "{\"sketch\": \"" + std::string(70000, ' ') + "\"}", 413, "larger than 65536 bytes"},
     };
