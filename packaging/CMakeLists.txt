@@ -74,6 +74,10 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME posesketch)
 # Depends from the binaries themselves (dpkg-shlibdeps: libc, libstdc++,
 # libsqlite3 for the programs); the shell is what most users load it into.
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+# The extension is loaded into the host's SQLite, which the binaries' own
+# dependencies cannot say: it needs sqlite3_vtab_in (3.38.0, README's SQLite
+# versions). dpkg-shlibdeps's list is appended to this one.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS "libsqlite3-0 (>= 3.38.0)")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS sqlite3)
 set(CPACK_DEBIAN_DEBUG_PACKAGE_NAME posesketch-dbgsym)
 set(CPACK_DEBIAN_DEBUG_PACKAGE_SECTION debug)

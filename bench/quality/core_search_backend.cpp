@@ -37,6 +37,7 @@ public:
             x.best_frame = r.best_frame;
             x.matched_parts = r.matched_parts;
             x.mirrored = r.mirrored;
+            x.score = r.score;
             out.push_back(x);
         }
         return out;

@@ -46,6 +46,7 @@
 #include "corpus.h"
 #include "nearest_neighbour_scan.h"
 #include "quality_scores.h"
+#include "features/frontal_projection.h"
 #include "query/closest_frame.h"
 #include "query_set.h"
 #include "search_backend.h"
@@ -72,12 +73,20 @@ const char* const kEndMarker = "<!-- quality-bench:end -->";
 // its modes: the shape ranking's first 50 results with repeats of the same
 // moment (best frames within 0.25 s in one clip) passed over.
 // kDefault is sketch_search without a rank: what a user gets.
-enum Method { kPaper, kShape, kScan, kShapeDistinct, kDefault, kMethodCount };
+// Two more experiments on top of it (issue: "what the drawing says"):
+// kTogether ranks full and partial matches together by the score over all
+// drawn bones (every level of an unlimited shape search, sorted by score
+// alone, repeats of a moment passed over); kLengths adds to the shape score a
+// penalty for drawn bone lengths (relative to the figure) that differ from
+// the best frame's projected ones, over the shape ranking's first 50.
+enum Method { kPaper, kShape, kScan, kShapeDistinct, kDefault, kTogether, kLengths, kMethodCount };
 constexpr std::array<const char*, kMethodCount> kMethodNames = {"paper", "shape", "NN scan", "shape distinct",
-                                                                "default"};
+                                                                "default", "together", "lengths"};
+// kLengths' penalty: this many degrees per unit of mean relative length difference.
+constexpr double kLengthWeightDeg = 20.0;
 
 // Seconds spent, for stderr.
-enum Timer { kTimePaper, kTimeShape, kTimeScan, kTimeUnlimited, kTimeBoundary, kTimeSweep, kTimerCount };
+enum Timer { kTimePaper, kTimeShape, kTimeScan, kTimeUnlimited, kTimeBoundary, kTimeSweep, kTimeExperiments, kTimerCount };
 
 struct Args {
     std::string corpus;
@@ -223,6 +232,31 @@ int drawn_part_count(const Sketch& s) {
     return n;
 }
 
+// How far the drawn bones' lengths, each relative to the mean drawn bone,
+// lie from the frame's bones projected on the view's plane, each relative to
+// their mean: the mean absolute difference (0 for a drawing that is an exact
+// projection, whatever its scale).
+double length_mismatch(const Sketch& sketch, const BoneFrame& frame, UpAxis up) {
+    std::vector<double> drawn, seen;
+    const FrontalPlane plane(frame.root_vector, up);
+    for (int b = 0; b < kBoneCount; ++b) {
+        const auto d = sketch.bone(static_cast<Bone>(b));
+        if (!d) continue;
+        drawn.push_back(glm::length(*d));
+        seen.push_back(glm::length(plane.project(frame.bones[b])));
+    }
+    if (drawn.empty()) return 0.0;
+    double drawn_mean = 0.0, seen_mean = 0.0;
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+        drawn_mean += drawn[i] / drawn.size();
+        seen_mean += seen[i] / seen.size();
+    }
+    if (drawn_mean <= 0.0 || seen_mean <= 0.0) return 0.0;
+    double total = 0.0;
+    for (std::size_t i = 0; i < drawn.size(); ++i) total += std::fabs(drawn[i] / drawn_mean - seen[i] / seen_mean);
+    return total / drawn.size();
+}
+
 // view_turn_deg: the turn the drawing's view stands for (0 for a frontal drawing).
 void fill_distances(std::vector<RankedResult>& results, const Sketch& sketch, const Corpus& corpus,
                     double view_turn_deg = 0.0) {
@@ -317,7 +351,26 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const NearestNei
             backend.search(q.drawn, options_json(RankMode::shape, kDistinctPool, -1, shape_extra)), s.windows, kDepth);
     });
     timed(kTimeShape, [&] { results[kDefault] = backend.search(q.drawn, options_json(std::nullopt, kDepth, -1, extra)); });
-    for (int m : {kPaper, kShape, kShapeDistinct, kDefault}) fill_distances(results[m], sketch, s.corpus, view_turn_deg);
+    timed(kTimeExperiments, [&] {
+        auto every = backend.search(q.drawn, options_json(RankMode::shape, kRecallLimit, -1, shape_extra));
+        std::stable_sort(every.begin(), every.end(),
+                         [](const RankedResult& a, const RankedResult& b) { return a.score < b.score; });
+        results[kTogether] = distinct_results(every, s.windows, kDepth);
+        auto pool = backend.search(q.drawn, options_json(RankMode::shape, kDistinctPool, -1, shape_extra));
+        for (auto& r : pool) {
+            const auto& clip = s.corpus.clips.at(r.clip);
+            const BoneFrame seen = turned_frame(clip.poses.at(r.best_frame).frame, clip.up, view_turn_deg);
+            r.score += kLengthWeightDeg * length_mismatch(sketch, seen, clip.up);
+        }
+        // A full match still ranks above a partial one, as the shape ranking has it.
+        std::stable_sort(pool.begin(), pool.end(), [](const RankedResult& a, const RankedResult& b) {
+            if (a.matched_parts != b.matched_parts) return a.matched_parts > b.matched_parts;
+            return a.score < b.score;
+        });
+        results[kLengths] = distinct_results(pool, s.windows, kDepth);
+    });
+    for (int m : {kPaper, kShape, kShapeDistinct, kDefault, kTogether, kLengths})
+        fill_distances(results[m], sketch, s.corpus, view_turn_deg);
 
     o.no_result = results[kPaper].empty();
     o.partial_only = !o.no_result && results[kPaper].front().matched_parts < parts;
@@ -933,7 +986,7 @@ int run(const Args& args) {
     std::cerr << "thread-seconds: paper " << num(spent[kTimePaper], "%.1f") << ", shape "
               << num(spent[kTimeShape], "%.1f") << ", scan " << num(spent[kTimeScan], "%.1f") << ", unlimited "
               << num(spent[kTimeUnlimited], "%.1f") << ", boundary " << num(spent[kTimeBoundary], "%.1f")
-              << ", sweep " << num(spent[kTimeSweep], "%.1f") << "\n";
+              << ", sweep " << num(spent[kTimeSweep], "%.1f") << ", experiments " << num(spent[kTimeExperiments], "%.1f") << "\n";
     std::cerr << "total: " << num(seconds_since(started), "%.1f") << " s\n";
     return 0;
 }

@@ -21,6 +21,7 @@ struct RankedResult {
     long best_frame = 0;
     int matched_parts = 0;
     bool mirrored = false;  // found through the drawing's mirror ("mirror": true)
+    double score = 0.0;     // the search's own score (sketch_search's score column)
     double best_frame_distance_deg = 0.0;  // shape distance of best_frame to the drawing
 };
 

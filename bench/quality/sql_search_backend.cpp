@@ -63,12 +63,12 @@ public:
 
         // A build without the mirrored column reads every result as unmirrored.
         if (sqlite3_prepare_v2(db_,
-                               "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, mirrored "
+                               "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, mirrored, score "
                                "FROM sketch_search(?1, ?2) ORDER BY rank",
                                -1, &search_, nullptr) != SQLITE_OK) {
             sqlite3_finalize(search_);
             search_ = prepare(
-                "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, 0 "
+                "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame, 0, score "
                 "FROM sketch_search(?1, ?2) ORDER BY rank");
         }
     }
@@ -91,6 +91,7 @@ public:
             r.matched_parts = sqlite3_column_int(search_, 3);
             r.best_frame = static_cast<long>(sqlite3_column_int64(search_, 4));
             r.mirrored = sqlite3_column_int(search_, 5) != 0;
+            r.score = sqlite3_column_double(search_, 6);
             out.push_back(r);
         }
         if (rc != SQLITE_DONE) fail("sketch_search");

@@ -34,7 +34,7 @@ dbgsym=$WORK/packages/posesketch-dbgsym_${VERSION}_$arch.deb
 [[ $(dpkg-deb -f "$deb" Package) == posesketch && $(dpkg-deb -f "$deb" Version) == "$VERSION" ]] \
   || fail "$(basename "$deb"): Package $(dpkg-deb -f "$deb" Package), Version $(dpkg-deb -f "$deb" Version)"
 depends=$(dpkg-deb -f "$deb" Depends)
-[[ $depends == *libsqlite3-0* ]] || fail "Depends lacks libsqlite3-0: $depends"
+[[ $depends == *"libsqlite3-0 (>= 3.38.0)"* ]] || fail "Depends lacks libsqlite3-0 (>= 3.38.0): $depends"
 say "$(basename "$deb") ($(stat -c %s "$deb") bytes; Depends: $depends), $(basename "$dbgsym") ($(stat -c %s "$dbgsym") bytes)"
 
 ROOT=$WORK/root
