@@ -29,8 +29,10 @@ struct CandidateKeys {
     }
 };
 
-// Every constrained part's candidate keys at the tolerance. Throws
-// std::invalid_argument when the sketch constrains no part.
-CandidateKeys candidate_keys_of(const Sketch& sketch, const IndexConfig& config, double tolerance_deg);
+// Every constrained part's candidate keys at the tolerance, seen from the
+// view (the front by default). Throws std::invalid_argument when the sketch
+// constrains no part.
+CandidateKeys candidate_keys_of(const Sketch& sketch, const IndexConfig& config, double tolerance_deg,
+                                const SketchView& view = {});
 
 }  // namespace posesketch

@@ -6,7 +6,8 @@
 
 namespace posesketch {
 
-FullMatches full_matches(const CombinationIndex& drawn_parts, const CandidateKeys& candidates, long min_frames) {
+FullMatches full_matches(const CombinationIndex& drawn_parts, const CandidateKeys& candidates, long min_frames,
+                         const DenseClipFilter& allowed) {
     std::vector<const Combination*> found;
     drawn_parts.matching(candidates.per_part(), found);
     FullMatches full;
@@ -15,13 +16,32 @@ FullMatches full_matches(const CombinationIndex& drawn_parts, const CandidateKey
         if (n == 0) continue;
         full.combinations.push_back({c, n});
         full.run_count += n;
+        if (allowed.every_clip()) {
+            full.allowed_count += n;
+            continue;
+        }
+        for (auto r = drawn_parts.runs_begin(*c), e = r + n; r != e; ++r) full.allowed_count += allowed.allows(r->clip);
     }
     return full;
 }
 
+LevelMatches full_level(const CombinationIndex& drawn_parts, const FullMatches& full, PartMask drawn,
+                        const DenseClipFilter& allowed) {
+    LevelMatches level;
+    level.runs.reserve(static_cast<std::size_t>(full.allowed_count));
+    for (std::uint32_t group = 0; group < full.combinations.size(); ++group) {
+        const MatchingCombination& m = full.combinations[group];
+        for (auto r = drawn_parts.runs_begin(*m.combination), e = r + m.run_count; r != e; ++r)
+            if (allowed.allows(r->clip)) level.runs.push_back({r->clip, r->start_frame, r->end_frame, group, 0});
+        level.groups.frequency.push_back(m.run_count);
+        level.groups.parts.push_back(drawn);
+    }
+    return level;
+}
+
 PartialLevels::PartialLevels(const SegmentIndex& index, const CandidateKeys& candidates, long min_frames,
-                             const RunBounds* bounds)
-    : index_(index), candidates_(candidates), min_frames_(min_frames), bounds_(bounds) {}
+                             const RunBounds* bounds, const DenseClipFilter& allowed)
+    : index_(index), candidates_(candidates), min_frames_(min_frames), bounds_(bounds), allowed_(allowed) {}
 
 LevelMatches PartialLevels::matches(int level) {
     const PartMask drawn = candidates_.drawn;
@@ -50,6 +70,11 @@ LevelMatches PartialLevels::matches(int level) {
             out.groups.parts.push_back(subset);
         }
     }
+    // Frequencies count every clip; only allowed clips' matches compete.
+    if (!allowed_.every_clip())
+        out.runs.erase(std::remove_if(out.runs.begin(), out.runs.end(),
+                                      [&](const CandidateRun& m) { return !allowed_.allows(m.clip); }),
+                       out.runs.end());
     return out;
 }
 
@@ -79,7 +104,8 @@ void PartialLevels::split_run(const CombinationRun& run, PartMask subset, std::u
     const auto emit = [&](std::int32_t lo, std::int32_t hi) {
         if (long(hi) - lo + 1 < min_frames_) return;
         unsigned bound = run_bound;
-        if (bounds_)
+        // A filtered-out clip's match only counts toward the frequency: no bound needed.
+        if (bounds_ && allowed_.allows(run.clip))
             for (int q = 0; q < kPartCount; ++q)
                 if ((outside_run & (1u << q)) && bounds_->bounds_part(q)) bound += bounds_->of_segments(q, run.clip, lo, hi);
         out.push_back({run.clip, lo, hi, group, static_cast<std::uint16_t>(bound)});

@@ -16,9 +16,9 @@ namespace posesketch {
 // combinations, so whole combinations of higher frequency come before any of
 // lower: only the tier of equal frequency where `slots` runs out needs its
 // runs compared, and then only each combination's longest (the index keeps
-// them longest first).
+// them longest first). Only the allowed clips' runs are taken.
 void select_paper_full_matches(const CombinationIndex& drawn_parts, const FullMatches& full, PartMask drawn,
-                               std::size_t slots, std::vector<SelectedResult>& out);
+                               const DenseClipFilter& allowed, std::size_t slots, std::vector<SelectedResult>& out);
 
 // The top `slots` matches of a partial level (reordered in place).
 void select_paper_level(LevelMatches& level, std::size_t slots, std::vector<SelectedResult>& out);

@@ -33,9 +33,11 @@ struct ShapeInputs {
 // bytes each), but only the runs with the lowest are gathered and offered, in
 // rounds: first those up to a little past the slots-th lowest bound, then, if
 // the scores kept leave room, those up to what the last one kept scored.
-// Returns how many matches it scored.
+// Only the allowed clips' runs are bounded and offered. Returns how many
+// matches it scored.
 long select_closest_full_matches(const ShapeInputs& in, const CombinationIndex& drawn_parts, const FullMatches& full,
-                                 PartMask drawn, std::size_t slots, std::vector<SelectedResult>& out);
+                                 PartMask drawn, const DenseClipFilter& allowed, std::size_t slots,
+                                 std::vector<SelectedResult>& out);
 
 // The top `slots` matches of a partial level (reordered in place); returns
 // how many it scored.

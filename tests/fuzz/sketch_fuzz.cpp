@@ -1,6 +1,7 @@
 // Fuzz target for a drawn sketch: parse_sketch_json, the candidate keys of
 // every part, and both rankings' search over a small index of a generated
-// clip. Any input either searches or is refused with a short message.
+// clip (and the shape ranking with the mirror and a range of views). Any
+// input either searches or is refused with a short message.
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -67,10 +68,18 @@ int sketch(const std::uint8_t* data, std::size_t size) {
         const auto keys = candidate_keys(parsed, static_cast<Part>(p), config, 20.0);
         if (parsed.constrained(static_cast<Part>(p)) == keys.empty()) std::abort();
     }
-    for (RankMode rank : {RankMode::shape, RankMode::paper}) {
+    // Both rankings; the shape ranking also with the mirror and a range of views.
+    for (int variant = 0; variant < 3; ++variant) {
+        const RankMode rank = variant == 1 ? RankMode::paper : RankMode::shape;
         SearchOptions options = default_search_options();
         options.rank = rank;
+        options.distinct_s = default_distinct_s(rank);
         options.limit = 50;
+        if (variant == 2) {
+            options.mirror = true;
+            options.view_deg = 40.0;
+            options.view_tolerance_deg = 20.0;
+        }
         static IndexedClip clip;
         const auto results = search(parsed, options, config, clip.index, &clip);
         if (results.size() > 50) std::abort();

@@ -19,6 +19,7 @@
 #include "features/frontal_projection.h"
 #include "features/segments.h"
 #include "index/segment_index.h"
+#include "query/view_score.h"
 
 namespace posesketch {
 namespace {
@@ -145,17 +146,43 @@ std::string names(unsigned mask) {
 
 int bits(unsigned m) { return __builtin_popcount(m); }
 
+// The shape score seen from view ψ written out from METHOD §7 for the views
+// where the picture plane's x is one body axis: ψ = 90 sees -forward, 180
+// sees -left, -90 sees forward. Over the unrounded vectors.
+double brute_viewed_shape(const Sketch& s, const BoneFrame& f, UpAxis up_axis, double view_deg) {
+    const glm::dvec3 up = up_axis == UpAxis::y ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    const glm::dvec3 forward = glm::normalize(glm::dvec3(f.root_vector));  // already level
+    const glm::dvec3 left = glm::cross(up, forward);
+    const glm::dvec3 x_axis = view_deg == 90.0 ? -forward : view_deg == 180.0 ? -left : forward;
+    double sum = 0.0;
+    int n = 0;
+    for (int b = 0; b < kBoneCount; ++b) {
+        const auto d = s.bone(Bone(b));
+        if (!d) continue;
+        const glm::dvec3 v(f.bones[b]);
+        const double seen = std::atan2(glm::dot(v, up), glm::dot(v, x_axis));
+        sum += std::fabs(std::remainder(std::atan2(d->y, d->x) - seen, 2 * kPi)) * 180.0 / kPi;
+        ++n;
+    }
+    return sum / n;
+}
+
 // Every result the search may return, scanned frame by frame: maximal runs of
-// one set of matched parts with unchanged keys, then METHOD §5's order.
+// one set of matched parts with unchanged keys, then METHOD §5's order. With
+// `allowed`, only those clips' results are returned (frequencies still count
+// every clip); options.view_deg, when not 0, must be one brute_viewed_shape
+// knows.
 std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& options,
                                   const IndexConfig& config, const std::vector<Clip>& clips,
-                                  long index_min_frames, FrameSource* frames) {
+                                  long index_min_frames, FrameSource* frames,
+                                  const std::set<std::int64_t>* allowed = nullptr) {
     unsigned drawn = 0;
     std::array<std::set<PartKey>, kPartCount> candidates;
     for (int p = 0; p < kPartCount; ++p) {
         if (!sketch.constrained(Part(p))) continue;
         drawn |= 1u << p;
-        const auto keys = candidate_keys(sketch, Part(p), config, options.tolerance_deg);
+        const auto keys =
+            candidate_keys(sketch, Part(p), config, options.tolerance_deg, SketchView{options.view_deg, 0.0});
         candidates[p].insert(keys.begin(), keys.end());
     }
     std::vector<Expected> runs;
@@ -189,18 +216,21 @@ std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& opt
             prev_keys = keys;
         }
     }
+    const auto is_allowed = [&](std::int64_t clip) { return !allowed || allowed->count(clip) > 0; };
     std::vector<Expected> kept;
     long full = 0;
     for (const auto& r : runs)
         if (r.parts == drawn && r.end - r.start + 1 >= options.min_frames) {
             kept.push_back(r);
-            ++full;
+            full += is_allowed(r.clip);
         }
     if (full < options.limit)
         for (const auto& r : runs)
             if (r.parts != drawn && r.end - r.start + 1 >= options.min_frames) kept.push_back(r);
     std::map<std::pair<unsigned, std::vector<PartKey>>, long> freq;
     for (const auto& r : kept) ++freq[{r.parts, r.keys}];
+    kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const Expected& r) { return !is_allowed(r.clip); }),
+               kept.end());
     std::map<std::int64_t, UpAxis> up;
     for (const Clip& c : clips) up[c.id] = c.up;
     for (auto& r : kept) {
@@ -209,7 +239,9 @@ std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& opt
         if (frames) {
             r.score = INFINITY;
             for (long f = r.start; f <= r.end; ++f) {
-                const double s = brute_shape(sketch, SyntheticFrames::frame(r.clip, f, up[r.clip]), up[r.clip]);
+                const BoneFrame frame = SyntheticFrames::frame(r.clip, f, up[r.clip]);
+                const double s = options.view_deg == 0.0 ? brute_shape(sketch, frame, up[r.clip])
+                                                         : brute_viewed_shape(sketch, frame, up[r.clip], options.view_deg);
                 if (s < r.score) {
                     r.score = s;
                     r.best = f;
@@ -602,6 +634,116 @@ TEST(Search, ShapeRankingAndBestFrameMatchABruteForce) {
         const auto got = search(sketch, options, config, segments, &frames);
         expect_same(got, want, sketch, true, "trial " + std::to_string(trial));
     }
+}
+
+// A clip_id filter is applied while the search selects: its rows are the
+// unfiltered ranking's rows of those clips, `limit` of them, whichever
+// ranking and levels, over an index of every segment and over the candidate
+// segments alike.
+TEST(Search, AllowedClipsGiveTheUnfilteredRankingsRowsOfThoseClips) {
+    std::mt19937 rng(4242);
+    long filtered_out = 0, partial = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.tolerance_deg = 10.0;
+        options.limit = trial % 2 ? 100000 : 1 + rng() % 10;
+        options.rank = trial % 3 ? RankMode::shape : RankMode::paper;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        std::set<std::int64_t> chosen;
+        std::vector<std::int64_t> ids;
+        for (const Clip& c : clips)
+            if (rng() % 2) {
+                chosen.insert(c.id);
+                ids.push_back(c.id);
+                ids.push_back(c.id);  // repeats are allowed
+            }
+        ids.push_back(999999);  // a clip that does not exist
+        const AllowedClips allowed = AllowedClips::only(ids);
+        MemorySegments segments(clips, 1);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto want = brute_force(sketch, options, config, clips, 1, &frames, &chosen);
+        const std::string context = "trial " + std::to_string(trial);
+        expect_same(search(sketch, options, config, segments, &frames, allowed), want, sketch, true, context);
+        expect_same(search(sketch, options, config, index, &frames, nullptr, allowed), want, sketch, true,
+                    context + " (index)");
+        filtered_out += chosen.size() < clips.size();
+        int drawn = 0;
+        for (int p = 0; p < kPartCount; ++p) drawn += sketch.constrained(Part(p));
+        for (const auto& w : want) partial += bits(w.parts) < drawn;
+    }
+    EXPECT_GT(filtered_out, 100);
+    EXPECT_GT(partial, 200);
+    // No clip allowed: no rows, not an error.
+    const Sketch sketch = random_sketch(rng);
+    const IndexConfig config;
+    const auto clips = random_clips(rng, sketch, config, 10.0);
+    SegmentIndex index;
+    index_every_segment(clips, 1, index);
+    EXPECT_TRUE(search(sketch, SearchOptions{}, config, index, nullptr, nullptr, AllowedClips::only({})).empty());
+}
+
+// Seen from another view (METHOD §7), the candidate keys are the view's and
+// the shape ranking scores every match from the frames' unrounded vectors on
+// the view's picture plane: the same rows as a brute force at views where
+// that plane is spanned by body axes.
+TEST(Search, ShapeRankingFromAnotherViewMatchesABruteForce) {
+    std::mt19937 rng(9090);
+    for (int trial = 0; trial < 120; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.rank = RankMode::shape;
+        options.tolerance_deg = 10.0;
+        const double views[] = {90.0, 180.0, -90.0};
+        options.view_deg = views[trial % 3];
+        options.limit = trial % 2 ? 100000 : 1 + rng() % 20;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto want = brute_force(sketch, options, config, clips, 1, &frames);
+        expect_same(search(sketch, options, config, index, &frames), want, sketch, true,
+                    "trial " + std::to_string(trial) + " view " + std::to_string(options.view_deg));
+    }
+}
+
+// Over a range of views each row's score is its best frame's best view, never
+// worse than the centre view's, and the rows stay in score order per level.
+TEST(Search, ARangeOfViewsScoresNoWorseThanItsCentre) {
+    std::mt19937 rng(5150);
+    long better = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.rank = RankMode::shape;
+        options.limit = 100000;
+        options.view_deg = 90.0;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto centre = search(sketch, options, config, index, &frames);
+        options.view_tolerance_deg = 30.0;
+        const auto range = search(sketch, options, config, index, &frames);
+        // The range's candidate keys include the centre's: every centre row's frames come back.
+        std::map<std::tuple<std::int64_t, long>, double> best_of_frame;
+        for (const auto& r : range) {
+            EXPECT_LE(r.start_frame, r.best_frame);
+            EXPECT_GE(r.end_frame, r.best_frame);
+            const ViewedDrawing centre_only(sketch, 90.0, 0.0);
+            const UpAxis up = frames.up_axis(r.clip_id);
+            EXPECT_LE(r.score, centre_only.fit(SyntheticFrames::frame(r.clip_id, r.best_frame, up), up).score + 1e-9);
+        }
+        for (std::size_t i = 1; i < range.size(); ++i)
+            if (range[i].matched_parts == range[i - 1].matched_parts) EXPECT_LE(range[i - 1].score, range[i].score);
+        if (!centre.empty() && !range.empty() && range.front().score < centre.front().score - 1e-9) ++better;
+    }
+    EXPECT_GT(better, 10);
 }
 
 TEST(Search, LooksUpEveryCandidateKeyOfEveryDrawnPartOnce) {

@@ -1,0 +1,71 @@
+// A search's mirror and its one result per moment (search_passes.h).
+#include "query/search_passes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iterator>
+#include <optional>
+#include <unordered_map>
+
+#include "query/result_order.h"
+
+namespace posesketch {
+
+bool needs_passes(const SearchOptions& options) { return options.mirror || options.distinct_s > 0.0; }
+
+std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOptions& options, FrameSource* frames,
+                                          const SearchPass& pass) {
+    constexpr long kMaxDepth = 100000;
+    const long limit = options.limit;
+    const bool distinct = options.distinct_s > 0.0 && frames;
+    // Repeats are common (a held pose cut by key changes): start well past the limit.
+    long depth = distinct ? std::min(kMaxDepth, std::max(limit * 4, limit + 40)) : limit;
+    // The mirror constrains the parts the drawing does, left and right swapped.
+    std::optional<Sketch> mirror;
+    if (options.mirror) mirror = mirror_sketch(sketch);
+    std::unordered_map<std::int64_t, long> window;  // per clip, frames within distinct_s
+    const auto window_of = [&](std::int64_t clip) {
+        auto it = window.find(clip);
+        if (it == window.end())
+            it = window.emplace(clip, std::lround(options.distinct_s / frames->frame_time(clip))).first;
+        return it->second;
+    };
+    for (;;) {
+        std::vector<SearchResult> merged = pass(sketch, depth);
+        bool complete = static_cast<long>(merged.size()) < depth;
+        if (mirror) {
+            std::vector<SearchResult> other = pass(*mirror, depth);
+            complete = complete && static_cast<long>(other.size()) < depth;
+            for (auto& r : other) r.mirrored = true;
+            std::vector<SearchResult> both;
+            both.reserve(merged.size() + other.size());
+            // Each list is in rank order; the drawing's own result first on a tie.
+            std::merge(merged.begin(), merged.end(), other.begin(), other.end(), std::back_inserter(both),
+                       [&](const SearchResult& a, const SearchResult& b) { return ranks_before(a, b, options.rank); });
+            // The first `depth` of the merge are exact; when both lists are whole, all of it is.
+            if (!complete && static_cast<long>(both.size()) > depth) both.resize(static_cast<std::size_t>(depth));
+            merged.swap(both);
+        }
+        std::vector<SearchResult> out;
+        std::unordered_map<std::int64_t, std::vector<long>> kept;  // per clip, its kept results' best frames
+        for (auto& r : merged) {
+            if (static_cast<long>(out.size()) == limit) break;
+            if (distinct) {
+                const long w = window_of(r.clip_id);
+                std::vector<long>& near = kept[r.clip_id];
+                if (std::any_of(near.begin(), near.end(), [&](long f) { return std::labs(f - r.best_frame) < w; }))
+                    continue;
+                near.push_back(r.best_frame);
+            }
+            out.push_back(std::move(r));
+        }
+        if (static_cast<long>(out.size()) >= limit || complete || depth >= kMaxDepth) {
+            for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<long>(i) + 1;
+            return out;
+        }
+        depth = std::min(kMaxDepth, depth * 4);
+    }
+}
+
+}  // namespace posesketch
