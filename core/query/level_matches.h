@@ -16,6 +16,7 @@
 
 #include "index/combination_index.h"
 #include "index/segment_index.h"
+#include "query/allowed_clips.h"
 #include "query/candidates.h"
 #include "query/run_bounds.h"
 #include "rig/roles.h"
@@ -30,11 +31,14 @@ struct MatchingCombination {
     long run_count;
 };
 
+// Frequencies count every clip; only the allowed clips' runs are returned.
 struct FullMatches {
     std::vector<MatchingCombination> combinations;  // in key order
     long run_count = 0;                             // summed over them
+    long allowed_count = 0;                         // of those, the runs of allowed clips
 };
-FullMatches full_matches(const CombinationIndex& drawn_parts, const CandidateKeys& candidates, long min_frames);
+FullMatches full_matches(const CombinationIndex& drawn_parts, const CandidateKeys& candidates, long min_frames,
+                         const DenseClipFilter& allowed);
 
 // A match not yet known to be kept: a partial match, or a full match while
 // the shape ranking selects. `group` numbers its combination within the
@@ -58,14 +62,20 @@ struct LevelMatches {
     MatchTable groups;
 };
 
+// The full level's matches of allowed clips as a LevelMatches (bounds 0): for
+// a selection that scores every match (query/viewed_selection.h).
+LevelMatches full_level(const CombinationIndex& drawn_parts, const FullMatches& full, PartMask drawn,
+                        const DenseClipFilter& allowed);
+
 // The partial levels of one search, enumerated one at a time from the top.
 // With bounds (the shape ranking) every match carries its bound: its run's,
 // plus, for each drawn part outside the subset, that part's bones' bound from
-// its segments over the match's frames.
+// its segments over the match's frames. Frequencies count every clip; only
+// the allowed clips' matches are returned.
 class PartialLevels {
 public:
     PartialLevels(const SegmentIndex& index, const CandidateKeys& candidates, long min_frames,
-                  const RunBounds* bounds);
+                  const RunBounds* bounds, const DenseClipFilter& allowed);
     // Every match with exactly `level` matched parts (0 < level < the drawn parts).
     LevelMatches matches(int level);
 
@@ -77,6 +87,7 @@ private:
     const CandidateKeys& candidates_;
     long min_frames_;
     const RunBounds* bounds_;
+    const DenseClipFilter& allowed_;
     std::vector<const Combination*> found_;                            // scratch: one subset's combinations
     std::vector<std::pair<std::int32_t, std::int32_t>> covered_;      // scratch: frames a higher level takes
     std::vector<std::uint16_t> run_bounds_;                            // scratch: one combination's runs

@@ -8,7 +8,7 @@
 namespace posesketch {
 
 void select_paper_full_matches(const CombinationIndex& drawn_parts, const FullMatches& full, PartMask drawn,
-                               std::size_t slots, std::vector<SelectedResult>& out) {
+                               const DenseClipFilter& allowed, std::size_t slots, std::vector<SelectedResult>& out) {
     // A heap hands out the tiers of equal frequency from the top without
     // sorting the rest.
     std::vector<MatchingCombination> heap = full.combinations;
@@ -24,8 +24,12 @@ void select_paper_full_matches(const CombinationIndex& drawn_parts, const FullMa
         tier.clear();
         while (heap_end != heap.begin() && heap.front().run_count == frequency) {
             const Combination& c = *heap.front().combination;
-            for (auto r = drawn_parts.runs_begin(c), e = r + per_combination; r != e; ++r)
+            std::size_t taken = 0;
+            for (auto r = drawn_parts.runs_begin(c), e = r + frequency; r != e && taken < per_combination; ++r) {
+                if (!allowed.allows(r->clip)) continue;
                 tier.push_back(unscored_result(drawn, r->clip, r->start_frame, r->end_frame, frequency));
+                ++taken;
+            }
             std::pop_heap(heap.begin(), heap_end, lower);
             --heap_end;
         }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "features/index_config.h"
+#include "query/allowed_clips.h"
 #include "query/search_options.h"
 #include "query/sketch.h"
 
@@ -44,11 +45,20 @@ class SegmentIndex;
 // only the returned results; the shape ranking scores every result of the
 // levels it enumerates that its run bounds do not rule out.
 //
+// Only clips `allowed` allows are searched: `limit` counts only them, and the
+// results are those of the unfiltered search that come from them, in the same
+// order (frequency still counts over the whole database).
+//
+// Seen from a view other than the front (or over a range of views), the
+// candidate keys are the view's and the shape ranking scores every match
+// from its frames' vectors (query/viewed_selection.h). mirror and distinct_s
+// combine plain searches (query/search_passes.h).
+//
 // This form looks up every candidate key of every drawn part and indexes only
 // those segments for this one search.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, SegmentSource& segments,
-                                 FrameSource* frames);
+                                 FrameSource* frames, const AllowedClips& allowed = {});
 
 // The same search over every segment of a database held in memory
 // (index/segment_index.h), built once and reused by many searches: its cost
@@ -56,6 +66,7 @@ std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& opti
 // database's size.
 std::vector<SearchResult> search(const Sketch& sketch, const SearchOptions& options,
                                  const IndexConfig& config, const SegmentIndex& index,
-                                 FrameSource* frames, SearchCounts* counts = nullptr);
+                                 FrameSource* frames, SearchCounts* counts = nullptr,
+                                 const AllowedClips& allowed = {});
 
 }  // namespace posesketch
