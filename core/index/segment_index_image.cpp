@@ -147,7 +147,9 @@ void SegmentIndexImageReader::add(std::int64_t clip_id, const void* data, std::s
     const std::size_t first_cell = index.frame_directions_.size();
     index.frame_directions_.resize(first_cell + std::size_t(frames) * kBoneCount);
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-    std::memcpy(index.frame_directions_.data() + first_cell, at, static_cast<std::size_t>(cell_bytes));
+    // Not for a clip without directions: the cells may be empty, their data() null.
+    if (cell_bytes > 0)
+        std::memcpy(index.frame_directions_.data() + first_cell, at, static_cast<std::size_t>(cell_bytes));
 #else
     for (std::size_t i = 0; i < std::size_t(frames) * kBoneCount; ++i)
         index.frame_directions_[first_cell + i] = static_cast<DirectionCell>(at[2 * i] | at[2 * i + 1] << 8);
