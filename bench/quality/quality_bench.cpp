@@ -46,7 +46,6 @@
 #include "corpus.h"
 #include "nearest_neighbour_scan.h"
 #include "quality_scores.h"
-#include "features/frontal_projection.h"
 #include "query/closest_frame.h"
 #include "query_set.h"
 #include "search_backend.h"
@@ -64,6 +63,7 @@ constexpr int kDefaultQueries = 400;
 // The shape ranking with repeats of one moment merged looks this deep for its
 // ten distinct results.
 constexpr long kDistinctPool = 50;
+constexpr long kTogetherPool = 2000;
 // Bones of a drawing within this of a cell boundary are counted as "near".
 constexpr double kNearBoundaryDeg = 5.0;
 const char* const kBeginMarker = "<!-- quality-bench:begin -->";
@@ -73,17 +73,13 @@ const char* const kEndMarker = "<!-- quality-bench:end -->";
 // its modes: the shape ranking's first 50 results with repeats of the same
 // moment (best frames within 0.25 s in one clip) passed over.
 // kDefault is sketch_search without a rank: what a user gets.
-// Two more experiments on top of it (issue: "what the drawing says"):
-// kTogether ranks full and partial matches together by the score over all
-// drawn bones (every level of an unlimited shape search, sorted by score
-// alone, repeats of a moment passed over); kLengths adds to the shape score a
-// penalty for drawn bone lengths (relative to the figure) that differ from
-// the best frame's projected ones, over the shape ranking's first 50.
-enum Method { kPaper, kShape, kScan, kShapeDistinct, kDefault, kTogether, kLengths, kMethodCount };
+// kTogether is another experiment: full and partial matches ranked together
+// by the score over all drawn bones (the shape ranking's first kTogetherPool
+// results, which reach into the partial levels whenever there are fewer full
+// matches, sorted by score alone, repeats of a moment passed over).
+enum Method { kPaper, kShape, kScan, kShapeDistinct, kDefault, kTogether, kMethodCount };
 constexpr std::array<const char*, kMethodCount> kMethodNames = {"paper", "shape", "NN scan", "shape distinct",
-                                                                "default", "together", "lengths"};
-// kLengths' penalty: this many degrees per unit of mean relative length difference.
-constexpr double kLengthWeightDeg = 20.0;
+                                                                "default", "together"};
 
 // Seconds spent, for stderr.
 enum Timer { kTimePaper, kTimeShape, kTimeScan, kTimeUnlimited, kTimeBoundary, kTimeSweep, kTimeExperiments, kTimerCount };
@@ -232,31 +228,6 @@ int drawn_part_count(const Sketch& s) {
     return n;
 }
 
-// How far the drawn bones' lengths, each relative to the mean drawn bone,
-// lie from the frame's bones projected on the view's plane, each relative to
-// their mean: the mean absolute difference (0 for a drawing that is an exact
-// projection, whatever its scale).
-double length_mismatch(const Sketch& sketch, const BoneFrame& frame, UpAxis up) {
-    std::vector<double> drawn, seen;
-    const FrontalPlane plane(frame.root_vector, up);
-    for (int b = 0; b < kBoneCount; ++b) {
-        const auto d = sketch.bone(static_cast<Bone>(b));
-        if (!d) continue;
-        drawn.push_back(glm::length(*d));
-        seen.push_back(glm::length(plane.project(frame.bones[b])));
-    }
-    if (drawn.empty()) return 0.0;
-    double drawn_mean = 0.0, seen_mean = 0.0;
-    for (std::size_t i = 0; i < drawn.size(); ++i) {
-        drawn_mean += drawn[i] / drawn.size();
-        seen_mean += seen[i] / seen.size();
-    }
-    if (drawn_mean <= 0.0 || seen_mean <= 0.0) return 0.0;
-    double total = 0.0;
-    for (std::size_t i = 0; i < drawn.size(); ++i) total += std::fabs(drawn[i] / drawn_mean - seen[i] / seen_mean);
-    return total / drawn.size();
-}
-
 // view_turn_deg: the turn the drawing's view stands for (0 for a frontal drawing).
 void fill_distances(std::vector<RankedResult>& results, const Sketch& sketch, const Corpus& corpus,
                     double view_turn_deg = 0.0) {
@@ -314,7 +285,7 @@ struct QueryOutcome {
 struct Shared {
     const Args& args;
     const Corpus& corpus;
-    const std::string& undistinct;  // what turns the shape ranking's merging of one moment off, if it has one
+    const std::string& undistinct;  // what turns the shape ranking's merging of one moment and its lengths off
     const std::vector<std::string>& labels;
     const std::vector<double>& chance;
     const std::vector<long>& windows;  // per clip, frames that make 0.25 s
@@ -352,24 +323,12 @@ QueryOutcome run_query(const Shared& s, SearchBackend& backend, const NearestNei
     });
     timed(kTimeShape, [&] { results[kDefault] = backend.search(q.drawn, options_json(std::nullopt, kDepth, -1, extra)); });
     timed(kTimeExperiments, [&] {
-        auto every = backend.search(q.drawn, options_json(RankMode::shape, kRecallLimit, -1, shape_extra));
+        auto every = backend.search(q.drawn, options_json(RankMode::shape, kTogetherPool, -1, shape_extra));
         std::stable_sort(every.begin(), every.end(),
                          [](const RankedResult& a, const RankedResult& b) { return a.score < b.score; });
         results[kTogether] = distinct_results(every, s.windows, kDepth);
-        auto pool = backend.search(q.drawn, options_json(RankMode::shape, kDistinctPool, -1, shape_extra));
-        for (auto& r : pool) {
-            const auto& clip = s.corpus.clips.at(r.clip);
-            const BoneFrame seen = turned_frame(clip.poses.at(r.best_frame).frame, clip.up, view_turn_deg);
-            r.score += kLengthWeightDeg * length_mismatch(sketch, seen, clip.up);
-        }
-        // A full match still ranks above a partial one, as the shape ranking has it.
-        std::stable_sort(pool.begin(), pool.end(), [](const RankedResult& a, const RankedResult& b) {
-            if (a.matched_parts != b.matched_parts) return a.matched_parts > b.matched_parts;
-            return a.score < b.score;
-        });
-        results[kLengths] = distinct_results(pool, s.windows, kDepth);
     });
-    for (int m : {kPaper, kShape, kShapeDistinct, kDefault, kTogether, kLengths})
+    for (int m : {kPaper, kShape, kShapeDistinct, kDefault, kTogether})
         fill_distances(results[m], sketch, s.corpus, view_turn_deg);
 
     o.no_result = results[kPaper].empty();
@@ -662,7 +621,7 @@ std::string render(const Args& args, const Corpus& corpus, const IndexConfig& co
                    const SampledSources& sampled, const std::string& undistinct) {
     const std::string undistinct_note =
         undistinct.empty() ? " (this search does not merge repeats of one moment, so shape and default are the same)"
-                           : " with `" + undistinct + "` (repeats of one moment kept)";
+                           : " with `" + undistinct + "` (repeats of one moment kept, the angles alone)";
     std::ostringstream o;
     o << "Corpus: " << corpus.clips.size() << " clips, " << corpus.frame_count << " frames in "
       << corpus.folders.size() << " folders";
@@ -910,7 +869,10 @@ int run(const Args& args) {
     // Options the search may not have yet: a level that needs one it lacks is
     // skipped, and "shape" stays the ranking without merged repeats.
     const Query probe = make_query(corpus, sampled.sources.at(0), 0, standard[0], 0, args.seed);
-    const std::string undistinct = search_knows(*backends[0], probe.drawn, "\"distinct_s\":0") ? "\"distinct_s\":0" : "";
+    // The plain shape ranking: repeats of a moment kept, and lengths not weighed where the search has those.
+    std::string undistinct = search_knows(*backends[0], probe.drawn, "\"distinct_s\":0") ? "\"distinct_s\":0" : "";
+    if (search_knows(*backends[0], probe.drawn, "\"length_weight_deg\":0"))
+        undistinct = joined(undistinct, "\"length_weight_deg\":0");
     std::vector<LevelNote> notes(levels.size());
     for (std::size_t l = standard.size(); l < levels.size(); ++l)
         if (!levels[l].needs_option.empty() && !search_knows(*backends[0], probe.drawn, levels[l].search_options)) {

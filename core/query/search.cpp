@@ -37,6 +37,8 @@ void check_options(const SearchOptions& options) {
                                     std::to_string(options.tolerance_deg));
     if (!(options.distinct_s >= 0.0) || (options.distinct_s > 0.0 && options.rank != RankMode::shape))
         throw std::invalid_argument("search option 'distinct_s' must be 0, or positive with the shape ranking");
+    if (!(options.length_weight_deg >= 0.0) || (options.length_weight_deg > 0.0 && options.rank != RankMode::shape))
+        throw std::invalid_argument("search option 'length_weight_deg' must be 0, or positive with the shape ranking");
 }
 
 void check_frames(const SearchOptions& options, const FrameSource* frames) {

@@ -18,6 +18,7 @@ constexpr long kMaxLimit = 100000;
 constexpr double kMaxToleranceDeg = 45.0;
 constexpr double kMaxDistinctSeconds = 60.0;
 constexpr double kMaxViewToleranceDeg = 90.0;
+constexpr double kMaxLengthWeightDeg = 180.0;
 
 double read_number(const nlohmann::json& v, const char* name, double lo, double hi, const char* unit) {
     const double d = v.is_number() ? v.get<double>() : 0.0;
@@ -68,11 +69,14 @@ double default_tolerance_deg(RankMode rank) {
 
 double default_distinct_s(RankMode rank) { return rank == RankMode::shape ? 0.25 : 0.0; }
 
+double default_length_weight_deg(RankMode rank) { return rank == RankMode::shape ? 20.0 : 0.0; }
+
 SearchOptions default_search_options() {
     SearchOptions options;
     options.rank = RankMode::shape;
     options.tolerance_deg = default_tolerance_deg(options.rank);
     options.distinct_s = default_distinct_s(options.rank);
+    options.length_weight_deg = default_length_weight_deg(options.rank);
     return options;
 }
 
@@ -89,6 +93,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
     const nlohmann::json* canvas = nullptr;
     bool tolerance_given = false;
     bool distinct_given = false;
+    bool length_weight_given = false;
     for (const auto& [name, value] : doc.items()) {
         if (name == "limit") {
             options.limit = read_whole_number(value, "limit", 1, kMaxLimit);
@@ -113,6 +118,9 @@ SearchOptions parse_search_options(const std::string& json_text) {
         } else if (name == "distinct_s") {
             options.distinct_s = read_number(value, "distinct_s", 0.0, kMaxDistinctSeconds, "seconds");
             distinct_given = true;
+        } else if (name == "length_weight_deg") {
+            options.length_weight_deg = read_number(value, "length_weight_deg", 0.0, kMaxLengthWeightDeg, "degrees");
+            length_weight_given = true;
         } else if (name == "mirror") {
             options.mirror = read_bool(value, "mirror");
         } else if (name == "view_deg") {
@@ -130,11 +138,15 @@ SearchOptions parse_search_options(const std::string& json_text) {
             throw std::invalid_argument(
                 "unknown search option " + quoted_excerpt(name) +
                 "; the options are limit, min_frames, tolerance_deg, rank, distinct_s, mirror, view_deg, "
-                "view_tolerance_deg, y_down (or canvas)");
+                "view_tolerance_deg, length_weight_deg, y_down (or canvas)");
         }
     }
     if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);
     if (!distinct_given) options.distinct_s = default_distinct_s(options.rank);
+    if (!length_weight_given) options.length_weight_deg = default_length_weight_deg(options.rank);
+    if (options.length_weight_deg > 0.0 && options.rank != RankMode::shape)
+        throw std::invalid_argument(
+            "search option 'length_weight_deg' needs the shape ranking, which scores each result's best frame");
     if (options.distinct_s > 0.0 && options.rank != RankMode::shape)
         throw std::invalid_argument(
             "search option 'distinct_s' needs the shape ranking, which finds each result's best frame; "

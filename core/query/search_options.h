@@ -35,6 +35,11 @@ struct SearchOptions {
     // view_tolerance_deg of it.
     double view_deg = 0.0;
     double view_tolerance_deg = 0.0;
+    // The shape ranking's score adds this many degrees per unit of length
+    // mismatch (query/length_fit.h) at each result's best frame, and the
+    // first results are ranked again by it (query/search_passes.h); 0 ranks
+    // by the angles alone. Shape ranking only.
+    double length_weight_deg = 0.0;
 
     bool frontal() const { return view_deg == 0.0 && view_tolerance_deg == 0.0; }
 };
@@ -55,11 +60,16 @@ SearchOptions default_search_options();
 // at or above the shape ranking on every level). The paper ranking keeps
 // every result (METHOD §5).
 double default_distinct_s(RankMode rank);
+// And it weighs drawn lengths: 20° per unit of length mismatch, the weight
+// measured on the quality benchmark (docs/quality-bench.md); the paper
+// ranking ignores lengths.
+double default_length_weight_deg(RankMode rank);
 
 // Parses {"limit": 20, "min_frames": 3, "tolerance_deg": 5, "rank": "paper",
 // "y_down": true, "distinct_s": 0, "mirror": true, "view_deg": 90,
-// "view_tolerance_deg": 30} onto default_search_options(); without
-// tolerance_deg (distinct_s) it is the rank's default. Throws
+// "view_tolerance_deg": 30, "length_weight_deg": 0} onto
+// default_search_options(); without tolerance_deg (distinct_s,
+// length_weight_deg) it is the rank's default. Throws
 // std::invalid_argument on unknown options or values of the wrong type or
 // range.
 SearchOptions parse_search_options(const std::string& json_text);

@@ -6,21 +6,29 @@
 #include <cstdlib>
 #include <iterator>
 #include <optional>
+#include <string>
 #include <unordered_map>
 
+#include "index/inconsistent_index.h"
+#include "query/length_fit.h"
 #include "query/result_order.h"
+#include "query/view_score.h"
 
 namespace posesketch {
 
-bool needs_passes(const SearchOptions& options) { return options.mirror || options.distinct_s > 0.0; }
+bool needs_passes(const SearchOptions& options) {
+    return options.mirror || options.distinct_s > 0.0 || options.length_weight_deg > 0.0;
+}
 
 std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOptions& options, FrameSource* frames,
                                           const SearchPass& pass) {
     constexpr long kMaxDepth = 100000;
     const long limit = options.limit;
     const bool distinct = options.distinct_s > 0.0 && frames;
-    // Repeats are common (a held pose cut by key changes): start well past the limit.
-    long depth = distinct ? std::min(kMaxDepth, std::max(limit * 4, limit + 40)) : limit;
+    const bool lengths = options.length_weight_deg > 0.0 && frames;
+    // Repeats are common (a held pose cut by key changes), and lengths may
+    // lift a result from further down: start well past the limit.
+    long depth = distinct || lengths ? std::min(kMaxDepth, std::max(limit * 4, limit + 40)) : limit;
     // The mirror constrains the parts the drawing does, left and right swapped.
     std::optional<Sketch> mirror;
     if (options.mirror) mirror = mirror_sketch(sketch);
@@ -46,6 +54,28 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
             // The first `depth` of the merge are exact; when both lists are whole, all of it is.
             if (!complete && static_cast<long>(both.size()) > depth) both.resize(static_cast<std::size_t>(depth));
             merged.swap(both);
+        }
+        if (lengths) {
+            std::vector<BoneFrame> frame;
+            for (auto& r : merged) {
+                frame.clear();
+                frames->frames(r.clip_id, r.best_frame, r.best_frame, frame);
+                if (frame.size() != 1)
+                    throw InconsistentIndex("frame vectors of clip " + std::to_string(r.clip_id) + " lack frame " +
+                                            std::to_string(r.best_frame));
+                const Sketch& drawing = r.mirrored ? *mirror : sketch;
+                const UpAxis up = frames->up_axis(r.clip_id);
+                // Over a range of views, the lengths as seen from the view the frame fits best.
+                const double view = options.view_tolerance_deg > 0.0
+                                        ? ViewedDrawing(drawing, options.view_deg, options.view_tolerance_deg)
+                                              .fit(frame.front(), up)
+                                              .view_deg
+                                        : options.view_deg;
+                r.score += options.length_weight_deg * length_mismatch(drawing, frame.front(), up, view);
+            }
+            std::stable_sort(merged.begin(), merged.end(), [&](const SearchResult& a, const SearchResult& b) {
+                return ranks_before(a, b, RankMode::shape);
+            });
         }
         std::vector<SearchResult> out;
         std::unordered_map<std::int64_t, std::vector<long>> kept;  // per clip, its kept results' best frames

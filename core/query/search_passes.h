@@ -1,8 +1,10 @@
 // What the options ask beyond one plain search (query/search.h): the
 // drawing's left-right mirror searched too and the two lists ranked together
 // (SearchOptions::mirror), and repeats of one moment passed over
-// (SearchOptions::distinct_s). Both are made of plain searches of one
-// drawing, `depth` results deep, which this file combines.
+// (SearchOptions::distinct_s), and the first results ranked again with
+// their drawn lengths weighed in (SearchOptions::length_weight_deg,
+// query/length_fit.h). All are made of plain searches of one drawing,
+// `depth` results deep, which this file combines.
 #pragma once
 
 #include <functional>
@@ -27,7 +29,11 @@ bool needs_passes(const SearchOptions& options);
 // `depth` of the merged list are then exact, and passing over repeats, which
 // looks only at the results ranked higher, gives the same first results on
 // them as on the whole list; when that leaves fewer than `limit`, deeper.
-// distinct_s needs frames (each clip's frame time).
+// With a length weight, each merged result's score adds the weight times the
+// length mismatch of its best frame, and the merged list (the first `depth`)
+// is ranked again by it, more matched parts still first: a re-ranking of the
+// angle ranking's head, not of every match. distinct_s and the length weight
+// need frames (each clip's frame time, each best frame's vectors).
 std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOptions& options, FrameSource* frames,
                                           const SearchPass& pass);
 

@@ -560,7 +560,9 @@ TEST_F(SketchSearchSql, ScoresAreTheMeanAngleToTheCellMiddlesTheViewShows) {
     long checked = 0;
     for (const std::string& joints : sketches(16, 33)) {
         const Sketch sketch = parse_sketch_json(joints);
-        const Rows got = query(db.db, "SELECT clip_id, best_frame, score FROM sketch_search(?, '{\"limit\": 10}')",
+        const Rows got = query(db.db,
+                               "SELECT clip_id, best_frame, score FROM sketch_search(?, "
+                               "'{\"limit\": 10, \"length_weight_deg\": 0}')",
                                {joints});
         for (const auto& row : got) {
             const Rows cells = query(db.db,

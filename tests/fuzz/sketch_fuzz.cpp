@@ -74,6 +74,7 @@ int sketch(const std::uint8_t* data, std::size_t size) {
         SearchOptions options = default_search_options();
         options.rank = rank;
         options.distinct_s = default_distinct_s(rank);
+        options.length_weight_deg = default_length_weight_deg(rank);
         options.limit = 50;
         if (variant == 2) {
             options.mirror = true;

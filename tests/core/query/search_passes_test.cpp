@@ -12,6 +12,9 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
+
+#include "query/length_fit.h"
 #include "query/result_order.h"
 
 namespace posesketch {
@@ -119,13 +122,92 @@ TEST(SearchPasses, MirrorAndDistinctMatchFilteringTheWholeListsByHand) {
     EXPECT_GT(deepened, 20);
 }
 
-TEST(SearchPasses, OnlyMirrorAndDistinctNeedPasses) {
+// Frames made up per (clip, frame), the same on every call.
+class MadeUpFrames : public FrameSource {
+public:
+    static BoneFrame frame(std::int64_t clip, long f) {
+        std::mt19937 rng(static_cast<unsigned>(clip * 7919 + f));
+        std::normal_distribution<float> g;
+        BoneFrame bf{};
+        for (auto& b : bf.bones) b = glm::vec3(g(rng), g(rng), g(rng));
+        bf.root_vector = glm::normalize(glm::vec3(g(rng), 0.0f, g(rng)));
+        return bf;
+    }
+    void frames(std::int64_t clip, long start, long end, std::vector<BoneFrame>& out) override {
+        for (long f = start; f <= end; ++f) out.push_back(frame(clip, f));
+    }
+    double frame_time(std::int64_t) override { return 1.0 / 30.0; }
+    UpAxis up_axis(std::int64_t) override { return UpAxis::y; }
+};
+
+// With a length weight each row's score adds the weight times its best
+// frame's length mismatch (of the mirror's drawing for a mirrored row), and
+// the rows are ranked again by it, more matched parts first.
+TEST(SearchPasses, LengthWeightAddsTheBestFramesMismatchAndRanksAgain) {
+    std::mt19937 rng(23);
+    MadeUpFrames frames;
+    Sketch drawing = drawing_with_right_wrist_at(1.0);
+    drawing.joints[int(Role::left_shoulder)] = glm::dvec2(1, 0);
+    drawing.joints[int(Role::left_elbow)] = glm::dvec2(2, -0.3);
+    long reordered = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+        FakeSearch fake;
+        fake.own = ranked_list(rng, 1 + rng() % 40, 0.0);
+        fake.mirrored = ranked_list(rng, 1 + rng() % 40, 0.25);
+        for (auto* list : {&fake.own, &fake.mirrored})
+            for (auto& r : *list) r.matched_parts = 1 + rng() % 2;
+        for (auto* list : {&fake.own, &fake.mirrored})
+            std::stable_sort(list->begin(), list->end(), [](const SearchResult& a, const SearchResult& b) {
+                return ranks_before(a, b, RankMode::shape);
+            });
+        SearchOptions options;
+        options.rank = RankMode::shape;
+        options.limit = 1 + rng() % 10;  // the lists (at most 40) lie within the depth searched
+        options.mirror = trial % 2;
+        options.length_weight_deg = 20.0;
+        const auto got = combined_passes(drawing, options, &frames, fake.pass());
+        // By hand: every row rescored, then the order of the rows.
+        std::vector<SearchResult> all = fake.own;
+        const Sketch mirror = mirror_sketch(drawing);
+        if (options.mirror)
+            for (auto r : fake.mirrored) {
+                r.mirrored = true;
+                all.push_back(r);
+            }
+        const auto angle_order = [](std::vector<SearchResult> v) {
+            std::stable_sort(v.begin(), v.end(), [](const SearchResult& a, const SearchResult& b) {
+                return ranks_before(a, b, RankMode::shape);
+            });
+            return v;
+        };
+        all = angle_order(all);
+        const std::vector<SearchResult> by_angle = all;
+        for (auto& r : all)
+            r.score += 20.0 * length_mismatch(r.mirrored ? mirror : drawing, MadeUpFrames::frame(r.clip_id, r.best_frame),
+                                              UpAxis::y, 0.0);
+        all = angle_order(all);
+        ASSERT_EQ(got.size(), std::min<std::size_t>(options.limit, all.size()));
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            EXPECT_EQ(got[i].clip_id, all[i].clip_id) << trial;
+            EXPECT_EQ(got[i].start_frame, all[i].start_frame) << trial;
+            EXPECT_NEAR(got[i].score, all[i].score, 1e-9) << trial;
+            if (i) EXPECT_LE(got[i].matched_parts, got[i - 1].matched_parts) << trial;
+        }
+        reordered += !got.empty() && (got[0].clip_id != by_angle[0].clip_id || got[0].start_frame != by_angle[0].start_frame);
+    }
+    EXPECT_GT(reordered, 10);
+}
+
+TEST(SearchPasses, OnlyMirrorDistinctAndLengthsNeedPasses) {
     SearchOptions options;
     EXPECT_FALSE(needs_passes(options));
     options.mirror = true;
     EXPECT_TRUE(needs_passes(options));
     options.mirror = false;
     options.distinct_s = 0.25;
+    EXPECT_TRUE(needs_passes(options));
+    options.distinct_s = 0.0;
+    options.length_weight_deg = 20.0;
     EXPECT_TRUE(needs_passes(options));
 }
 
