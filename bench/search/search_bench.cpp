@@ -106,6 +106,16 @@ public:
     UpAxis up_axis(std::int64_t) override { return UpAxis::y; }
 };
 
+// The default ranking's one plain search, as the core runs it in process
+// with no frames at hand: repeats of a moment kept and lengths not weighed
+// (those two read frames; through SQL the search has them).
+SearchOptions plain_shape_options() {
+    SearchOptions options = default_search_options();
+    options.distinct_s = 0.0;
+    options.length_weight_deg = 0.0;
+    return options;
+}
+
 // Runs a query to the end; returns the rows it gave.
 long run_to_end(Statement& q) {
     long rows = 0;
@@ -258,7 +268,7 @@ int run(const Args& args) {
             std::printf("  through SQL: %.3f ms a search\n", ms_per_query(plain, s.joints_json, 20000));
             Statement all(db, "SELECT * FROM sketch_search(?1, '{\"rank\": \"paper\"}')");
             std::printf("  SELECT *: %.3f ms a search\n", ms_per_query(all, s.joints_json, 200));
-            const SearchOptions shape_options = default_search_options();
+            const SearchOptions shape_options = plain_shape_options();
             NoFrames no_frames;
             SearchCounts shape_counts;
             search(sketch, shape_options, config, *index, &no_frames, &shape_counts);
@@ -274,7 +284,7 @@ int run(const Args& args) {
     }
     // Answer sizes from the core, at each ranking's default tolerance.
     const SearchOptions paper_options = parse_search_options(R"({"rank": "paper"})");
-    const SearchOptions shape_options = default_search_options();
+    const SearchOptions shape_options = plain_shape_options();
     std::vector<SearchCounts> counts(sketches.size()), shape_counts(sketches.size());
     std::vector<double> core_ms;
     std::vector<std::vector<double>> core_by_sketch(sketches.size());

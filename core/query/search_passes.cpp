@@ -39,6 +39,23 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
             it = window.emplace(clip, std::lround(options.distinct_s / frames->frame_time(clip))).first;
         return it->second;
     };
+    // Adds the length term of a result's best frame to its score.
+    std::vector<BoneFrame> frame;
+    const auto weigh_lengths = [&](SearchResult& r) {
+        frame.clear();
+        frames->frames(r.clip_id, r.best_frame, r.best_frame, frame);
+        if (frame.size() != 1)
+            throw InconsistentIndex("frame vectors of clip " + std::to_string(r.clip_id) + " lack frame " +
+                                    std::to_string(r.best_frame));
+        const Sketch& drawing = r.mirrored ? *mirror : sketch;
+        const UpAxis up = frames->up_axis(r.clip_id);
+        // Over a range of views, the lengths as seen from the view the frame fits best.
+        const double view =
+            options.view_tolerance_deg > 0.0
+                ? ViewedDrawing(drawing, options.view_deg, options.view_tolerance_deg).fit(frame.front(), up).view_deg
+                : options.view_deg;
+        r.score += options.length_weight_deg * length_mismatch(drawing, frame.front(), up, view);
+    };
     for (;;) {
         std::vector<SearchResult> merged = pass(sketch, depth);
         bool complete = static_cast<long>(merged.size()) < depth;
@@ -55,31 +72,17 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
             if (!complete && static_cast<long>(both.size()) > depth) both.resize(static_cast<std::size_t>(depth));
             merged.swap(both);
         }
-        if (lengths) {
-            std::vector<BoneFrame> frame;
-            for (auto& r : merged) {
-                frame.clear();
-                frames->frames(r.clip_id, r.best_frame, r.best_frame, frame);
-                if (frame.size() != 1)
-                    throw InconsistentIndex("frame vectors of clip " + std::to_string(r.clip_id) + " lack frame " +
-                                            std::to_string(r.best_frame));
-                const Sketch& drawing = r.mirrored ? *mirror : sketch;
-                const UpAxis up = frames->up_axis(r.clip_id);
-                // Over a range of views, the lengths as seen from the view the frame fits best.
-                const double view = options.view_tolerance_deg > 0.0
-                                        ? ViewedDrawing(drawing, options.view_deg, options.view_tolerance_deg)
-                                              .fit(frame.front(), up)
-                                              .view_deg
-                                        : options.view_deg;
-                r.score += options.length_weight_deg * length_mismatch(drawing, frame.front(), up, view);
-            }
-            std::stable_sort(merged.begin(), merged.end(), [&](const SearchResult& a, const SearchResult& b) {
-                return ranks_before(a, b, RankMode::shape);
-            });
-        }
+        // Lengths are read from each result's best frame: only the head of
+        // the list, `limit` + 40 deep, is ranked again by them before repeats
+        // are passed over; results taken from below it are weighed then.
+        const std::size_t head = lengths ? std::min(merged.size(), static_cast<std::size_t>(limit) + 40) : 0;
+        for (std::size_t i = 0; i < head; ++i) weigh_lengths(merged[i]);
+        std::stable_sort(merged.begin(), merged.begin() + static_cast<long>(head),
+                         [&](const SearchResult& a, const SearchResult& b) { return ranks_before(a, b, RankMode::shape); });
         std::vector<SearchResult> out;
         std::unordered_map<std::int64_t, std::vector<long>> kept;  // per clip, its kept results' best frames
-        for (auto& r : merged) {
+        for (std::size_t i = 0; i < merged.size(); ++i) {
+            SearchResult& r = merged[i];
             if (static_cast<long>(out.size()) == limit) break;
             if (distinct) {
                 const long w = window_of(r.clip_id);
@@ -88,9 +91,16 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
                     continue;
                 near.push_back(r.best_frame);
             }
+            if (lengths && i >= head) weigh_lengths(r);
             out.push_back(std::move(r));
         }
         if (static_cast<long>(out.size()) >= limit || complete || depth >= kMaxDepth) {
+            // Rows from below the head, weighed now, take their place by score; no two rows lie
+            // within distinct_s of each other, so any order keeps one result per moment.
+            if (lengths && out.size() > 1)
+                std::stable_sort(out.begin(), out.end(), [&](const SearchResult& a, const SearchResult& b) {
+                    return ranks_before(a, b, RankMode::shape);
+                });
             for (std::size_t i = 0; i < out.size(); ++i) out[i].rank = static_cast<long>(i) + 1;
             return out;
         }

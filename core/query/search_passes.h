@@ -29,10 +29,12 @@ bool needs_passes(const SearchOptions& options);
 // `depth` of the merged list are then exact, and passing over repeats, which
 // looks only at the results ranked higher, gives the same first results on
 // them as on the whole list; when that leaves fewer than `limit`, deeper.
-// With a length weight, each merged result's score adds the weight times the
-// length mismatch of its best frame, and the merged list (the first `depth`)
-// is ranked again by it, more matched parts still first: a re-ranking of the
-// angle ranking's head, not of every match. distinct_s and the length weight
+// With a length weight, each result's score adds the weight times the length
+// mismatch of its best frame, and the head of the merged list (`limit` + 40
+// deep) is ranked again by it, more matched parts still first: a re-ranking
+// of the angle ranking's head, not of every match (results taken from below
+// the head, when repeats left too few in it, are weighed too and ranked
+// among the rest). distinct_s and the length weight
 // need frames (each clip's frame time, each best frame's vectors).
 std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOptions& options, FrameSource* frames,
                                           const SearchPass& pass);

@@ -24,6 +24,7 @@
 #include "features/frontal_projection.h"
 #include "features/part_keys.h"
 #include "features/segments.h"
+#include "query/length_fit.h"
 #include "query/search.h"
 #include "query/shape_score.h"
 #include "query/sketch.h"
@@ -876,7 +877,7 @@ TEST_F(SketchSearchSql, DefaultRankingReturnsOneResultPerMoment) {
     long passed_over = 0;
     for (const std::string& joints : sketches(12, 81)) {
         const Rows plain = query(db.db, "SELECT clip_id, best_frame, score, start_frame FROM sketch_search(?, ?) ORDER BY rank",
-                                 {joints, "{\"distinct_s\": 0, \"limit\": 100000}"});
+                                 {joints, "{\"distinct_s\": 0, \"length_weight_deg\": 0, \"limit\": 100000}"});
         Rows expected;
         for (const auto& r : plain) {
             if (expected.size() == 10) break;
@@ -888,7 +889,9 @@ TEST_F(SketchSearchSql, DefaultRankingReturnsOneResultPerMoment) {
             if (!repeats) expected.push_back(r);
             else ++passed_over;
         }
-        EXPECT_EQ(query(db.db, "SELECT clip_id, best_frame, score, start_frame FROM sketch_search(?, '{\"limit\": 10}') ORDER BY rank",
+        EXPECT_EQ(query(db.db,
+                        "SELECT clip_id, best_frame, score, start_frame FROM sketch_search(?, "
+                        "'{\"limit\": 10, \"length_weight_deg\": 0}') ORDER BY rank",
                         {joints}),
                   expected)
             << joints;
@@ -896,6 +899,50 @@ TEST_F(SketchSearchSql, DefaultRankingReturnsOneResultPerMoment) {
     EXPECT_GT(passed_over, 0) << "some results should repeat a moment";
     EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"distinct_s\": -1}')", {sketches(1, 82)[0]})
                   .find("search option 'distinct_s' must be"),
+              std::string::npos);
+}
+
+// The default ranking weighs drawn lengths: a row's score is its angle score
+// (the same row with "length_weight_deg": 0) plus 20° times the length
+// mismatch of its best frame (query/length_fit.h, worked by hand in its
+// tests); the weight scales it; scores rise within a level.
+TEST_F(SketchSearchSql, DefaultRankingAddsTheLengthTermOfEachBestFrame) {
+    Db db(path_);
+    long compared = 0;
+    for (const std::string& joints : sketches(12, 91)) {
+        const Sketch sketch = parse_sketch_json(joints);
+        const Rows angles = query(db.db,
+                                  "SELECT clip_id, start_frame, best_frame, score FROM sketch_search(?, "
+                                  "'{\"limit\": 100000, \"length_weight_deg\": 0, \"distinct_s\": 0}')",
+                                  {joints});
+        std::map<std::tuple<std::string, std::string, std::string>, double> angle_of;
+        for (const auto& r : angles) angle_of[{*r[0], *r[1], *r[2]}] = std::stod(*r[3]);
+        for (const char* weight : {"20", "45"}) {
+            const Rows rows = query(db.db,
+                                    std::string("SELECT clip_id, start_frame, best_frame, score, matched_parts FROM "
+                                                "sketch_search(?, '{\"limit\": 10, \"length_weight_deg\": ") +
+                                        weight + "}') ORDER BY rank",
+                                    {joints});
+            for (std::size_t i = 0; i < rows.size(); ++i) {
+                const auto& r = rows[i];
+                const auto clip_it = std::find_if(clips_.begin(), clips_.end(), [&](const SyntheticClip& c) {
+                    return c.id == std::stoll(*r[0]);
+                });
+                ASSERT_NE(clip_it, clips_.end());
+                const SyntheticClip& clip = *clip_it;
+                const double mismatch = length_mismatch(sketch, clip.frames.at(std::stol(*r[2])), clip.up, 0.0);
+                const auto it = angle_of.find({*r[0], *r[1], *r[2]});
+                ASSERT_NE(it, angle_of.end()) << joints << " row " << i;
+                EXPECT_NEAR(std::stod(*r[3]), it->second + std::stod(weight) * mismatch, 1e-6) << joints << " row " << i;
+                if (i && *rows[i - 1][4] == *r[4]) EXPECT_LE(std::stod(*rows[i - 1][3]), std::stod(*r[3]));
+                ++compared;
+            }
+        }
+    }
+    EXPECT_GT(compared, 150);
+    EXPECT_NE(error_of(db.db, "SELECT * FROM sketch_search(?, '{\"rank\": \"paper\", \"length_weight_deg\": 5}')",
+                       {sketches(1, 92)[0]})
+                  .find("search option 'length_weight_deg' needs the shape ranking"),
               std::string::npos);
 }
 

@@ -72,5 +72,5 @@ done
 shell() { sqlite3 -bail "$WORK/demo.db" -cmd ".load $USR/lib/posesketch/posesketch" "$@"; }
 [[ $(shell "SELECT posesketch_version()") == "$VERSION" ]] || fail "posesketch_version() is not $VERSION"
 first=$(sed '/^\.mode/d' "$USR/share/posesketch/examples/t_pose.sql" | shell | head -n 1)
-[[ $first == "1|t_pose|0-89|5|1|0.9|0" ]] || fail "the installed T-pose example's first row: '$first'"
+[[ $first == "1|t_pose|0-89|5|1|3.0|0" ]] || fail "the installed T-pose example's first row: '$first'"
 say "the sqlite3 shell loads $USR/lib/posesketch/posesketch; the T-pose example's first row: $first"
