@@ -3,6 +3,7 @@
 #include "query/search_options.h"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -38,6 +39,26 @@ bool read_bool(const nlohmann::json& v, const char* name) {
     return v.get<bool>();
 }
 
+// A number of seconds in [0, kMaxGapSeconds].
+constexpr double kMaxGapSeconds = 60.0;
+
+double read_seconds(const nlohmann::json& v, const char* name) {
+    const double d = v.is_number() ? v.get<double>() : -1.0;
+    if (!v.is_number() || !std::isfinite(d) || d < 0.0 || d > kMaxGapSeconds)
+        throw std::invalid_argument(std::string("search option '") + name +
+                                    "' must be a number of seconds in [0, 60], got " + describe(v));
+    return d;
+}
+
+// An option of a search built on this one (a sequence's): true when it took
+// the name, false to let the name through as unknown.
+using ExtraOption = std::function<bool(const std::string& name, const nlohmann::json& value)>;
+
+// The search options of `json_text` onto default_search_options(), handing
+// names the search does not know to `extra`; `extra_names` lists them for the
+// message about an unknown option.
+SearchOptions parse_options(const std::string& json_text, const ExtraOption& extra, const std::string& extra_names);
+
 }  // namespace
 
 const char* rank_mode_name(RankMode m) {
@@ -60,6 +81,28 @@ SearchOptions default_search_options() {
 }
 
 SearchOptions parse_search_options(const std::string& json_text) {
+    return parse_options(json_text, [](const std::string&, const nlohmann::json&) { return false; }, "");
+}
+
+SequenceOptions parse_sequence_options(const std::string& json_text) {
+    SequenceOptions sequence;
+    const auto extra = [&](const std::string& name, const nlohmann::json& value) {
+        if (name == "max_gap_s") sequence.max_gap_s = read_seconds(value, "max_gap_s");
+        else if (name == "min_gap_s") sequence.min_gap_s = read_seconds(value, "min_gap_s");
+        else if (name == "pose_limit") sequence.pose_limit = read_whole_number(value, "pose_limit", 1, kMaxLimit);
+        else return false;
+        return true;
+    };
+    sequence.search = parse_options(json_text, extra, ", max_gap_s, min_gap_s, pose_limit");
+    if (sequence.min_gap_s > sequence.max_gap_s)
+        throw std::invalid_argument("search option 'min_gap_s' (" + describe(sequence.min_gap_s) +
+                                    ") must not exceed 'max_gap_s' (" + describe(sequence.max_gap_s) + ")");
+    return sequence;
+}
+
+namespace {
+
+SearchOptions parse_options(const std::string& json_text, const ExtraOption& extra, const std::string& extra_names) {
     SearchOptions options = default_search_options();
     if (json_text.find_first_not_of(" \t\r\n") == std::string::npos) return options;
 
@@ -98,10 +141,10 @@ SearchOptions parse_search_options(const std::string& json_text) {
         } else if (name == "canvas") {
             canvas = &value;
             options.canvas_coordinates = read_bool(value, "canvas");
-        } else {
+        } else if (!extra(name, value)) {
             throw std::invalid_argument(
                 "unknown search option " + quoted_excerpt(name) +
-                "; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)");
+                "; the options are limit, min_frames, tolerance_deg, rank, y_down (or canvas)" + extra_names);
         }
     }
     if (!tolerance_given) options.tolerance_deg = default_tolerance_deg(options.rank);
@@ -110,5 +153,7 @@ SearchOptions parse_search_options(const std::string& json_text) {
             "search options 'y_down' and 'canvas' mean the same and must not disagree");
     return options;
 }
+
+}  // namespace
 
 }  // namespace posesketch

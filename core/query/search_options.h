@@ -44,6 +44,23 @@ SearchOptions default_search_options();
 // options or values of the wrong type or range.
 SearchOptions parse_search_options(const std::string& json_text);
 
+// A search for a sequence of drawings (query/sequence.h): each drawing's
+// search takes `search` with its limit raised to pose_limit (the candidates
+// the join sees), and `search.limit` counts the sequences returned. The best
+// frames of consecutive drawings lie min_gap_s to max_gap_s apart (and the
+// later one strictly after the earlier).
+struct SequenceOptions {
+    SearchOptions search = default_search_options();
+    long pose_limit = 1000;
+    double min_gap_s = 0.0;
+    double max_gap_s = 1.0;
+};
+
+// Parses the search options above plus "max_gap_s", "min_gap_s" (seconds in
+// [0, 60], min_gap_s at most max_gap_s) and "pose_limit" (whole, [1, 100000]).
+// Throws std::invalid_argument as parse_search_options does.
+SequenceOptions parse_sequence_options(const std::string& json_text);
+
 struct SearchResult {
     long rank = 0;  // 1-based
     std::int64_t clip_id = 0;

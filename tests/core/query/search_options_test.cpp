@@ -86,5 +86,46 @@ TEST(SearchOptionsParse, Errors) {
     has(R"({"canvas": true, "y_down": false})", "'y_down' and 'canvas' mean the same and must not disagree");
 }
 
+std::string sequence_error(const std::string& json) {
+    try {
+        parse_sequence_options(json);
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(SequenceOptionsParse, DefaultsGapsAndErrors) {
+    const SequenceOptions d = parse_sequence_options("");
+    EXPECT_DOUBLE_EQ(d.max_gap_s, 1.0);
+    EXPECT_DOUBLE_EQ(d.min_gap_s, 0.0);
+    EXPECT_EQ(d.pose_limit, 1000);
+    EXPECT_EQ(d.search.limit, 100);
+    EXPECT_EQ(d.search.rank, RankMode::shape);
+    EXPECT_DOUBLE_EQ(d.search.tolerance_deg, 20.0);
+
+    const SequenceOptions o = parse_sequence_options(
+        R"({"max_gap_s": 0.5, "min_gap_s": 0.25, "pose_limit": 50, "limit": 7, "rank": "paper", "y_down": true})");
+    EXPECT_DOUBLE_EQ(o.max_gap_s, 0.5);
+    EXPECT_DOUBLE_EQ(o.min_gap_s, 0.25);
+    EXPECT_EQ(o.pose_limit, 50);
+    EXPECT_EQ(o.search.limit, 7);
+    EXPECT_EQ(o.search.rank, RankMode::paper);
+    EXPECT_DOUBLE_EQ(o.search.tolerance_deg, 10.0);
+    EXPECT_TRUE(o.search.canvas_coordinates);
+
+    EXPECT_EQ(sequence_error(R"({"max_gap": 1})"),
+              "unknown search option 'max_gap'; the options are limit, min_frames, tolerance_deg, rank, y_down "
+              "(or canvas), max_gap_s, min_gap_s, pose_limit");
+    EXPECT_EQ(sequence_error(R"({"max_gap_s": -1})"), "search option 'max_gap_s' must be a number of seconds in [0, 60], got -1");
+    EXPECT_EQ(sequence_error(R"({"min_gap_s": "0"})"), "search option 'min_gap_s' must be a number of seconds in [0, 60], got a string");
+    EXPECT_EQ(sequence_error(R"({"max_gap_s": 61})"), "search option 'max_gap_s' must be a number of seconds in [0, 60], got 61");
+    EXPECT_EQ(sequence_error(R"({"min_gap_s": 2})"), "search option 'min_gap_s' (2.0) must not exceed 'max_gap_s' (1.0)");
+    EXPECT_EQ(sequence_error(R"({"pose_limit": 0})"), "search option 'pose_limit' must be a whole number in [1, 100000], got 0");
+    // The single search knows none of them.
+    EXPECT_EQ(options_error(R"({"max_gap_s": 1})").rfind("unknown search option 'max_gap_s'; the options are limit", 0), 0u);
+    EXPECT_EQ(options_error(R"({"max_gap_s": 1})").find("pose_limit"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace posesketch
