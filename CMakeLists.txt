@@ -196,6 +196,7 @@ if(POSESKETCH_TESTS)
     add_dependencies(demo_clips_test posesketch-demo-clips)
     add_dependencies(picture_screenshot_test posesketch-demo-clips)
     add_dependencies(readme_pictures_test posesketch-demo-clips)
+    add_dependencies(sketch_sequence_test posesketch-demo-clips)
   endif()
   # The server's test talks to it with cpp-httplib's client.
   target_link_libraries(posesketch_serve_test PRIVATE PkgConfig::CPP_HTTPLIB)
@@ -212,6 +213,7 @@ if(POSESKETCH_TESTS)
     add_dependencies(pose_sketch_corpus_test posesketch-load)
     add_dependencies(picture_screenshot_test posesketch-load)
     add_dependencies(readme_pictures_test posesketch-load)
+    add_dependencies(sketch_sequence_test posesketch-load)
   endif()
   # The fuzz targets' inputs kept in tests/fuzz/inputs, replayed through the
   # targets themselves in every build.

@@ -25,6 +25,7 @@ extern "C" __attribute__((visibility("default"))) int sqlite3_posesketch_init(
     }
     int rc = posesketch::register_ingest_functions(db);
     if (rc == SQLITE_OK) rc = posesketch::register_sketch_search(db);
+    if (rc == SQLITE_OK) rc = posesketch::register_sketch_sequence(db);
     if (rc == SQLITE_OK) rc = posesketch::register_export_functions(db);
     if (rc == SQLITE_OK) rc = posesketch::register_picture_functions(db);
     return rc;

@@ -31,6 +31,7 @@
 #include "query/search.h"
 #include "query/shape_score.h"
 #include "query/sketch.h"
+#include "search_table.h"
 #include "segment_index_cache.h"
 #include "sql_text.h"
 #include "sql_translation.h"
@@ -50,97 +51,6 @@ constexpr const char* kDeclaration =
     "frame_count INTEGER, start_s REAL, duration_s REAL, matched_parts INTEGER, parts TEXT, "
     "frequency INTEGER, score REAL, best_frame INTEGER, joints_json HIDDEN, options HIDDEN)";
 
-// idxNum bits: which arguments xFilter receives, in this order.
-constexpr int kHasJoints = 1;
-constexpr int kHasOptions = 2;
-
-struct ClipInfo {
-    double frame_time = 0.0;
-    UpAxis up = UpAxis::y;
-};
-
-class SqlFrames : public FrameSource {
-public:
-    SqlFrames(Statement& frames, Statement& clip) : frames_(frames), clip_(clip) {}
-
-    void frames(std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& out) override {
-        frames_.reset();
-        frames_.bind(1, clip_id).bind(2, static_cast<std::int64_t>(start_frame)).bind(3, static_cast<std::int64_t>(end_frame));
-        long expected = start_frame;
-        while (frames_.step()) {
-            // A gap would shift every later frame onto the wrong number.
-            if (frames_.column_int64(0) != expected) {
-                frames_.reset();
-                throw InconsistentIndex("frame vectors of clip " + std::to_string(clip_id) + " lack frame " +
-                                        std::to_string(expected));
-            }
-            out.push_back(decode_vectors(frames_.column_blob(1), frames_.column_bytes(1)));
-            ++expected;
-        }
-    }
-    double frame_time(std::int64_t clip_id) override { return info(clip_id).frame_time; }
-    UpAxis up_axis(std::int64_t clip_id) override { return info(clip_id).up; }
-
-    const ClipInfo& info(std::int64_t clip_id) {
-        auto it = clips_.find(clip_id);
-        if (it != clips_.end()) return it->second;
-        clip_.reset();
-        clip_.bind(1, clip_id);
-        if (!clip_.step())
-            throw InconsistentIndex("clip " + std::to_string(clip_id) + " has segments but no row in clips");
-        ClipInfo info;
-        info.frame_time = clip_.column_double(0);
-        const std::string up = clip_.column_text(1);
-        clip_.reset();
-        if (up == "z") info.up = UpAxis::z;
-        else if (up != "y")
-            throw std::runtime_error("clip " + std::to_string(clip_id) + " has an unknown up axis " + quoted_excerpt(up));
-        if (!(info.frame_time > 0.0 && std::isfinite(info.frame_time)))
-            throw std::runtime_error("clip " + std::to_string(clip_id) + " has frame_time " +
-                                     std::to_string(info.frame_time) + " (a positive number of seconds)");
-        return clips_.emplace(clip_id, info).first->second;
-    }
-
-    void forget_clips() { clips_.clear(); }
-
-private:
-    Statement& frames_;
-    Statement& clip_;
-    std::unordered_map<std::int64_t, ClipInfo> clips_;
-};
-
-// What the connection keeps between searches: the segments in memory
-// (segment_index_cache.h), the clips' details and the lookup statements.
-class SearchTableState {
-public:
-    explicit SearchTableState(sqlite3* db) : db_(db), index_(db) {}
-
-    SegmentIndexCache& index() { return index_; }
-
-    // Prepared on the first search rather than at connect time: the schema
-    // may only be created (by the first import) after the extension loads.
-    // Call with the index acquired: clip details older than it are dropped.
-    SqlFrames& frames() {
-        // Each one separately: a failure (a table missing) leaves the others for the next try.
-        if (!frames_statement_)
-            frames_statement_.emplace(db_, sql::kVectorsOfClipBetween, true);
-        if (!clip_statement_)
-            clip_statement_.emplace(db_, sql::kClipTimeAndUpAxis, true);
-        if (!frames_) frames_.emplace(*frames_statement_, *clip_statement_);
-        if (frames_generation_ != index_.generation()) {
-            frames_->forget_clips();
-            frames_generation_ = index_.generation();
-        }
-        return *frames_;
-    }
-
-private:
-    sqlite3* db_;
-    SegmentIndexCache index_;
-    std::optional<Statement> frames_statement_, clip_statement_;
-    std::optional<SqlFrames> frames_;
-    std::uint64_t frames_generation_ = 0;
-};
 
 struct ResultRow {
     SearchResult result;
@@ -193,42 +103,10 @@ int search_disconnect(sqlite3_vtab* vtab) {
 }
 
 int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
-    int joints = -1, options = -1;
-    int unusable = 0;
-    bool joints_mentioned = false;
-    for (int i = 0; i < info->nConstraint; ++i) {
-        const auto& c = info->aConstraint[i];
-        if (c.iColumn != kJointsArgument && c.iColumn != kOptionsArgument) continue;
-        const int bit = c.iColumn == kJointsArgument ? kHasJoints : kHasOptions;
-        if (c.iColumn == kJointsArgument && c.op == SQLITE_INDEX_CONSTRAINT_EQ) joints_mentioned = true;
-        if (!c.usable) {
-            unusable |= bit;
-        } else if (c.op == SQLITE_INDEX_CONSTRAINT_EQ) {
-            (bit == kHasJoints ? joints : options) = i;
-        }
-    }
-    if (!joints_mentioned) {
-        set_table_error(vtab, kName, "the sketch argument is missing: call sketch_search(joints_json [, options_json])");
-        return SQLITE_ERROR;
-    }
-    const int given = (joints >= 0 ? kHasJoints : 0) | (options >= 0 ? kHasOptions : 0);
-    // An argument that depends on a table not yet in the loop: tell the
-    // planner this plan cannot work so that it puts that table first.
-    if (unusable & ~given) return SQLITE_CONSTRAINT;
-
-    int next_argument = 1;
-    for (int i : {joints, options}) {
-        if (i < 0) continue;
-        info->aConstraintUsage[i].argvIndex = next_argument++;
-        info->aConstraintUsage[i].omit = 1;
-    }
-    info->idxNum = given;
-    // One search per call, returning up to `limit` (default 100) rows.
-    info->estimatedCost = 10000.0;
-    info->estimatedRows = 100;
-    if (info->nOrderBy == 1 && info->aOrderBy[0].iColumn == kRank && !info->aOrderBy[0].desc)
-        info->orderByConsumed = 1;
-    return SQLITE_OK;
+    static const SearchArguments arguments{
+        kJointsArgument, kOptionsArgument, kRank, kName,
+        "the sketch argument is missing: call sketch_search(joints_json [, options_json])"};
+    return best_index_of_arguments(vtab, info, arguments);
 }
 
 int search_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
@@ -287,7 +165,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     state.options.reset();
     state.drawing.reset();
     int next = 0;
-    if ((idx_num & kHasJoints) && next < argc) state.joints = text_argument(argv[next++]);
+    if ((idx_num & kHasDrawing) && next < argc) state.joints = text_argument(argv[next++]);
     if ((idx_num & kHasOptions) && next < argc) state.options = text_argument(argv[next++]);
     // A NULL sketch is an error, not "no rows": an empty answer would read as
     // "nothing matches" (a lateral join over a table with a missing drawing).

@@ -1,0 +1,86 @@
+// What the two search tables (sketch_search, sketch_sequence) share: their
+// xBestIndex over two hidden argument columns, and what a connection keeps
+// between searches: the segments in memory (segment_index_cache.h), the
+// clips' details and the statements that read frame vectors, prepared once
+// per connection.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "features/body_frame.h"
+#include "query/search_options.h"
+#include "segment_index_cache.h"
+#include "sqlite_api.h"
+#include "statement.h"
+
+namespace posesketch {
+
+// A search table's two hidden argument columns: the drawing(s), required,
+// and the options. xFilter receives the given ones in this order; idxNum
+// says which (the bits below).
+struct SearchArguments {
+    int drawing_column;
+    int options_column;
+    int rank_column;  // ORDER BY it ascending is consumed
+    const char* name;  // the table's, for messages
+    std::string missing;  // the message when the drawing argument is missing
+};
+constexpr int kHasDrawing = 1;
+constexpr int kHasOptions = 2;
+
+// xBestIndex: only = constraints on the argument columns are taken. Without
+// the drawing the statement fails with `missing`. A constraint that is not
+// usable (it depends on a table not yet in the loop: the lateral form
+// FROM t, sketch_search(t.joints)) answers SQLITE_CONSTRAINT, so that the
+// planner puts that table first. One search a call: cost 10,000, 100 rows.
+int best_index_of_arguments(sqlite3_vtab* vtab, sqlite3_index_info* info, const SearchArguments& arguments);
+
+struct ClipInfo {
+    double frame_time = 0.0;
+    UpAxis up = UpAxis::y;
+};
+
+// The core's FrameSource over the frame_vectors and clips tables.
+class SqlFrames : public FrameSource {
+public:
+    SqlFrames(Statement& frames, Statement& clip) : frames_(frames), clip_(clip) {}
+
+    // Throws InconsistentIndex when a frame of the range has no vectors.
+    void frames(std::int64_t clip_id, long start_frame, long end_frame, std::vector<BoneFrame>& out) override;
+    double frame_time(std::int64_t clip_id) override { return info(clip_id).frame_time; }
+    UpAxis up_axis(std::int64_t clip_id) override { return info(clip_id).up; }
+
+    // Read once per clip and kept until forget_clips().
+    const ClipInfo& info(std::int64_t clip_id);
+    void forget_clips() { clips_.clear(); }
+
+private:
+    Statement& frames_;
+    Statement& clip_;
+    std::unordered_map<std::int64_t, ClipInfo> clips_;
+};
+
+class SearchTableState {
+public:
+    explicit SearchTableState(sqlite3* db) : db_(db), index_(db) {}
+
+    SegmentIndexCache& index() { return index_; }
+
+    // Prepared on the first search rather than at connect time: the schema
+    // may only be created (by the first import) after the extension loads.
+    // Call with the index acquired: clip details older than it are dropped.
+    SqlFrames& frames();
+
+private:
+    sqlite3* db_;
+    SegmentIndexCache index_;
+    std::optional<Statement> frames_statement_, clip_statement_;
+    std::optional<SqlFrames> frames_;
+    std::uint64_t frames_generation_ = 0;
+};
+
+}  // namespace posesketch
