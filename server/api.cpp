@@ -20,6 +20,7 @@
 #include "pictures/view_plane.h"
 #include "playback.h"
 #include "query/search.h"
+#include "query/sequence.h"
 #include "query/sketch.h"
 #include "segment_index_cache.h"
 #include "statement.h"
@@ -206,41 +207,78 @@ json Api::info() {
     return out;
 }
 
-json Api::search(const std::string& body) {
-    const auto started = std::chrono::steady_clock::now();
-    const json request = parse_body(body);
-    std::string sketch_text;
+namespace {
+
+// What a search request asks for: the drawing (or drawings), as JSON text,
+// the options, and the page.
+struct PageRequest {
+    std::string drawing_text;
     json options = json::object();
-    long offset = 0, count = kDefaultResults;
-    bool has_sketch = false;
+    long offset = 0;
+    long count = kDefaultResults;
+};
+
+// {"<drawing>": ..., "options": {...}, "offset": 0, "count": 12}; the
+// drawing field is "sketch" (an object) or "sketches" (an array of them).
+PageRequest page_request(const std::string& body, bool sequence) {
+    const json request = parse_body(body);
+    const char* field = sequence ? "sketches" : "sketch";
+    PageRequest page;
+    bool has_drawing = false;
     for (const auto& [key, value] : request.items()) {
-        if (key == "sketch") {
-            if (value.is_string()) sketch_text = value.get<std::string>();
-            else if (value.is_object()) sketch_text = value.dump();
-            else bad_request("sketch must be a JSON object of joints, e.g. {\"head\": [0, 1.9], ...}, got " +
-                             std::string(value.type_name()));
-            has_sketch = true;
+        if (key == field) {
+            if (value.is_string()) page.drawing_text = value.get<std::string>();
+            else if (sequence ? value.is_array() : value.is_object()) page.drawing_text = value.dump();
+            else if (sequence)
+                bad_request("sketches must be a JSON array of 2 to 8 drawings, e.g. [{\"head\": [0, 1.9], ...}, {...}], got " +
+                            std::string(value.type_name()));
+            else
+                bad_request("sketch must be a JSON object of joints, e.g. {\"head\": [0, 1.9], ...}, got " +
+                            std::string(value.type_name()));
+            has_drawing = true;
         } else if (key == "options") {
             if (!value.is_object()) bad_request("options must be a JSON object, got " + std::string(value.type_name()));
-            options = value;
+            page.options = value;
         } else if (key == "offset") {
-            offset = whole_number(value, "offset", 0, kMostOffset);
+            page.offset = whole_number(value, "offset", 0, kMostOffset);
         } else if (key == "count") {
-            count = whole_number(value, "count", 1, kMostResults);
+            page.count = whole_number(value, "count", 1, kMostResults);
         } else {
-            bad_request("unknown field '" + key + "'; the fields are sketch, options, offset, count");
+            bad_request("unknown field '" + key + "'; the fields are " + field + ", options, offset, count");
         }
     }
-    if (!has_sketch) bad_request("the body has no sketch: send {\"sketch\": {\"head\": [0, 1.9], ...}}");
-    if (options.contains("limit")) bad_request("options.limit is set by the page: ask with offset and count");
+    if (!has_drawing)
+        bad_request(sequence ? "the body has no sketches: send {\"sketches\": [{\"head\": [0, 1.9], ...}, {...}]}"
+                             : "the body has no sketch: send {\"sketch\": {\"head\": [0, 1.9], ...}}");
+    if (page.options.contains("limit")) bad_request("options.limit is set by the page: ask with offset and count");
     // One more than the page, to tell whether another page follows.
-    options["limit"] = offset + count + 1;
-    const std::string options_text = options.dump();
+    page.options["limit"] = page.offset + page.count + 1;
+    return page;
+}
+
+json page_answer(const PageRequest& page, json results, bool more, std::chrono::steady_clock::time_point started) {
+    json out;
+    out["offset"] = page.offset;
+    out["count"] = page.count;
+    out["more"] = more;
+    out["results"] = std::move(results);
+    out["options"] = page.options;
+    out["options"].erase("limit");
+    out["took_ms"] = rounded(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count(), 0.01);
+    return out;
+}
+
+}  // namespace
+
+json Api::search(const std::string& body) {
+    const auto started = std::chrono::steady_clock::now();
+    const PageRequest page = page_request(body, false);
+    const std::string options_text = page.options.dump();
     // The same readers sketch_search runs, so that a mistake is a 400 with
     // their message, and only the server's own failures are a 500.
     try {
         const SearchOptions parsed = parse_search_options(options_text);
-        parse_sketch_json(sketch_text, SketchParseOptions{parsed.canvas_coordinates});
+        parse_sketch_json(page.drawing_text, SketchParseOptions{parsed.canvas_coordinates});
     } catch (const std::invalid_argument& e) {
         bad_request(e.what());
     }
@@ -251,12 +289,12 @@ json Api::search(const std::string& body) {
                    "SELECT s.rank, s.clip_id, c.name, s.start_frame, s.end_frame, s.frame_count, s.start_s, "
                    "s.duration_s, s.matched_parts, s.parts, s.frequency, s.score, s.best_frame "
                    "FROM sketch_search(?1, ?2) AS s JOIN clips AS c USING (clip_id) WHERE s.rank > ?3 ORDER BY s.rank");
-    rows.bind_text(1, sketch_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(offset));
+    rows.bind_text(1, page.drawing_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(page.offset));
     PoseDrawer drawer(db, lease.clips());
     json results = json::array();
     bool more = false;
     while (rows.step()) {
-        if (static_cast<long>(results.size()) == count) {
+        if (static_cast<long>(results.size()) == page.count) {
             more = true;
             rows.reset();
             break;
@@ -280,15 +318,57 @@ json Api::search(const std::string& body) {
         r["depth"] = pose.depth;
         results.push_back(std::move(r));
     }
-    json out;
-    out["offset"] = offset;
-    out["count"] = count;
-    out["more"] = more;
-    out["results"] = std::move(results);
-    out["options"] = json::parse(options_text);
-    out["options"].erase("limit");
-    out["took_ms"] = rounded(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count(), 0.01);
-    return out;
+    return page_answer(page, std::move(results), more, started);
+}
+
+json Api::sequence(const std::string& body) {
+    const auto started = std::chrono::steady_clock::now();
+    const PageRequest page = page_request(body, true);
+    const std::string options_text = page.options.dump();
+    try {
+        const SequenceOptions parsed = parse_sequence_options(options_text);
+        parse_sketches_json(page.drawing_text, SketchParseOptions{parsed.search.canvas_coordinates});
+    } catch (const std::invalid_argument& e) {
+        bad_request(e.what());
+    }
+
+    auto lease = pool_.acquire();
+    sqlite3* db = lease.get();
+    Statement rows(db,
+                   "SELECT s.rank, s.clip_id, c.name, s.start_frame, s.end_frame, s.frames, s.score, s.matched_parts, "
+                   "s.duration_s, s.start_frame * c.frame_time "
+                   "FROM sketch_sequence(?1, ?2) AS s JOIN clips AS c USING (clip_id) WHERE s.rank > ?3 ORDER BY s.rank");
+    rows.bind_text(1, page.drawing_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(page.offset));
+    PoseDrawer drawer(db, lease.clips());
+    json results = json::array();
+    bool more = false;
+    while (rows.step()) {
+        if (static_cast<long>(results.size()) == page.count) {
+            more = true;
+            rows.reset();
+            break;
+        }
+        json r;
+        r["rank"] = rows.column_int64(0);
+        r["clip_id"] = rows.column_int64(1);
+        r["clip"] = rows.column_text(2);
+        r["start_frame"] = rows.column_int64(3);
+        r["end_frame"] = rows.column_int64(4);
+        r["frames"] = json::parse(rows.column_text(5));
+        r["score"] = rows.column_is_null(6) ? json(nullptr) : json(rows.column_double(6));
+        r["matched_parts"] = rows.column_int64(7);
+        r["duration_s"] = rows.column_double(8);
+        r["start_s"] = rows.column_double(9);
+        r["poses"] = json::array();
+        r["depths"] = json::array();
+        for (const auto& frame : r["frames"]) {
+            const DrawnPose pose = drawer.draw(r["clip_id"].get<std::int64_t>(), frame.get<long>());
+            r["poses"].push_back(pose.joints);
+            r["depths"].push_back(pose.depth);
+        }
+        results.push_back(std::move(r));
+    }
+    return page_answer(page, std::move(results), more, started);
 }
 
 json Api::clip(const std::string& id, const QueryParams& params) {

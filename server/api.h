@@ -56,6 +56,9 @@ public:
     nlohmann::json info();
     // POST /api/search {"sketch": {...}, "options": {...}, "offset": 0, "count": 12}
     nlohmann::json search(const std::string& body);
+    // POST /api/sequence {"sketches": [{...}, {...}], "options": {...}, "offset": 0, "count": 12}:
+    // sketch_sequence's rows, each with the pose of every best frame
+    nlohmann::json sequence(const std::string& body);
     // GET /api/clips/ID
     nlohmann::json clip(const std::string& id, const QueryParams& params);
     // GET /api/clips/ID/pose?frame=N

@@ -52,6 +52,7 @@ const std::vector<Route>& api_routes() {
     static const std::vector<Route> routes = {
         {std::regex("/api/info"), "GET, HEAD"},
         {std::regex("/api/search"), "POST"},
+        {std::regex("/api/sequence"), "POST"},
         {std::regex("/api/clips/[0-9]+"), "GET, HEAD"},
         {std::regex("/api/clips/[0-9]+/(pose|poses|bvh|motion\\.svg)"), "GET, HEAD"},
     };
@@ -139,7 +140,7 @@ void HttpServer::add_routes() {
             send_error(res, 404,
                        req.path.rfind("/api/", 0) == 0
                            ? "no API path " + req.path +
-                                 "; the API is GET /api/info, POST /api/search, GET /api/clips/ID, "
+                                 "; the API is GET /api/info, POST /api/search, POST /api/sequence, GET /api/clips/ID, "
                                  "GET /api/clips/ID/pose, GET /api/clips/ID/poses, GET /api/clips/ID/bvh, "
                                  "GET /api/clips/ID/motion.svg"
                            : "no page " + req.path + " here; the sketch page is at /");
@@ -169,6 +170,9 @@ void HttpServer::add_routes() {
     });
     s.Post("/api/search", [this](const httplib::Request& req, httplib::Response& res) {
         answer(res, [&] { send_json(res, api_.search(req.body)); });
+    });
+    s.Post("/api/sequence", [this](const httplib::Request& req, httplib::Response& res) {
+        answer(res, [&] { send_json(res, api_.sequence(req.body)); });
     });
     s.Get(R"(/api/clips/([0-9]+))", [this](const httplib::Request& req, httplib::Response& res) {
         answer(res, [&] { send_json(res, api_.clip(req.matches[1], req.params)); });

@@ -335,6 +335,67 @@ TEST_F(ServeTest, BadSearchesGetAStatusAndAMessage) {
     EXPECT_EQ(search({{"sketch", json::parse(sketch)}})->status, 200);
 }
 
+// Arms out, then up: sketch_sequence's rows with each pose drawn.
+TEST_F(ServeTest, SequenceAnswersWhatSketchSequenceAnswers) {
+    SqlConnection sql(*db_, true);
+    json arms_up = json::parse(t_pose());
+    for (const char* side : {"right", "left"}) {
+        const double x = std::string(side) == "right" ? -1.0 : 1.0;
+        const auto shoulder = arms_up.at(std::string(side) + "_shoulder");
+        arms_up[std::string(side) + "_elbow"] = {shoulder[0].get<double>() + 0.1 * x, shoulder[1].get<double>() + 1.0};
+        arms_up[std::string(side) + "_wrist"] = {shoulder[0].get<double>() + 0.2 * x, shoulder[1].get<double>() + 2.0};
+    }
+    const json sketches = json::array({json::parse(t_pose()), arms_up});
+    const auto r = client().Post("/api/sequence",
+                                 json({{"sketches", sketches}, {"options", {{"max_gap_s", 1.5}}}, {"count", 4}}).dump(),
+                                 "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json answer = json::parse(r->body);
+    const auto rows = sql.rows(
+        "SELECT s.rank, c.name, s.start_frame, s.end_frame, s.frames, s.score, s.matched_parts FROM "
+        "sketch_sequence(?, '{\"max_gap_s\": 1.5, \"limit\": 4}') AS s JOIN clips AS c USING (clip_id) ORDER BY s.rank",
+        {sketches.dump()});
+    const json& results = answer.at("results");
+    ASSERT_FALSE(rows.empty());
+    ASSERT_EQ(results.size(), rows.size());
+    EXPECT_EQ(results[0].at("clip").get<std::string>(), "arms_raised");
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const json& got = results[i];
+        EXPECT_EQ(std::to_string(got.at("rank").get<long>()), *rows[i][0]);
+        EXPECT_EQ(got.at("clip").get<std::string>(), *rows[i][1]);
+        EXPECT_EQ(std::to_string(got.at("start_frame").get<long>()), *rows[i][2]);
+        EXPECT_EQ(std::to_string(got.at("end_frame").get<long>()), *rows[i][3]);
+        EXPECT_EQ(got.at("frames"), json::parse(*rows[i][4]));
+        EXPECT_NEAR(got.at("score").get<double>(), std::stod(*rows[i][5]), 1e-9);
+        EXPECT_EQ(std::to_string(got.at("matched_parts").get<long>()), *rows[i][6]);
+        ASSERT_EQ(got.at("poses").size(), 2u);
+        for (std::size_t p = 0; p < 2; ++p)
+            EXPECT_EQ(got.at("poses")[p],
+                      json::parse(sql.value("SELECT pose_sketch(?, ?)", {std::to_string(got.at("clip_id").get<long>()),
+                                                                        std::to_string(got.at("frames")[p].get<long>())})));
+    }
+    EXPECT_EQ(answer.at("options"), json({{"max_gap_s", 1.5}}));
+    // Mistakes are a 400 with sketch_sequence's own words.
+    const std::vector<BadRequest> cases = {
+        {"one drawing", json({{"sketches", json::array({arms_up})}}).dump(), 400,
+         "sketches must be a JSON array of 2 to 8 drawings, got an array of 1"},
+        {"bad second drawing", json({{"sketches", json::array({arms_up, {{"hed", {0, 1}}}})}}).dump(), 400,
+         "drawing 2 of 2: unknown joint name 'hed'"},
+        {"an object", json({{"sketches", arms_up}}).dump(), 400, "sketches must be a JSON array of 2 to 8 drawings"},
+        {"no sketches", R"({"sketch": {}})", 400, "unknown field 'sketch'; the fields are sketches, options"},
+        {"bad gap", json({{"sketches", sketches}, {"options", {{"max_gap_s", -1}}}}).dump(), 400,
+         "'max_gap_s' must be a number of seconds in [0, 60]"},
+    };
+    for (const BadRequest& c : cases) {
+        SCOPED_TRACE(c.what);
+        const auto bad = client().Post("/api/sequence", c.body, "application/json");
+        ASSERT_TRUE(bad);
+        EXPECT_EQ(bad->status, c.status) << bad->body;
+        EXPECT_NE(body_of(bad).value("error", "").find(c.message), std::string::npos) << bad->body;
+    }
+}
+
 TEST_F(ServeTest, GarbledBodiesAreRefusedWithoutHarm) {
     // Valid requests cut short or with bytes changed, and random bytes: each
     // answered 200 or 400 with a JSON message, never a failure of the server.
