@@ -8,6 +8,10 @@
 // shown over a newer one. Clicking a result plays its range with the frames
 // around it (GET /api/clips/ID/poses), shows the clip, and offers "search
 // like this" and the range as BVH.
+//
+// "Then…" adds the pose that follows (up to three): with two or more the
+// page asks POST /api/sequence, each result is one occurrence of the poses
+// in order, and playing it shows the whole occurrence.
 
 import { DRAGGABLE, Figure, PRESETS, label, side } from './figure.js';
 import { clear, el, escapeText, figureMarkup, overlayOnto, viewBoxOf } from './draw.js';
@@ -15,6 +19,7 @@ import { clear, el, escapeText, figureMarkup, overlayOnto, viewBoxOf } from './d
 const PAGE_SIZE = 12;
 const MIN_INTERVAL_MS = 16;   // between two searches: no more than a screen shows
 const KEY_STEP_DEG = 5;
+const MOST_STEPS = 3;
 const PART_LABELS = [
   ['right_arm', 'R arm', 'right'], ['left_arm', 'L arm', 'left'],
   ['right_leg', 'R leg', 'right'], ['left_leg', 'L leg', 'left'], ['torso', 'torso', 'centre'],
@@ -24,9 +29,11 @@ const $ = (id) => document.getElementById(id);
 
 const state = {
   figure: new Figure(),
+  steps: null,   // the motion's poses, state.figure among them; set below
+  current: 0,
   undo: [],
   offset: 0,
-  options: { rank: 'shape', tolerance: null, minFrames: 1 },
+  options: { rank: 'shape', tolerance: null, minFrames: 1, maxGap: 1 },
   selected: null,
   results: [],
 };
@@ -56,10 +63,13 @@ function pushUndo(figure = state.figure) {
 function setFigure(figure, { undoable = true } = {}) {
   if (undoable) pushUndo();
   state.figure = figure;
+  state.steps[state.current] = figure;
   changed();
 }
 
 function changed(inputAt = performance.now()) {
+  state.steps[state.current] = state.figure;
+  renderSteps();
   renderEditor();
   renderQuery();
   state.offset = 0;
@@ -197,6 +207,54 @@ function buildToolbar() {
   });
 }
 
+// ---- the motion: one pose, then the next ------------------------------------------
+
+const sequence = () => state.steps.length > 1;
+
+function renderSteps() {
+  const list = $('steps');
+  list.innerHTML = state.steps.map((f, i) => {
+    const figure = f.sketch();
+    return `<li>${i ? '<span class="then-arrow" aria-hidden="true">→</span>' : ''}` +
+      `<button type="button" class="step${i === state.current ? ' current' : ''}" data-step="${i}"` +
+      ` aria-pressed="${i === state.current}" aria-label="Pose ${i + 1}">` +
+      `<svg viewBox="${viewBoxOf([figure], 0.15, 0.8)}" aria-hidden="true">${figureMarkup(figure, { width: 3 })}</svg>` +
+      `${i + 1}</button></li>`;
+  }).join('');
+  $('then').disabled = state.steps.length >= MOST_STEPS;
+  $('drop-step').hidden = !sequence();
+  $('drawing-title').textContent = sequence() ? `Pose ${state.current + 1} of ${state.steps.length}` : 'Pose the figure';
+  $('results-title').textContent = sequence() ? 'Motions: these poses, in order' : 'Motions like it';
+}
+
+function selectStep(i) {
+  state.current = i;
+  state.figure = state.steps[i];
+  // Undo belongs to one pose.
+  state.undo = [];
+  $('undo').disabled = true;
+  changed();
+}
+
+function buildSteps() {
+  state.steps = [state.figure];
+  $('steps').addEventListener('click', (e) => {
+    const b = e.target.closest('.step');
+    if (b) selectStep(Number(b.dataset.step));
+  });
+  // The next pose starts as a copy of the one before it: change what moves.
+  $('then').addEventListener('click', () => {
+    if (state.steps.length >= MOST_STEPS) return;
+    state.steps.push(state.steps[state.steps.length - 1].clone());
+    selectStep(state.steps.length - 1);
+  });
+  $('drop-step').addEventListener('click', () => {
+    if (!sequence()) return;
+    state.steps.splice(state.current, 1);
+    selectStep(Math.min(state.current, state.steps.length - 1));
+  });
+}
+
 // ---- options and the query -------------------------------------------------------
 
 function defaultTolerance() {
@@ -210,6 +268,7 @@ function searchOptions() {
   if (state.options.tolerance !== null && state.options.tolerance !== defaultTolerance())
     o.tolerance_deg = state.options.tolerance;
   if (state.options.minFrames > 1) o.min_frames = state.options.minFrames;
+  if (sequence() && state.options.maxGap !== 1) o.max_gap_s = state.options.maxGap;
   return o;
 }
 
@@ -234,6 +293,12 @@ function buildOptions() {
     const n = Math.round(Number(e.target.value));
     state.options.minFrames = Number.isFinite(n) && n >= 1 ? Math.min(n, 100000) : 1;
     e.target.value = state.options.minFrames;
+    changed();
+  });
+  $('max-gap').addEventListener('change', (e) => {
+    const s = Number(e.target.value);
+    state.options.maxGap = Number.isFinite(s) && s > 0 ? Math.min(s, 60) : 1;
+    e.target.value = state.options.maxGap;
     changed();
   });
   show();
@@ -264,10 +329,22 @@ function sketchText(sketch) {
 }
 
 function renderQuery() {
-  const json = sketchText(state.figure.sketch());
-  $('json-text').textContent = json;
   const options = searchOptions();
   const quoted = (text) => `'${text.replace(/'/g, "''")}'`;
+  if (sequence()) {
+    const json = '[' + state.steps.map((f) => sketchText(f.sketch())).join(',\n ') + ']';
+    $('json-text').textContent = json;
+    const args = Object.keys(options).length ? `${quoted(json)},\n  ${quoted(JSON.stringify(options))}` : quoted(json);
+    $('sql-text').textContent =
+      '.load build/posesketch\n' +
+      'SELECT s.rank, c.name, s.start_frame, s.end_frame, s.frames, s.score\n' +
+      `FROM sketch_sequence(${args}) AS s\n` +
+      'JOIN clips AS c USING (clip_id)\n' +
+      `ORDER BY s.rank LIMIT ${PAGE_SIZE};`;
+    return;
+  }
+  const json = sketchText(state.figure.sketch());
+  $('json-text').textContent = json;
   const args = Object.keys(options).length ? `${quoted(json)},\n                   ${quoted(JSON.stringify(options))}` : quoted(json);
   $('sql-text').textContent =
     '.load build/posesketch\n' +
@@ -298,10 +375,11 @@ async function pump() {
   inFlight = true;
   lastSent = performance.now();
   const seq = ++sent;
-  const drawing = state.figure.sketch();
-  const body = { sketch: drawing, options: searchOptions(), offset: state.offset, count: PAGE_SIZE };
+  const many = sequence();
+  const drawing = many ? state.steps.map((f) => f.sketch()) : state.figure.sketch();
+  const body = { [many ? 'sketches' : 'sketch']: drawing, options: searchOptions(), offset: state.offset, count: PAGE_SIZE };
   try {
-    const response = await fetch('/api/search', {
+    const response = await fetch(many ? '/api/sequence' : '/api/search', {
       method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body),
     });
     const data = await response.json();
@@ -346,6 +424,23 @@ function partChips(result) {
   return out + `<span class="of">${result.parts.length} of ${PART_LABELS.length}</span></span>`;
 }
 
+// A sequence: each pose with its drawing laid over it, in order.
+function sequenceCard(r, drawings) {
+  const selected = state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame;
+  const thumbs = r.frames.map((frame, i) => thumbnail(
+    { clip: r.clip, best_frame: frame, pose: r.poses[i], depth: r.depths[i] }, drawings[i])).join('');
+  const score = r.score === null ? '–' : `${fmt(r.score)}°`;
+  return `<li><button type="button" class="card${selected ? ' selected' : ''}" data-rank="${r.rank}">` +
+    `<span class="thumbs">${thumbs}</span>` +
+    '<span class="meta">' +
+    `<span class="rank">#${r.rank}</span><span class="clip" title="${escapeText(r.clip)}">${escapeText(r.clip)}</span>` +
+    `<span class="frames">frames ${r.frames.join(' → ')}</span>` +
+    `<span class="numbers" title="duration of the occurrence · mean angle between the drawings and their poses">` +
+    `${fmt(r.duration_s, 2)} s · ${score}</span>` +
+    `<span class="parts"><span class="of">${r.matched_parts} parts matched over ${r.frames.length} poses</span></span>` +
+    '</span></button></li>';
+}
+
 function card(r, drawing) {
   const selected = state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame;
   const frames = r.start_frame === r.end_frame ? `frame ${r.start_frame}` : `frames ${r.start_frame}–${r.end_frame}`;
@@ -364,12 +459,14 @@ function card(r, drawing) {
 function renderResults(data, drawing, times) {
   state.results = data.results;
   const list = $('results');
-  list.innerHTML = data.results.map((r) => card(r, drawing)).join('');
+  const many = Array.isArray(drawing);
+  list.innerHTML = data.results.map((r) => (many ? sequenceCard(r, drawing) : card(r, drawing))).join('');
   const from = data.offset + 1, to = data.offset + data.results.length;
   const page = Math.floor(data.offset / PAGE_SIZE) + 1;
   showStatus(data.results.length
     ? `${from}–${to}${data.more ? '' : ' (all)'} · ${fmt(data.took_ms, 1)} ms on the server`
-    : 'No motion matches this drawing: try a wider tolerance, or fewer minimum frames.');
+    : many ? 'No clip holds these poses in this order: try a longer time to the next pose, or a wider tolerance.'
+      : 'No motion matches this drawing: try a wider tolerance, or fewer minimum frames.');
   $('page').textContent = `Page ${page}`;
   $('prev').disabled = data.offset === 0;
   $('next').disabled = !data.more;
@@ -408,6 +505,7 @@ function buildPager() {
 // ---- a result, played ------------------------------------------------------------
 
 const player = { poses: null, index: 0, playing: true, last: 0, raf: 0, result: null };
+window.posesketch.player = player;
 
 async function getJson(url) {
   const response = await fetch(url);
@@ -415,6 +513,9 @@ async function getJson(url) {
   if (!response.ok) throw new Error(data.error || `${response.status}`);
   return data;
 }
+
+// The frames a result marks: a sequence's poses, or a single result's closest frame.
+const markedFrames = (result) => result.frames || [result.best_frame];
 
 async function openDetail(result) {
   state.selected = result;
@@ -434,7 +535,7 @@ async function openDetail(result) {
     const span = result.end_frame - result.start_frame + 1 + 2 * around;
     const step = Math.max(1, Math.ceil(span / 1500));
     const poses = await getJson(`/api/clips/${result.clip_id}/poses?first=${result.start_frame}` +
-      `&last=${result.end_frame}&around=${around}&step=${step}&camera=${result.best_frame}`);
+      `&last=${result.end_frame}&around=${around}&step=${step}&camera=${markedFrames(result)[0]}`);
     if (player.result !== result) return;
     renderFacts(clip, result);
     startPlayer(poses, result);
@@ -466,9 +567,15 @@ function renderFacts(clip, result) {
     dd.textContent = value;
     facts.append(dt, dd);
   };
-  add('Found', `frames ${result.start_frame}–${result.end_frame} (${fmt(result.start_s, 2)}–${fmt(result.start_s + result.duration_s, 2)} s), closest at ${result.best_frame}`);
-  add('Matched', result.parts.length === PART_LABELS.length ? 'the whole body'
-    : result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
+  const span = `frames ${result.start_frame}–${result.end_frame} (${fmt(result.start_s, 2)}–${fmt(result.start_s + result.duration_s, 2)} s)`;
+  if (result.frames) {
+    add('Found', `${span}, the poses at ${result.frames.join(', ')}`);
+    add('Matched', `${result.matched_parts} parts over ${result.frames.length} poses`);
+  } else {
+    add('Found', `${span}, closest at ${result.best_frame}`);
+    add('Matched', result.parts.length === PART_LABELS.length ? 'the whole body'
+      : result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
+  }
   add('Score', result.score === null ? '–' : `${fmt(result.score)}° from the drawing`);
   add('Clip', `${clip.frame_count.toLocaleString('en')} frames at ${fmt(clip.fps, 0)} fps, ${fmt(clip.duration_s, 1)} s`);
   add('Skeleton', `${clip.skeleton.joints} joints, ${clip.skeleton.up_axis.toUpperCase()} up`);
@@ -501,7 +608,18 @@ function startPlayer(data, result) {
   const found = $('timeline').querySelector('.found');
   found.style.left = `${(100 * (data.range.first - data.first)) / total}%`;
   found.style.width = `${(100 * (data.range.last - data.range.first + 1)) / total}%`;
-  $('timeline').querySelector('.best').style.left = `${(100 * (result.best_frame - data.first + 0.5)) / total}%`;
+  // One marker per pose of a sequence, one for a single result's closest frame.
+  const timeline = $('timeline');
+  for (const extra of timeline.querySelectorAll('.best.pose')) extra.remove();
+  markedFrames(result).forEach((frame, i) => {
+    let mark = timeline.querySelector('.best');
+    if (i > 0) {
+      mark = document.createElement('span');
+      mark.className = 'best pose';
+      timeline.insertBefore(mark, timeline.querySelector('.cursor'));
+    }
+    mark.style.left = `${(100 * (frame - data.first + 0.5)) / total}%`;
+  });
   $('play').textContent = '❚❚';
   $('play').setAttribute('aria-label', 'Pause');
   drawPlayerFrame();
@@ -530,7 +648,9 @@ function drawPlayerFrame() {
   svg.innerHTML = `<line x1="${box.x}" y1="${-player.floor}" x2="${box.x + box.width}" y2="${-player.floor}" class="ground"/>` +
     figureMarkup(f.joints, { width: 5, depth: f.depth, cls: inside ? 'found' : 'context' });
   $('scrub').value = String(player.index);
-  $('frame-label').textContent = `frame ${frame}${frame === player.result.best_frame ? ' · closest' : ''}${inside ? '' : ' · around'}`;
+  const marked = markedFrames(player.result).indexOf(frame);
+  const mark = marked < 0 ? '' : player.result.frames ? ` · pose ${marked + 1}` : ' · closest';
+  $('frame-label').textContent = `frame ${frame}${mark}${inside ? '' : ' · around'}`;
   $('player').dataset.frame = String(frame);
   const total = data.last - data.first + 1;
   $('timeline').querySelector('.cursor').style.left = `${(100 * (frame - data.first + 0.5)) / total}%`;
@@ -554,6 +674,12 @@ function buildPlayer() {
   $('close-detail').addEventListener('click', closeDetail);
   $('like-this').addEventListener('click', () => {
     if (!state.selected) return;
+    if (state.selected.poses) {
+      // Every pose of the occurrence, as the motion's drawings.
+      state.steps = state.selected.poses.map((joints) => Figure.fromJoints(joints));
+      selectStep(0);
+      return;
+    }
     setFigure(Figure.fromJoints(state.selected.pose));
   });
 }
@@ -563,6 +689,7 @@ function buildPlayer() {
 async function start() {
   // On a phone the results come right below the figure: the options fold away.
   if (window.matchMedia('(max-width: 760px)').matches) document.querySelector('details.options').open = false;
+  buildSteps();
   buildToolbar();
   buildOptions();
   buildPager();

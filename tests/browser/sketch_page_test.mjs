@@ -269,6 +269,41 @@ async function main() {
     await page.keyboard.press('Escape');
     check(await page.isHidden('#detail'), 'Escape closes the clip');
 
+    // ---- a motion: arms out, then arms up ----
+    await page.click('button[data-preset="t_pose"]');
+    await settled(page);
+    await page.click('#then');
+    check((await page.locator('#steps .step').count()) === 2 && (await page.textContent('#drawing-title')) === 'Pose 2 of 2',
+      "'Then…' adds a second pose to draw");
+    await page.click('button[data-preset="arms_up"]');
+    await page.waitForFunction(() => window.posesketch.state.results.length > 0 && window.posesketch.state.results[0].frames);
+    await page.waitForTimeout(150);
+    const motion = await page.evaluate(() => window.posesketch.state.results[0]);
+    check(motion.clip === 'arms_raised' && motion.frames.length === 2 && motion.frames[0] < motion.frames[1],
+      'two poses find the clip that lifts its arms, in order', `${motion.clip} frames ${motion.frames}`);
+    check((await page.textContent('#sql-text')).includes('FROM sketch_sequence('), 'the SQL shows sketch_sequence');
+    const thumbs = await page.evaluate(() => document.querySelectorAll('#results .card')[0].querySelectorAll('.thumb').length);
+    check(thumbs === 2, 'a sequence card shows each pose', `${thumbs}`);
+    await page.click('#results .card >> nth=0');
+    await page.waitForFunction(() => window.posesketch.player.poses &&
+      window.posesketch.player.poses.data.range.first === window.posesketch.state.selected.start_frame);
+    const range = await page.evaluate(() => window.posesketch.player.poses.data.range);
+    check(range.first === motion.start_frame && range.last === motion.end_frame,
+      'playback holds the whole occurrence, from the first pose to the last', `${range.first}-${range.last}`);
+    const marks = await page.evaluate(() => document.querySelectorAll('#timeline .best').length);
+    check(marks === 2, 'the timeline marks each pose', `${marks}`);
+    const seen = new Set();
+    for (let i = 0; i < 30; i++) {
+      seen.add(Number(await page.getAttribute('#player', 'data-frame')));
+      await page.waitForTimeout(50);
+    }
+    check([...seen].some((f) => f > motion.frames[0]) && seen.size > 5, 'the occurrence plays', `${seen.size} frames`);
+    await page.screenshot({ path: path.join(args.artifacts, 'page-sequence.png') });
+    await page.keyboard.press('Escape');
+    await page.click('#drop-step');
+    await page.waitForFunction(() => window.posesketch.state.results.length > 0 && !window.posesketch.state.results[0].frames);
+    check((await page.locator('#steps .step').count()) === 1, "'Remove pose' goes back to one drawing");
+
     // ---- keyboard, presets, mirror, options, the query ----
     await page.click('button[data-preset="standing"]');
     await settled(page);
