@@ -7,6 +7,7 @@ add_library(posesketch_quality STATIC
     cell_boundary.cpp
     corpus.cpp
     query_set.cpp
+    sequence_levels.cpp
     nearest_neighbour_scan.cpp
     core_search_backend.cpp
     sql_search_backend.cpp)

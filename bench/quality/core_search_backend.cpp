@@ -2,9 +2,12 @@
 // FrameSource made from what process_clip produced, clip id = corpus index.
 #include <algorithm>
 #include <map>
+#include <memory>
 #include <utility>
 
+#include "index/segment_index.h"
 #include "query/search.h"
+#include "query/sequence.h"
 #include "search_backend.h"
 
 namespace posesketch::quality {
@@ -41,6 +44,25 @@ public:
         return out;
     }
 
+    // Over every segment in memory, as sketch_sequence searches; built on first use.
+    std::vector<SequenceMatch> sequence(const std::vector<DrawnQuery>& drawings,
+                                        const std::string& options_json) override {
+        if (!index_) {
+            index_ = std::make_unique<SegmentIndex>();
+            for (int c = 0; c < static_cast<int>(corpus_.clips.size()); ++c)
+                for (const auto& s : corpus_.clips[c].segments)
+                    index_->add(s.part, s.key, c, s.start_frame, s.end_frame,
+                                s.directions.empty() ? nullptr : s.directions.data());
+            index_->finish();
+        }
+        std::vector<Sketch> sketches;
+        for (const auto& d : drawings) sketches.push_back(d.sketch);
+        std::vector<SequenceMatch> out;
+        for (const auto& r : search_sequence(sketches, parse_sequence_options(options_json), config_, *index_, *this))
+            out.push_back({static_cast<int>(r.clip_id), r.start_frame, r.end_frame, r.frames});
+        return out;
+    }
+
     const IndexConfig& index_config() const override { return config_; }
     std::string description() const override { return "core search in process (corpus in memory)"; }
 
@@ -65,6 +87,7 @@ private:
     const Corpus& corpus_;
     IndexConfig config_;
     std::map<std::pair<Part, PartKey>, std::vector<ClipInterval>> by_key_;
+    std::unique_ptr<SegmentIndex> index_;
 };
 
 }  // namespace

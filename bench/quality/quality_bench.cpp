@@ -44,6 +44,7 @@
 #include "query/closest_frame.h"
 #include "query_set.h"
 #include "search_backend.h"
+#include "sequence_levels.h"
 
 namespace {
 
@@ -656,7 +657,10 @@ int run(const Args& args) {
         std::cerr << levels[l].name << ": " << num(seconds_since(level_started), "%.1f") << " s\n";
     }
 
-    const std::string tables = render(args, corpus, config, levels, tally, sampled);
+    const auto sequences_started = Clock::now();
+    const std::string tables = render(args, corpus, config, levels, tally, sampled) +
+                               sequence_levels_section(corpus, *backends[0], sampled.sources, n, args.seed);
+    std::cerr << "sequences: " << num(seconds_since(sequences_started), "%.1f") << " s\n";
     std::cout << tables;
     if (!args.doc.empty()) write_doc(args.doc, tables);
     std::cerr << "thread-seconds: paper " << num(spent[kTimePaper], "%.1f") << ", shape "

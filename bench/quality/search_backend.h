@@ -15,6 +15,14 @@
 
 namespace posesketch::quality {
 
+// One result of a sequence search, with the corpus clip index.
+struct SequenceMatch {
+    int clip = -1;
+    long start_frame = 0;
+    long end_frame = 0;
+    std::vector<long> frames;  // each drawing's best frame
+};
+
 class SearchBackend {
 public:
     virtual ~SearchBackend() = default;
@@ -22,6 +30,9 @@ public:
     // best_frame_distance_deg is left for the caller. Throws on any error.
     virtual std::vector<RankedResult> search(const DrawnQuery& query,
                                              const std::string& options_json) = 0;
+    // sketch_sequence of the drawings, options_json as it takes them.
+    virtual std::vector<SequenceMatch> sequence(const std::vector<DrawnQuery>& drawings,
+                                                const std::string& options_json) = 0;
     // The index settings searched.
     virtual const IndexConfig& index_config() const = 0;
     virtual std::string description() const = 0;

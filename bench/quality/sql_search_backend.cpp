@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include <nlohmann/json.hpp>
+
 #include "search_backend.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error_message,
@@ -64,9 +66,14 @@ public:
         search_ = prepare(
             "SELECT clip_id, start_frame, end_frame, matched_parts, best_frame "
             "FROM sketch_search(?1, ?2) ORDER BY rank");
+        sequence_ = prepare(
+            "SELECT clip_id, start_frame, end_frame, frames FROM sketch_sequence(?1, ?2) ORDER BY rank");
     }
 
-    ~SqlBackend() override { sqlite3_finalize(search_); }
+    ~SqlBackend() override {
+        sqlite3_finalize(search_);
+        sqlite3_finalize(sequence_);
+    }
 
     std::vector<RankedResult> search(const DrawnQuery& query, const std::string& options_json) override {
         sqlite3_reset(search_);
@@ -89,6 +96,31 @@ public:
         return out;
     }
 
+    std::vector<SequenceMatch> sequence(const std::vector<DrawnQuery>& drawings,
+                                        const std::string& options_json) override {
+        std::string sketches = "[";
+        for (std::size_t i = 0; i < drawings.size(); ++i) sketches += (i ? "," : "") + drawings[i].joints_json;
+        sketches += "]";
+        sqlite3_reset(sequence_);
+        sqlite3_bind_text(sequence_, 1, sketches.c_str(), -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(sequence_, 2, options_json.c_str(), -1, SQLITE_TRANSIENT);
+        std::vector<SequenceMatch> out;
+        int rc;
+        while ((rc = sqlite3_step(sequence_)) == SQLITE_ROW) {
+            SequenceMatch m;
+            const auto it = corpus_index_.find(sqlite3_column_int64(sequence_, 0));
+            if (it == corpus_index_.end()) fail("sketch_sequence returned an unknown clip_id");
+            m.clip = it->second;
+            m.start_frame = static_cast<long>(sqlite3_column_int64(sequence_, 1));
+            m.end_frame = static_cast<long>(sqlite3_column_int64(sequence_, 2));
+            for (const auto& f : nlohmann::json::parse(reinterpret_cast<const char*>(sqlite3_column_text(sequence_, 3))))
+                m.frames.push_back(f.get<long>());
+            out.push_back(std::move(m));
+        }
+        if (rc != SQLITE_DONE) fail("sketch_sequence");
+        return out;
+    }
+
     const IndexConfig& index_config() const override { return config_; }
     std::string description() const override { return "sketch_search on " + path_; }
 
@@ -108,6 +140,7 @@ private:
     // close_v2 waits for statements still open, in whatever order they go.
     std::unique_ptr<sqlite3, int (*)(sqlite3*)> connection_{nullptr, sqlite3_close_v2};
     sqlite3_stmt* search_ = nullptr;
+    sqlite3_stmt* sequence_ = nullptr;
     IndexConfig config_;
     std::unordered_map<sqlite3_int64, int> corpus_index_;
 };
