@@ -31,6 +31,12 @@ std::vector<Sketch> parse_sketches_json(const std::string& json_text, const Sket
 // every pose has its best frame and score, in either ranking); frame times
 // come from `frames`. Throws std::invalid_argument for bad options or a bad
 // drawing ("drawing 2 of 3: ..."), InconsistentIndex as search() does.
+//
+// A clip_id filter (sketch_search's = and IN) belongs in each drawing's
+// search, so that pose_limit counts only allowed clips: once search() takes
+// an allowed-clips set, it is passed to every call below. The same set made
+// from the first drawing's candidates would also let the later drawings
+// search only the clips where a sequence can still start.
 std::vector<SequenceResult> search_sequence(const std::vector<Sketch>& sketches, const SequenceOptions& options,
                                             const IndexConfig& config, const SegmentIndex& index,
                                             FrameSource& frames);
