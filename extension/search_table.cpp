@@ -2,6 +2,7 @@
 #include "search_table.h"
 
 #include <cmath>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -86,6 +87,34 @@ int best_index_of_arguments(sqlite3_vtab* vtab, sqlite3_index_info* info, const 
     if (info->nOrderBy == 1 && info->aOrderBy[0].iColumn == arguments.rank_column && !info->aOrderBy[0].desc)
         info->orderByConsumed = 1;
     return SQLITE_OK;
+}
+
+int connect_search_table(sqlite3* db, const char* declaration, const char* name, sqlite3_vtab** out, char** error) {
+    int rc = sqlite3_declare_vtab(db, declaration);
+    if (rc != SQLITE_OK) return rc;
+    sqlite3_vtab_config(db, SQLITE_VTAB_INNOCUOUS);
+    auto* table = new (std::nothrow) SearchTable{};
+    if (!table) return SQLITE_NOMEM;
+    table->state = new (std::nothrow) SearchTableState(db);
+    if (!table->state) {
+        delete table;
+        *error = sqlite3_mprintf("%s: out of memory", name);
+        return SQLITE_NOMEM;
+    }
+    *out = &table->base;
+    return SQLITE_OK;
+}
+
+int disconnect_search_table(sqlite3_vtab* vtab) {
+    auto* table = reinterpret_cast<SearchTable*>(vtab);
+    delete table->state;  // finalizes the cached statements
+    delete table;
+    return SQLITE_OK;
+}
+
+void result_argument(sqlite3_context* ctx, const std::optional<std::string>& text) {
+    if (text) sqlite3_result_text(ctx, text->c_str(), static_cast<int>(text->size()), SQLITE_TRANSIENT);
+    else sqlite3_result_null(ctx);
 }
 
 SqlFrames& SearchTableState::frames() {

@@ -1,4 +1,5 @@
 // What the two search tables (sketch_search, sketch_sequence) share: their
+// virtual-table plumbing (connect, cursors, rows walked in order), their
 // xBestIndex over two hidden argument columns, and what a connection keeps
 // between searches: the segments in memory (segment_index_cache.h), the
 // clips' details and the statements that read frame vectors, prepared once
@@ -6,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <new>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -82,5 +84,74 @@ private:
     std::optional<SqlFrames> frames_;
     std::uint64_t frames_generation_ = 0;
 };
+
+// SQLite sees only the leading C structs; the C++ state hangs off them.
+struct SearchTable {
+    sqlite3_vtab base;
+    SearchTableState* state;
+};
+
+template <class State>
+struct SearchCursor {
+    sqlite3_vtab_cursor base;
+    State* state;
+};
+
+inline SearchTableState& table_state(sqlite3_vtab* vtab) { return *reinterpret_cast<SearchTable*>(vtab)->state; }
+
+template <class State>
+State& cursor_state(sqlite3_vtab_cursor* cursor) {
+    return *reinterpret_cast<SearchCursor<State>*>(cursor)->state;
+}
+
+// xConnect: declares the table, marks it innocuous (it only reads the
+// posesketch tables: safe wherever SQL may appear) and gives it a
+// SearchTableState; xDisconnect frees it (and its statements).
+int connect_search_table(sqlite3* db, const char* declaration, const char* name, sqlite3_vtab** out, char** error);
+int disconnect_search_table(sqlite3_vtab* vtab);
+
+// xOpen, xClose, xNext, xEof and xRowid of a cursor whose State holds the
+// materialised `rows` and the one it is `at`.
+template <class State>
+int open_search_cursor(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
+    auto* cursor = new (std::nothrow) SearchCursor<State>{};
+    if (!cursor) return SQLITE_NOMEM;
+    cursor->state = new (std::nothrow) State;
+    if (!cursor->state) {
+        delete cursor;
+        return SQLITE_NOMEM;
+    }
+    *out = &cursor->base;
+    return SQLITE_OK;
+}
+
+template <class State>
+int close_search_cursor(sqlite3_vtab_cursor* base) {
+    auto* cursor = reinterpret_cast<SearchCursor<State>*>(base);
+    delete cursor->state;
+    delete cursor;
+    return SQLITE_OK;
+}
+
+template <class State>
+int next_search_row(sqlite3_vtab_cursor* base) {
+    ++cursor_state<State>(base).at;
+    return SQLITE_OK;
+}
+
+template <class State>
+int search_rows_done(sqlite3_vtab_cursor* base) {
+    const State& state = cursor_state<State>(base);
+    return state.at >= state.rows.size();
+}
+
+template <class State>
+int search_row_id(sqlite3_vtab_cursor* base, sqlite3_int64* out) {
+    *out = static_cast<sqlite3_int64>(cursor_state<State>(base).at) + 1;
+    return SQLITE_OK;
+}
+
+// An argument column's value: the text given, or NULL.
+void result_argument(sqlite3_context* ctx, const std::optional<std::string>& text);
 
 }  // namespace posesketch

@@ -65,67 +65,13 @@ struct CursorState {
     std::optional<DrawingCells> drawing;  // the sketch's, for scoring rows on demand
 };
 
-// SQLite sees only the leading C structs; the C++ state hangs off them.
-struct SearchTable {
-    sqlite3_vtab base;
-    SearchTableState* state;
-};
-
-struct SearchCursor {
-    sqlite3_vtab_cursor base;
-    CursorState* state;
-};
-
 constexpr const char* kName = "sketch_search";
-
-int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
-    int rc = sqlite3_declare_vtab(db, kDeclaration);
-    if (rc != SQLITE_OK) return rc;
-    // It only reads the posesketch tables: safe wherever SQL may appear.
-    sqlite3_vtab_config(db, SQLITE_VTAB_INNOCUOUS);
-    auto* table = new (std::nothrow) SearchTable{};
-    if (!table) return SQLITE_NOMEM;
-    table->state = new (std::nothrow) SearchTableState(db);
-    if (!table->state) {
-        delete table;
-        *error = sqlite3_mprintf("sketch_search: out of memory");
-        return SQLITE_NOMEM;
-    }
-    *out = &table->base;
-    return SQLITE_OK;
-}
-
-int search_disconnect(sqlite3_vtab* vtab) {
-    auto* table = reinterpret_cast<SearchTable*>(vtab);
-    delete table->state;  // finalizes the cached statements
-    delete table;
-    return SQLITE_OK;
-}
 
 int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     static const SearchArguments arguments{
         kJointsArgument, kOptionsArgument, kRank, kName,
         "the sketch argument is missing: call sketch_search(joints_json [, options_json])"};
     return best_index_of_arguments(vtab, info, arguments);
-}
-
-int search_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
-    auto* cursor = new (std::nothrow) SearchCursor{};
-    if (!cursor) return SQLITE_NOMEM;
-    cursor->state = new (std::nothrow) CursorState;
-    if (!cursor->state) {
-        delete cursor;
-        return SQLITE_NOMEM;
-    }
-    *out = &cursor->base;
-    return SQLITE_OK;
-}
-
-int search_close(sqlite3_vtab_cursor* base) {
-    auto* cursor = reinterpret_cast<SearchCursor*>(base);
-    delete cursor->state;
-    delete cursor;
-    return SQLITE_OK;
 }
 
 // The paper ranking does not need the shape score, so a row is scored only
@@ -157,8 +103,7 @@ void score_row(SearchTableState& table, const DrawingCells& drawing, ResultRow& 
 }
 
 int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc, sqlite3_value** argv) {
-    auto* cursor = reinterpret_cast<SearchCursor*>(base);
-    CursorState& state = *cursor->state;
+    CursorState& state = cursor_state<CursorState>(base);
     state.rows.clear();
     state.at = 0;
     state.joints.reset();
@@ -174,44 +119,29 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
         return SQLITE_ERROR;
     }
 
-    auto* table = reinterpret_cast<SearchTable*>(base->pVtab);
+    SearchTableState& table = table_state(base->pVtab);
     return run_table_method(base->pVtab, kName, [&] {
         const SearchOptions options = parse_search_options(state.options.value_or(""));
         const Sketch sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
         state.drawing.emplace(sketch);
-        state.rows = run_search(*table->state, sketch, options);
+        state.rows = run_search(table, sketch, options);
     });
 }
 
-int search_next(sqlite3_vtab_cursor* base) {
-    ++reinterpret_cast<SearchCursor*>(base)->state->at;
-    return SQLITE_OK;
-}
-
-int search_eof(sqlite3_vtab_cursor* base) {
-    const CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
-    return state.at >= state.rows.size();
-}
-
-void result_text(sqlite3_context* ctx, const std::optional<std::string>& text) {
-    if (text) sqlite3_result_text(ctx, text->c_str(), static_cast<int>(text->size()), SQLITE_TRANSIENT);
-    else sqlite3_result_null(ctx);
-}
-
 int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
-    CursorState& state = *reinterpret_cast<SearchCursor*>(base)->state;
+    CursorState& state = cursor_state<CursorState>(base);
     if (column == kJointsArgument) {
-        result_text(ctx, state.joints);
+        result_argument(ctx, state.joints);
         return SQLITE_OK;
     }
     if (column == kOptionsArgument) {
-        result_text(ctx, state.options);
+        result_argument(ctx, state.options);
         return SQLITE_OK;
     }
     ResultRow& row = state.rows[state.at];
     if ((column == kScore || column == kBestFrame) && !row.scored) {
         try {
-            score_row(*reinterpret_cast<SearchTable*>(base->pVtab)->state, *state.drawing, row);
+            score_row(table_state(base->pVtab), *state.drawing, row);
         } catch (...) {
             std::string message;
             const int code = sqlite_code_of_current_exception(message);
@@ -243,9 +173,8 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
     return SQLITE_OK;
 }
 
-int search_rowid(sqlite3_vtab_cursor* base, sqlite3_int64* out) {
-    *out = static_cast<sqlite3_int64>(reinterpret_cast<SearchCursor*>(base)->state->at) + 1;
-    return SQLITE_OK;
+int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
+    return connect_search_table(db, kDeclaration, kName, out, error);
 }
 
 const sqlite3_module& search_module() {
@@ -255,15 +184,15 @@ const sqlite3_module& search_module() {
         m.xCreate = nullptr;  // eponymous only: no CREATE VIRTUAL TABLE
         m.xConnect = search_connect;
         m.xBestIndex = search_best_index;
-        m.xDisconnect = search_disconnect;
+        m.xDisconnect = disconnect_search_table;
         m.xDestroy = nullptr;
-        m.xOpen = search_open;
-        m.xClose = search_close;
+        m.xOpen = open_search_cursor<CursorState>;
+        m.xClose = close_search_cursor<CursorState>;
         m.xFilter = search_filter;
-        m.xNext = search_next;
-        m.xEof = search_eof;
+        m.xNext = next_search_row<CursorState>;
+        m.xEof = search_rows_done<CursorState>;
         m.xColumn = search_column;
-        m.xRowid = search_rowid;
+        m.xRowid = search_row_id<CursorState>;
         return m;
     }();
     return module;

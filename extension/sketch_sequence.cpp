@@ -41,41 +41,6 @@ struct CursorState {
     std::optional<std::string> sketches, options;  // the arguments, for the hidden columns
 };
 
-// SQLite sees only the leading C structs; the C++ state hangs off them.
-struct SequenceTable {
-    sqlite3_vtab base;
-    SearchTableState* state;
-};
-
-struct SequenceCursor {
-    sqlite3_vtab_cursor base;
-    CursorState* state;
-};
-
-int sequence_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
-    int rc = sqlite3_declare_vtab(db, kDeclaration);
-    if (rc != SQLITE_OK) return rc;
-    // It only reads the posesketch tables: safe wherever SQL may appear.
-    sqlite3_vtab_config(db, SQLITE_VTAB_INNOCUOUS);
-    auto* table = new (std::nothrow) SequenceTable{};
-    if (!table) return SQLITE_NOMEM;
-    table->state = new (std::nothrow) SearchTableState(db);
-    if (!table->state) {
-        delete table;
-        *error = sqlite3_mprintf("sketch_sequence: out of memory");
-        return SQLITE_NOMEM;
-    }
-    *out = &table->base;
-    return SQLITE_OK;
-}
-
-int sequence_disconnect(sqlite3_vtab* vtab) {
-    auto* table = reinterpret_cast<SequenceTable*>(vtab);
-    delete table->state;  // finalizes the cached statements
-    delete table;
-    return SQLITE_OK;
-}
-
 int sequence_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     // The seam for a clip_id filter (= and IN), as sketch_search takes it:
     // here, before the limit, once the allowed-clips piece is shared.
@@ -85,28 +50,8 @@ int sequence_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     return best_index_of_arguments(vtab, info, arguments);
 }
 
-int sequence_open(sqlite3_vtab*, sqlite3_vtab_cursor** out) {
-    auto* cursor = new (std::nothrow) SequenceCursor{};
-    if (!cursor) return SQLITE_NOMEM;
-    cursor->state = new (std::nothrow) CursorState;
-    if (!cursor->state) {
-        delete cursor;
-        return SQLITE_NOMEM;
-    }
-    *out = &cursor->base;
-    return SQLITE_OK;
-}
-
-int sequence_close(sqlite3_vtab_cursor* base) {
-    auto* cursor = reinterpret_cast<SequenceCursor*>(base);
-    delete cursor->state;
-    delete cursor;
-    return SQLITE_OK;
-}
-
 int sequence_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc, sqlite3_value** argv) {
-    auto* cursor = reinterpret_cast<SequenceCursor*>(base);
-    CursorState& state = *cursor->state;
+    CursorState& state = cursor_state<CursorState>(base);
     state.rows.clear();
     state.at = 0;
     state.sketches.reset();
@@ -118,30 +63,14 @@ int sequence_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int arg
         set_table_error(base->pVtab, kName, "the sketches are NULL; pass a JSON array of 2 to 8 drawings");
         return SQLITE_ERROR;
     }
-    auto* table = reinterpret_cast<SequenceTable*>(base->pVtab);
+    SearchTableState& connection = table_state(base->pVtab);
     return run_table_method(base->pVtab, kName, [&] {
         const SequenceOptions options = parse_sequence_options(state.options.value_or(""));
         const auto sketches = parse_sketches_json(*state.sketches, SketchParseOptions{options.search.canvas_coordinates});
-        SearchTableState& connection = *table->state;
         AcquiredIndex acquired(connection.index());
         state.rows = search_sequence(sketches, options, connection.index().config(), connection.index().index(),
                                      connection.frames());
     });
-}
-
-int sequence_next(sqlite3_vtab_cursor* base) {
-    ++reinterpret_cast<SequenceCursor*>(base)->state->at;
-    return SQLITE_OK;
-}
-
-int sequence_eof(sqlite3_vtab_cursor* base) {
-    const CursorState& state = *reinterpret_cast<SequenceCursor*>(base)->state;
-    return state.at >= state.rows.size();
-}
-
-void result_text(sqlite3_context* ctx, const std::optional<std::string>& text) {
-    if (text) sqlite3_result_text(ctx, text->c_str(), static_cast<int>(text->size()), SQLITE_TRANSIENT);
-    else sqlite3_result_null(ctx);
 }
 
 std::string frames_json(const std::vector<long>& frames) {
@@ -151,13 +80,13 @@ std::string frames_json(const std::vector<long>& frames) {
 }
 
 int sequence_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
-    const CursorState& state = *reinterpret_cast<SequenceCursor*>(base)->state;
+    const CursorState& state = cursor_state<CursorState>(base);
     if (column == kSketchesArgument) {
-        result_text(ctx, state.sketches);
+        result_argument(ctx, state.sketches);
         return SQLITE_OK;
     }
     if (column == kOptionsArgument) {
-        result_text(ctx, state.options);
+        result_argument(ctx, state.options);
         return SQLITE_OK;
     }
     const SequenceResult& r = state.rows[state.at];
@@ -178,9 +107,8 @@ int sequence_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column)
     return SQLITE_OK;
 }
 
-int sequence_rowid(sqlite3_vtab_cursor* base, sqlite3_int64* out) {
-    *out = static_cast<sqlite3_int64>(reinterpret_cast<SequenceCursor*>(base)->state->at) + 1;
-    return SQLITE_OK;
+int sequence_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
+    return connect_search_table(db, kDeclaration, kName, out, error);
 }
 
 const sqlite3_module& sequence_module() {
@@ -190,14 +118,14 @@ const sqlite3_module& sequence_module() {
         m.xCreate = nullptr;  // eponymous only: no CREATE VIRTUAL TABLE
         m.xConnect = sequence_connect;
         m.xBestIndex = sequence_best_index;
-        m.xDisconnect = sequence_disconnect;
-        m.xOpen = sequence_open;
-        m.xClose = sequence_close;
+        m.xDisconnect = disconnect_search_table;
+        m.xOpen = open_search_cursor<CursorState>;
+        m.xClose = close_search_cursor<CursorState>;
         m.xFilter = sequence_filter;
-        m.xNext = sequence_next;
-        m.xEof = sequence_eof;
+        m.xNext = next_search_row<CursorState>;
+        m.xEof = search_rows_done<CursorState>;
         m.xColumn = sequence_column;
-        m.xRowid = sequence_rowid;
+        m.xRowid = search_row_id<CursorState>;
         return m;
     }();
     return module;

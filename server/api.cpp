@@ -256,7 +256,20 @@ PageRequest page_request(const std::string& body, bool sequence) {
     return page;
 }
 
-json page_answer(const PageRequest& page, json results, bool more, std::chrono::steady_clock::time_point started) {
+// The answer to a page: the statement's rows (ranks after the offset), each
+// made by `row`; the one row beyond the count only tells that another page follows.
+template <typename Row>
+json page_answer(const PageRequest& page, Statement& rows, Row&& row, std::chrono::steady_clock::time_point started) {
+    json results = json::array();
+    bool more = false;
+    while (rows.step()) {
+        if (static_cast<long>(results.size()) == page.count) {
+            more = true;
+            rows.reset();
+            break;
+        }
+        results.push_back(row());
+    }
     json out;
     out["offset"] = page.offset;
     out["count"] = page.count;
@@ -291,14 +304,7 @@ json Api::search(const std::string& body) {
                    "FROM sketch_search(?1, ?2) AS s JOIN clips AS c USING (clip_id) WHERE s.rank > ?3 ORDER BY s.rank");
     rows.bind_text(1, page.drawing_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(page.offset));
     PoseDrawer drawer(db, lease.clips());
-    json results = json::array();
-    bool more = false;
-    while (rows.step()) {
-        if (static_cast<long>(results.size()) == page.count) {
-            more = true;
-            rows.reset();
-            break;
-        }
+    return page_answer(page, rows, [&] {
         json r;
         r["rank"] = rows.column_int64(0);
         r["clip_id"] = rows.column_int64(1);
@@ -316,9 +322,8 @@ json Api::search(const std::string& body) {
         const DrawnPose pose = drawer.draw(r["clip_id"].get<std::int64_t>(), r["best_frame"].get<long>());
         r["pose"] = pose.joints;
         r["depth"] = pose.depth;
-        results.push_back(std::move(r));
-    }
-    return page_answer(page, std::move(results), more, started);
+        return r;
+    }, started);
 }
 
 json Api::sequence(const std::string& body) {
@@ -340,14 +345,7 @@ json Api::sequence(const std::string& body) {
                    "FROM sketch_sequence(?1, ?2) AS s JOIN clips AS c USING (clip_id) WHERE s.rank > ?3 ORDER BY s.rank");
     rows.bind_text(1, page.drawing_text).bind_text(2, options_text).bind(3, static_cast<std::int64_t>(page.offset));
     PoseDrawer drawer(db, lease.clips());
-    json results = json::array();
-    bool more = false;
-    while (rows.step()) {
-        if (static_cast<long>(results.size()) == page.count) {
-            more = true;
-            rows.reset();
-            break;
-        }
+    return page_answer(page, rows, [&] {
         json r;
         r["rank"] = rows.column_int64(0);
         r["clip_id"] = rows.column_int64(1);
@@ -366,9 +364,8 @@ json Api::sequence(const std::string& body) {
             r["poses"].push_back(pose.joints);
             r["depths"].push_back(pose.depth);
         }
-        results.push_back(std::move(r));
-    }
-    return page_answer(page, std::move(results), more, started);
+        return r;
+    }, started);
 }
 
 json Api::clip(const std::string& id, const QueryParams& params) {
