@@ -1,5 +1,5 @@
-// Fuzz target for the options of sketch_search: parsed to values within
-// their documented ranges, or refused with a short message.
+// Fuzz target for the options of sketch_search and sketch_sequence: parsed
+// to values within their documented ranges, or refused with a short message.
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -12,6 +12,14 @@ namespace posesketch::fuzz {
 
 int search_options(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
+    try {
+        const SequenceOptions sequence = parse_sequence_options(text);
+        if (!(sequence.min_gap_s >= 0.0 && sequence.min_gap_s <= sequence.max_gap_s && sequence.max_gap_s <= 60.0) ||
+            sequence.pose_limit < 1 || sequence.pose_limit > 100000)
+            std::abort();
+    } catch (const std::invalid_argument& e) {
+        abort_if_long(e.what());
+    }
     SearchOptions options;
     try {
         options = parse_search_options(text);

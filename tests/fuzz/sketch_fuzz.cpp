@@ -1,6 +1,7 @@
 // Fuzz target for a drawn sketch: parse_sketch_json, the candidate keys of
-// every part, and both rankings' search over a small index of a generated
-// clip. Any input either searches or is refused with a short message.
+// every part, both rankings' search over a small index of a generated clip,
+// and the drawing twice as a sequence; the input read as an array of
+// drawings too. Any input either searches or is refused with a short message.
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "index/segment_index.h"
 #include "ingest/clip_pipeline.h"
 #include "query/search.h"
+#include "query/sequence.h"
 #include "query/sketch.h"
 
 namespace posesketch::fuzz {
@@ -55,6 +57,12 @@ private:
 int sketch(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
     const bool canvas = size > 0 && (data[size - 1] & 1);
+    try {
+        const auto drawings = parse_sketches_json(text, SketchParseOptions{canvas});
+        if (drawings.size() < kMinSequenceDrawings || drawings.size() > kMaxSequenceDrawings) std::abort();
+    } catch (const std::invalid_argument& e) {
+        abort_if_long(e.what());
+    }
     Sketch parsed;
     try {
         parsed = parse_sketch_json(text, SketchParseOptions{canvas});
@@ -67,11 +75,11 @@ int sketch(const std::uint8_t* data, std::size_t size) {
         const auto keys = candidate_keys(parsed, static_cast<Part>(p), config, 20.0);
         if (parsed.constrained(static_cast<Part>(p)) == keys.empty()) std::abort();
     }
+    static IndexedClip clip;
     for (RankMode rank : {RankMode::shape, RankMode::paper}) {
         SearchOptions options = default_search_options();
         options.rank = rank;
         options.limit = 50;
-        static IndexedClip clip;
         const auto results = search(parsed, options, config, clip.index, &clip);
         if (results.size() > 50) std::abort();
         for (std::size_t i = 0; i < results.size(); ++i) {
@@ -81,6 +89,13 @@ int sketch(const std::uint8_t* data, std::size_t size) {
                 std::abort();
         }
     }
+    // The same drawing twice: each pose strictly after the one before, within a second.
+    SequenceOptions sequence;
+    sequence.pose_limit = 50;
+    for (const SequenceResult& r : search_sequence({parsed, parsed}, sequence, config, clip.index, clip))
+        if (r.clip_id != 1 || r.frames.size() != 2 || r.frames[1] <= r.frames[0] || r.frames[1] - r.frames[0] > 30 ||
+            r.start_frame > r.frames[0] || r.end_frame < r.frames[1] || r.end_frame >= 120 || r.matched_parts < 2)
+            std::abort();
     return 0;
 }
 
