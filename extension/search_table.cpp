@@ -7,6 +7,7 @@
 #include <string>
 
 #include "base/excerpt.h"
+#include "clip_id_filter.h"
 #include "features/frame_encoding.h"
 #include "index/inconsistent_index.h"
 #include "sql_text.h"
@@ -74,13 +75,16 @@ int best_index_of_arguments(sqlite3_vtab* vtab, sqlite3_index_info* info, const 
     // planner this plan cannot work so that it puts that table first.
     if (unusable & ~given) return SQLITE_CONSTRAINT;
 
+    // The first usable clip_id = (or IN) constraint filters the search.
+    const int clip = clip_id_constraint(info, arguments.clip_id_column);
     int next_argument = 1;
-    for (int i : {drawing, options}) {
+    for (int i : {drawing, options, clip}) {
         if (i < 0) continue;
         info->aConstraintUsage[i].argvIndex = next_argument++;
         info->aConstraintUsage[i].omit = 1;
     }
-    info->idxNum = given;
+    // An IN list comes whole to one xFilter rather than one value a call.
+    info->idxNum = given | (clip >= 0 ? clip_id_filter_kind(info, clip) : 0);
     // One search per call, returning up to `limit` (default 100) rows.
     info->estimatedCost = 10000.0;
     info->estimatedRows = 100;
@@ -109,6 +113,16 @@ int disconnect_search_table(sqlite3_vtab* vtab) {
     auto* table = reinterpret_cast<SearchTable*>(vtab);
     delete table->state;  // finalizes the cached statements
     delete table;
+    return SQLITE_OK;
+}
+
+int read_search_arguments(int idx_num, int argc, sqlite3_value** argv, std::optional<std::string>& drawing,
+                          std::optional<std::string>& options, AllowedClips& allowed) {
+    int next = 0;
+    if ((idx_num & kHasDrawing) && next < argc) drawing = text_argument(argv[next++]);
+    if ((idx_num & kHasOptions) && next < argc) options = text_argument(argv[next++]);
+    if ((idx_num & (kClipIdEquals | kClipIdIn)) && next < argc)
+        return read_allowed_clips(argv[next++], idx_num & (kClipIdEquals | kClipIdIn), allowed);
     return SQLITE_OK;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "features/body_frame.h"
+#include "query/allowed_clips.h"
 #include "query/search_options.h"
 #include "segment_index_cache.h"
 #include "sqlite_api.h"
@@ -27,6 +28,7 @@ namespace posesketch {
 struct SearchArguments {
     int drawing_column;
     int options_column;
+    int clip_id_column;  // its = or IN constraint filters the search (clip_id_filter.h)
     int rank_column;  // ORDER BY it ascending is consumed
     const char* name;  // the table's, for messages
     std::string missing;  // the message when the drawing argument is missing
@@ -34,12 +36,20 @@ struct SearchArguments {
 constexpr int kHasDrawing = 1;
 constexpr int kHasOptions = 2;
 
-// xBestIndex: only = constraints on the argument columns are taken. Without
+// xBestIndex: = constraints on the argument columns are taken, and the first
+// usable clip_id = or IN constraint as the third argument (idxNum
+// kClipIdEquals or kClipIdIn: read_search_arguments reads it). Without
 // the drawing the statement fails with `missing`. A constraint that is not
 // usable (it depends on a table not yet in the loop: the lateral form
 // FROM t, sketch_search(t.joints)) answers SQLITE_CONSTRAINT, so that the
 // planner puts that table first. One search a call: cost 10,000, 100 rows.
 int best_index_of_arguments(sqlite3_vtab* vtab, sqlite3_index_info* info, const SearchArguments& arguments);
+
+// xFilter's arguments, as best_index_of_arguments asked for them: the
+// drawing and options texts (nullopt when not given or NULL) and the clips
+// allowed. Returns an SQLite error code from reading an IN list, else SQLITE_OK.
+int read_search_arguments(int idx_num, int argc, sqlite3_value** argv, std::optional<std::string>& drawing,
+                          std::optional<std::string>& options, AllowedClips& allowed);
 
 struct ClipInfo {
     double frame_time = 0.0;

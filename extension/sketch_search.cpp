@@ -5,6 +5,11 @@
 //   SELECT * FROM sketch_search(?);
 //   SELECT s.rank, c.name FROM sketch_search(?, '{"limit": 10}') AS s JOIN clips AS c USING (clip_id);
 //   SELECT q.id, s.* FROM sketches AS q, sketch_search(q.joints) AS s;
+//   SELECT * FROM sketch_search(?) WHERE clip_id IN (SELECT clip_id FROM my_takes WHERE ...);
+//
+// A constraint clip_id = ? or clip_id IN (...) is taken by the search
+// (xBestIndex; an IN list all at once through sqlite3_vtab_in) and applied
+// while it selects, so that `limit` counts only those clips.
 //
 // A NULL or bad sketch is an SQL error naming the problem, never an empty
 // answer that would read as "no match". Each call runs the whole search in xFilter and
@@ -24,6 +29,7 @@
 #include <vector>
 
 #include "base/excerpt.h"
+#include "clip_id_filter.h"
 #include "database.h"
 #include "features/frame_encoding.h"
 #include "index/inconsistent_index.h"
@@ -43,14 +49,18 @@ namespace {
 
 enum Column {
     kRank, kClipId, kStartFrame, kEndFrame, kFrameCount, kStartSeconds, kDurationSeconds,
-    kMatchedParts, kParts, kFrequency, kScore, kBestFrame, kJointsArgument, kOptionsArgument,
+    kMatchedParts, kParts, kFrequency, kScore, kBestFrame, kMirrored, kIncompleteParts,
+    kJointsArgument, kOptionsArgument,
 };
 
 constexpr const char* kDeclaration =
     "CREATE TABLE x(rank INTEGER, clip_id INTEGER, start_frame INTEGER, end_frame INTEGER, "
     "frame_count INTEGER, start_s REAL, duration_s REAL, matched_parts INTEGER, parts TEXT, "
-    "frequency INTEGER, score REAL, best_frame INTEGER, joints_json HIDDEN, options HIDDEN)";
+    "frequency INTEGER, score REAL, best_frame INTEGER, mirrored INTEGER, incomplete_parts TEXT, "
+    "joints_json HIDDEN, options HIDDEN)";
 
+// idxNum: kHasDrawing, kHasOptions (search_table.h), and kClipIdEquals or
+// kClipIdIn (clip_id_filter.h).
 
 struct ResultRow {
     SearchResult result;
@@ -67,9 +77,13 @@ struct CursorState {
 
 constexpr const char* kName = "sketch_search";
 
+int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
+    return connect_search_table(db, kDeclaration, kName, out, error);
+}
+
 int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     static const SearchArguments arguments{
-        kJointsArgument, kOptionsArgument, kRank, kName,
+        kJointsArgument, kOptionsArgument, kClipId, kRank, kName,
         "the sketch argument is missing: call sketch_search(joints_json [, options_json])"};
     return best_index_of_arguments(vtab, info, arguments);
 }
@@ -78,12 +92,14 @@ int search_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
 // when its score or best_frame column is read; from the index's direction
 // cells, so that it reads frame vectors only for a clip the index holds no
 // cells of.
-std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options) {
+std::vector<ResultRow> run_search(SearchTableState& table, const Sketch& sketch, const SearchOptions& options,
+                                  const AllowedClips& allowed) {
     AcquiredIndex acquired(table.index());
     SqlFrames& frames = table.frames();
     const bool shape = options.rank == RankMode::shape;
     std::vector<ResultRow> rows;
-    for (auto& r : search(sketch, options, table.index().config(), table.index().index(), shape ? &frames : nullptr)) {
+    for (auto& r : search(sketch, options, table.index().config(), table.index().index(),
+                          shape ? &frames : nullptr, nullptr, allowed)) {
         const double frame_time = frames.frame_time(r.clip_id);
         rows.push_back({std::move(r), frame_time, shape});
     }
@@ -109,9 +125,9 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
     state.joints.reset();
     state.options.reset();
     state.drawing.reset();
-    int next = 0;
-    if ((idx_num & kHasDrawing) && next < argc) state.joints = text_argument(argv[next++]);
-    if ((idx_num & kHasOptions) && next < argc) state.options = text_argument(argv[next++]);
+    AllowedClips allowed;
+    const int rc = read_search_arguments(idx_num, argc, argv, state.joints, state.options, allowed);
+    if (rc != SQLITE_OK) return rc;
     // A NULL sketch is an error, not "no rows": an empty answer would read as
     // "nothing matches" (a lateral join over a table with a missing drawing).
     if (!state.joints) {
@@ -124,7 +140,7 @@ int search_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int argc,
         const SearchOptions options = parse_search_options(state.options.value_or(""));
         const Sketch sketch = parse_sketch_json(*state.joints, SketchParseOptions{options.canvas_coordinates});
         state.drawing.emplace(sketch);
-        state.rows = run_search(table, sketch, options);
+        state.rows = run_search(table, sketch, options, allowed);
     });
 }
 
@@ -168,13 +184,13 @@ int search_column(sqlite3_vtab_cursor* base, sqlite3_context* ctx, int column) {
             else sqlite3_result_double(ctx, r.score);
             break;
         case kBestFrame: sqlite3_result_int64(ctx, r.best_frame); break;
+        case kMirrored: sqlite3_result_int(ctx, r.mirrored ? 1 : 0); break;
+        case kIncompleteParts:
+            sqlite3_result_text(ctx, r.incomplete.c_str(), static_cast<int>(r.incomplete.size()), SQLITE_TRANSIENT);
+            break;
         default: sqlite3_result_null(ctx);
     }
     return SQLITE_OK;
-}
-
-int search_connect(sqlite3* db, void*, int, const char* const*, sqlite3_vtab** out, char** error) {
-    return connect_search_table(db, kDeclaration, kName, out, error);
 }
 
 const sqlite3_module& search_module() {

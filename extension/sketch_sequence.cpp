@@ -42,10 +42,8 @@ struct CursorState {
 };
 
 int sequence_best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
-    // The seam for a clip_id filter (= and IN), as sketch_search takes it:
-    // here, before the limit, once the allowed-clips piece is shared.
     static const SearchArguments arguments{
-        kSketchesArgument, kOptionsArgument, kRank, kName,
+        kSketchesArgument, kOptionsArgument, kClipId, kRank, kName,
         "the sketches argument is missing: call sketch_sequence(sketches_json [, options_json])"};
     return best_index_of_arguments(vtab, info, arguments);
 }
@@ -56,9 +54,9 @@ int sequence_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int arg
     state.at = 0;
     state.sketches.reset();
     state.options.reset();
-    int next = 0;
-    if ((idx_num & kHasDrawing) && next < argc) state.sketches = text_argument(argv[next++]);
-    if ((idx_num & kHasOptions) && next < argc) state.options = text_argument(argv[next++]);
+    AllowedClips allowed;
+    const int rc = read_search_arguments(idx_num, argc, argv, state.sketches, state.options, allowed);
+    if (rc != SQLITE_OK) return rc;
     if (!state.sketches) {
         set_table_error(base->pVtab, kName, "the sketches are NULL; pass a JSON array of 2 to 8 drawings");
         return SQLITE_ERROR;
@@ -69,7 +67,7 @@ int sequence_filter(sqlite3_vtab_cursor* base, int idx_num, const char*, int arg
         const auto sketches = parse_sketches_json(*state.sketches, SketchParseOptions{options.search.canvas_coordinates});
         AcquiredIndex acquired(connection.index());
         state.rows = search_sequence(sketches, options, connection.index().config(), connection.index().index(),
-                                     connection.frames());
+                                     connection.frames(), allowed);
     });
 }
 

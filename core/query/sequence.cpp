@@ -51,7 +51,7 @@ std::vector<Sketch> parse_sketches_json(const std::string& json_text, const Sket
 
 std::vector<SequenceResult> search_sequence(const std::vector<Sketch>& sketches, const SequenceOptions& options,
                                             const IndexConfig& config, const SegmentIndex& index,
-                                            FrameSource& frames) {
+                                            FrameSource& frames, const AllowedClips& allowed) {
     if (sketches.size() < kMinSequenceDrawings || sketches.size() > kMaxSequenceDrawings)
         throw std::invalid_argument("a sequence takes 2 to 8 drawings, got " + std::to_string(sketches.size()));
     check_options(options);
@@ -61,7 +61,7 @@ std::vector<SequenceResult> search_sequence(const std::vector<Sketch>& sketches,
     for (std::size_t i = 0; i < sketches.size(); ++i) {
         std::vector<SearchResult> found;
         try {
-            found = search(sketches[i], each, config, index, &frames);
+            found = search(sketches[i], each, config, index, &frames, nullptr, allowed);
         } catch (const std::invalid_argument& e) {
             throw std::invalid_argument(drawing_of(i, sketches.size()) + e.what());
         }

@@ -105,8 +105,9 @@ void sort_by_bound(std::vector<CandidateRun>& matches) {
 }  // namespace
 
 long select_closest_full_matches(const ShapeInputs& in, const CombinationIndex& drawn_parts, const FullMatches& full,
-                                 PartMask drawn, std::size_t slots, std::vector<SelectedResult>& out) {
-    const std::size_t keep = std::min<std::size_t>(slots, static_cast<std::size_t>(full.run_count));
+                                 PartMask drawn, const DenseClipFilter& allowed, std::size_t slots,
+                                 std::vector<SelectedResult>& out) {
+    const std::size_t keep = std::min<std::size_t>(slots, static_cast<std::size_t>(full.allowed_count));
     if (keep == 0) return 0;
     const auto& combinations = full.combinations;
     std::vector<std::uint16_t> bounds(static_cast<std::size_t>(full.run_count) + kRunBlock);
@@ -117,8 +118,11 @@ long select_closest_full_matches(const ShapeInputs& in, const CombinationIndex& 
     for (const MatchingCombination& m : combinations) {
         const auto n = static_cast<std::size_t>(m.run_count);
         // Blocks past this combination's runs are overwritten by the next one's.
+        // Bounds come in blocks of runs: every run gets one, only the allowed are counted.
         in.bounds.of_runs(drawn_parts, bones, *m.combination, n, bounds.data() + at);
-        for (std::size_t r = at; r < at + n; ++r) ++runs_per_bound[bounds[r]];
+        const CombinationRun* run = drawn_parts.runs_begin(*m.combination);
+        for (std::size_t r = at; r < at + n; ++r, ++run)
+            if (allowed.allows(run->clip)) ++runs_per_bound[bounds[r]];
         at += n;
         groups.frequency.push_back(m.run_count);
         groups.parts.push_back(drawn);
@@ -143,7 +147,7 @@ long select_closest_full_matches(const ShapeInputs& in, const CombinationIndex& 
         for (std::uint32_t group = 0; group < combinations.size(); ++group) {
             const CombinationRun* r = drawn_parts.runs_begin(*combinations[group].combination);
             for (const CombinationRun* e = r + combinations[group].run_count; r != e; ++r, ++i)
-                if (bounds[i] >= low && bounds[i] <= high)
+                if (bounds[i] >= low && bounds[i] <= high && allowed.allows(r->clip))
                     round[next[bounds[i] - low]++] = {r->clip, r->start_frame, r->end_frame, group, bounds[i]};
         }
         closest.offer(round);

@@ -143,6 +143,47 @@ TEST_F(SketchSequenceSql, FindsTheClipThatMakesTheMotion) {
               "0");
 }
 
+// clip_id = and IN filter each drawing's search before its pose_limit, as
+// sketch_search's filter does, and the sequences before their limit.
+TEST_F(SketchSequenceSql, ClipIdFilterAppliesBeforeTheLimits) {
+    const std::string raised = std::to_string(clip_named("arms_raised"));
+    const std::string tpose = std::to_string(clip_named("t_pose"));
+    const std::string sketches = array_of({kArmsOut, kArmsUp});
+    const std::string options = R"({"pose_limit": 5})";
+    // Each drawing's 5 candidates among arms_raised and t_pose only.
+    std::vector<std::vector<SequencePose>> poses;
+    for (const char* d : {kArmsOut, kArmsUp}) {
+        poses.emplace_back();
+        for (const auto& r : db_->rows("SELECT clip_id, start_frame, end_frame, best_frame, score, matched_parts "
+                                       "FROM sketch_search(?, '{\"limit\": 5}') WHERE clip_id IN (?, ?)",
+                                       {d, raised, tpose}))
+            poses.back().push_back({std::stoll(*r[0]), std::stol(*r[1]), std::stol(*r[2]), std::stol(*r[3]),
+                                    std::stod(*r[4]), std::stoi(*r[5])});
+    }
+    const auto want = search_testing::brute_force_sequences(poses, {0.0, 1.0}, 100,
+                                                            [&](std::int64_t c) { return frame_time(c); });
+    const auto got = db_->rows("SELECT clip_id, frames FROM sketch_sequence(?, ?) WHERE clip_id IN (?, ?)",
+                               {sketches, options, raised, tpose});
+    ASSERT_FALSE(want.empty());
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(std::stoll(*got[i][0]), want[i].clip_id);
+        std::string frames = "[";
+        for (std::size_t f = 0; f < want[i].frames.size(); ++f) frames += (f ? "," : "") + std::to_string(want[i].frames[f]);
+        EXPECT_EQ(*got[i][1], frames + "]");
+    }
+    // The limit counts the allowed clip's sequences: as many as it asks.
+    const long in_clip = std::stol(db_->value("SELECT count(*) FROM sketch_sequence(?) WHERE clip_id = ?", {sketches, raised}));
+    ASSERT_GE(in_clip, 3);
+    EXPECT_EQ(db_->value("SELECT count(*) FROM sketch_sequence(?, '{\"limit\": 3}') WHERE clip_id = ?", {sketches, raised}), "3");
+    EXPECT_EQ(db_->value("SELECT count(*) FROM sketch_sequence(?) WHERE clip_id = 999999", {sketches}), "0");
+    std::string plan;
+    for (const auto& r : db_->rows("EXPLAIN QUERY PLAN SELECT * FROM sketch_sequence(?) WHERE clip_id = ?", {sketches, raised}))
+        plan += *r.back() + "\n";
+    // idxNum 257: the sketches (1) and a clip_id = (kClipIdEquals, 256) taken by the table.
+    EXPECT_NE(plan.find("VIRTUAL TABLE INDEX 257:"), std::string::npos) << plan;
+}
+
 TEST_F(SketchSequenceSql, HiddenColumnsLimitAndPlan) {
     const std::string sketches = array_of({kArmsOut, kArmsUp});
     const auto rows = db_->rows("SELECT sketches_json, options, rank FROM sketch_sequence(?, '{\"limit\": 2}')", {sketches});

@@ -1,7 +1,8 @@
 // Fuzz target for a drawn sketch: parse_sketch_json, the candidate keys of
-// every part, both rankings' search over a small index of a generated clip,
-// and the drawing twice as a sequence; the input read as an array of
-// drawings too. Any input either searches or is refused with a short message.
+// every part, both rankings' search over a small index of a generated clip
+// (and the shape ranking with the mirror and a range of views), and the
+// drawing twice as a sequence; the input read as an array of drawings too.
+// Any input either searches or is refused with a short message.
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -76,10 +77,18 @@ int sketch(const std::uint8_t* data, std::size_t size) {
         if (parsed.constrained(static_cast<Part>(p)) == keys.empty()) std::abort();
     }
     static IndexedClip clip;
-    for (RankMode rank : {RankMode::shape, RankMode::paper}) {
+    // Both rankings; the shape ranking also with the mirror and a range of views.
+    for (int variant = 0; variant < 3; ++variant) {
+        const RankMode rank = variant == 1 ? RankMode::paper : RankMode::shape;
         SearchOptions options = default_search_options();
         options.rank = rank;
+        options.distinct_s = default_distinct_s(rank);
         options.limit = 50;
+        if (variant == 2) {
+            options.mirror = true;
+            options.view_deg = 40.0;
+            options.view_tolerance_deg = 20.0;
+        }
         const auto results = search(parsed, options, config, clip.index, &clip);
         if (results.size() > 50) std::abort();
         for (std::size_t i = 0; i < results.size(); ++i) {

@@ -87,17 +87,43 @@ std::string names(unsigned mask) {
 
 int bits(unsigned m) { return __builtin_popcount(m); }
 
+// The shape score seen from view ψ written out from METHOD §7 for the views
+// where the picture plane's x is one body axis: ψ = 90 sees -forward, 180
+// sees -left, -90 sees forward. Over the unrounded vectors.
+double brute_viewed_shape(const Sketch& s, const BoneFrame& f, UpAxis up_axis, double view_deg) {
+    const glm::dvec3 up = up_axis == UpAxis::y ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    const glm::dvec3 forward = glm::normalize(glm::dvec3(f.root_vector));  // already level
+    const glm::dvec3 left = glm::cross(up, forward);
+    const glm::dvec3 x_axis = view_deg == 90.0 ? -forward : view_deg == 180.0 ? -left : forward;
+    double sum = 0.0;
+    int n = 0;
+    for (int b = 0; b < kBoneCount; ++b) {
+        const auto d = s.bone(Bone(b));
+        if (!d) continue;
+        const glm::dvec3 v(f.bones[b]);
+        const double seen = std::atan2(glm::dot(v, up), glm::dot(v, x_axis));
+        sum += std::fabs(std::remainder(std::atan2(d->y, d->x) - seen, 2 * kPi)) * 180.0 / kPi;
+        ++n;
+    }
+    return sum / n;
+}
+
 // Every result the search may return, scanned frame by frame: maximal runs of
-// one set of matched parts with unchanged keys, then METHOD §5's order.
+// one set of matched parts with unchanged keys, then METHOD §5's order. With
+// `allowed`, only those clips' results are returned (frequencies still count
+// every clip); options.view_deg, when not 0, must be one brute_viewed_shape
+// knows.
 std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& options,
                                   const IndexConfig& config, const std::vector<Clip>& clips,
-                                  long index_min_frames, FrameSource* frames) {
+                                  long index_min_frames, FrameSource* frames,
+                                  const std::set<std::int64_t>* allowed) {
     unsigned drawn = 0;
     std::array<std::set<PartKey>, kPartCount> candidates;
     for (int p = 0; p < kPartCount; ++p) {
         if (!sketch.constrained(Part(p))) continue;
         drawn |= 1u << p;
-        const auto keys = candidate_keys(sketch, Part(p), config, options.tolerance_deg);
+        const auto keys =
+            candidate_keys(sketch, Part(p), config, options.tolerance_deg, SketchView{options.view_deg, 0.0});
         candidates[p].insert(keys.begin(), keys.end());
     }
     std::vector<Expected> runs;
@@ -131,18 +157,21 @@ std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& opt
             prev_keys = keys;
         }
     }
+    const auto is_allowed = [&](std::int64_t clip) { return !allowed || allowed->count(clip) > 0; };
     std::vector<Expected> kept;
     long full = 0;
     for (const auto& r : runs)
         if (r.parts == drawn && r.end - r.start + 1 >= options.min_frames) {
             kept.push_back(r);
-            ++full;
+            full += is_allowed(r.clip);
         }
     if (full < options.limit)
         for (const auto& r : runs)
             if (r.parts != drawn && r.end - r.start + 1 >= options.min_frames) kept.push_back(r);
     std::map<std::pair<unsigned, std::vector<PartKey>>, long> freq;
     for (const auto& r : kept) ++freq[{r.parts, r.keys}];
+    kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const Expected& r) { return !is_allowed(r.clip); }),
+               kept.end());
     std::map<std::int64_t, UpAxis> up;
     for (const Clip& c : clips) up[c.id] = c.up;
     for (auto& r : kept) {
@@ -151,7 +180,9 @@ std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& opt
         if (frames) {
             r.score = INFINITY;
             for (long f = r.start; f <= r.end; ++f) {
-                const double s = brute_shape(sketch, SyntheticFrames::frame(r.clip, f, up[r.clip]), up[r.clip]);
+                const BoneFrame frame = SyntheticFrames::frame(r.clip, f, up[r.clip]);
+                const double s = options.view_deg == 0.0 ? brute_shape(sketch, frame, up[r.clip])
+                                                         : brute_viewed_shape(sketch, frame, up[r.clip], options.view_deg);
                 if (s < r.score) {
                     r.score = s;
                     r.best = f;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -83,8 +84,10 @@ void cut_segments(const Clip& clip, long min_frames, const SegmentBuilder::Sink&
 // Every segment of the clips, candidate or not, as the SQL glue holds them.
 void index_every_segment(const std::vector<Clip>& clips, long min_frames, SegmentIndex& index);
 
-// The shape score of a frame written out independently of query/shape_score.h.
+// The shape score of a frame written out independently of query/shape_score.h,
+// and seen from view 90, 180 or -90 (METHOD §7) over the unrounded vectors.
 double brute_shape(const Sketch& s, const BoneFrame& f, UpAxis up_axis);
+double brute_viewed_shape(const Sketch& s, const BoneFrame& f, UpAxis up_axis, double view_deg);
 // Part names of a mask, comma-separated in Part order; how many parts it holds.
 std::string names(unsigned mask);
 int bits(unsigned m);
@@ -92,9 +95,13 @@ int bits(unsigned m);
 // Every result the search may return (up to options.limit), scanned frame by
 // frame: maximal runs of one set of matched parts with unchanged keys, then
 // METHOD §5's order. Scored (and best frames found) only when frames is given.
+// With `allowed`, only those clips' results (frequencies still count every
+// clip); options.view_deg, when not 0, one brute_viewed_shape knows.
+// options.distinct_s and mirror are not written out: leave them off.
 std::vector<Expected> brute_force(const Sketch& sketch, const SearchOptions& options,
                                   const IndexConfig& config, const std::vector<Clip>& clips,
-                                  long index_min_frames, FrameSource* frames);
+                                  long index_min_frames, FrameSource* frames,
+                                  const std::set<std::int64_t>* allowed = nullptr);
 
 glm::dvec2 random_point(std::mt19937& rng);
 // A drawing with at least one constrained part, sometimes a bone on a cell edge.

@@ -19,6 +19,7 @@
 #include "features/frontal_projection.h"
 #include "features/segments.h"
 #include "index/segment_index.h"
+#include "query/view_score.h"
 #include "search_brute_force.h"
 
 namespace posesketch {
@@ -88,7 +89,6 @@ TEST(Search, MatchesABruteForceScanOfPerFrameKeys) {
     EXPECT_GT(truncated, 100);
 }
 
-// Every segment of the clips, candidate or not, as the SQL glue holds them.
 
 long brute_full_count(const std::vector<Expected>& every_result, const Sketch& sketch) {
     unsigned drawn = 0;
@@ -307,6 +307,116 @@ TEST(Search, ShapeRankingAndBestFrameMatchABruteForce) {
         const auto got = search(sketch, options, config, segments, &frames);
         expect_same(got, want, sketch, true, "trial " + std::to_string(trial));
     }
+}
+
+// A clip_id filter is applied while the search selects: its rows are the
+// unfiltered ranking's rows of those clips, `limit` of them, whichever
+// ranking and levels, over an index of every segment and over the candidate
+// segments alike.
+TEST(Search, AllowedClipsGiveTheUnfilteredRankingsRowsOfThoseClips) {
+    std::mt19937 rng(4242);
+    long filtered_out = 0, partial = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.tolerance_deg = 10.0;
+        options.limit = trial % 2 ? 100000 : 1 + rng() % 10;
+        options.rank = trial % 3 ? RankMode::shape : RankMode::paper;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        std::set<std::int64_t> chosen;
+        std::vector<std::int64_t> ids;
+        for (const Clip& c : clips)
+            if (rng() % 2) {
+                chosen.insert(c.id);
+                ids.push_back(c.id);
+                ids.push_back(c.id);  // repeats are allowed
+            }
+        ids.push_back(999999);  // a clip that does not exist
+        const AllowedClips allowed = AllowedClips::only(ids);
+        MemorySegments segments(clips, 1);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto want = brute_force(sketch, options, config, clips, 1, &frames, &chosen);
+        const std::string context = "trial " + std::to_string(trial);
+        expect_same(search(sketch, options, config, segments, &frames, allowed), want, sketch, true, context);
+        expect_same(search(sketch, options, config, index, &frames, nullptr, allowed), want, sketch, true,
+                    context + " (index)");
+        filtered_out += chosen.size() < clips.size();
+        int drawn = 0;
+        for (int p = 0; p < kPartCount; ++p) drawn += sketch.constrained(Part(p));
+        for (const auto& w : want) partial += bits(w.parts) < drawn;
+    }
+    EXPECT_GT(filtered_out, 100);
+    EXPECT_GT(partial, 200);
+    // No clip allowed: no rows, not an error.
+    const Sketch sketch = random_sketch(rng);
+    const IndexConfig config;
+    const auto clips = random_clips(rng, sketch, config, 10.0);
+    SegmentIndex index;
+    index_every_segment(clips, 1, index);
+    EXPECT_TRUE(search(sketch, SearchOptions{}, config, index, nullptr, nullptr, AllowedClips::only({})).empty());
+}
+
+// Seen from another view (METHOD §7), the candidate keys are the view's and
+// the shape ranking scores every match from the frames' unrounded vectors on
+// the view's picture plane: the same rows as a brute force at views where
+// that plane is spanned by body axes.
+TEST(Search, ShapeRankingFromAnotherViewMatchesABruteForce) {
+    std::mt19937 rng(9090);
+    for (int trial = 0; trial < 120; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.rank = RankMode::shape;
+        options.tolerance_deg = 10.0;
+        const double views[] = {90.0, 180.0, -90.0};
+        options.view_deg = views[trial % 3];
+        options.limit = trial % 2 ? 100000 : 1 + rng() % 20;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto want = brute_force(sketch, options, config, clips, 1, &frames);
+        expect_same(search(sketch, options, config, index, &frames), want, sketch, true,
+                    "trial " + std::to_string(trial) + " view " + std::to_string(options.view_deg));
+    }
+}
+
+// Over a range of views each row's score is its best frame's best view, never
+// worse than the centre view's, and the rows stay in score order per level.
+TEST(Search, ARangeOfViewsScoresNoWorseThanItsCentre) {
+    std::mt19937 rng(5150);
+    long better = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+        const Sketch sketch = random_sketch(rng);
+        const IndexConfig config = random_config(rng);
+        SearchOptions options;
+        options.rank = RankMode::shape;
+        options.limit = 100000;
+        options.view_deg = 90.0;
+        const auto clips = random_clips(rng, sketch, config, options.tolerance_deg);
+        SegmentIndex index;
+        index_every_segment(clips, 1, index);
+        SyntheticFrames frames(clips);
+        const auto centre = search(sketch, options, config, index, &frames);
+        options.view_tolerance_deg = 30.0;
+        const auto range = search(sketch, options, config, index, &frames);
+        // The range's candidate keys include the centre's: every centre row's frames come back.
+        std::map<std::tuple<std::int64_t, long>, double> best_of_frame;
+        for (const auto& r : range) {
+            EXPECT_LE(r.start_frame, r.best_frame);
+            EXPECT_GE(r.end_frame, r.best_frame);
+            const ViewedDrawing centre_only(sketch, 90.0, 0.0);
+            const UpAxis up = frames.up_axis(r.clip_id);
+            EXPECT_LE(r.score, centre_only.fit(SyntheticFrames::frame(r.clip_id, r.best_frame, up), up).score + 1e-9);
+        }
+        for (std::size_t i = 1; i < range.size(); ++i)
+            if (range[i].matched_parts == range[i - 1].matched_parts) EXPECT_LE(range[i - 1].score, range[i].score);
+        if (!centre.empty() && !range.empty() && range.front().score < centre.front().score - 1e-9) ++better;
+    }
+    EXPECT_GT(better, 10);
 }
 
 TEST(Search, LooksUpEveryCandidateKeyOfEveryDrawnPartOnce) {

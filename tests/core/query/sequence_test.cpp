@@ -50,6 +50,7 @@ TEST(Sequence, MatchesABruteForceOverTheFrames) {
         SequenceOptions options;
         options.search.tolerance_deg = (rng() % 2) ? 10.0 : 30.0;
         options.search.rank = trial % 3 ? RankMode::shape : RankMode::paper;
+        options.search.distinct_s = 0.0;  // the brute force keeps every result
         options.search.limit = (rng() % 3) ? 1000 : 1 + static_cast<long>(rng() % 5);
         options.pose_limit = (rng() % 2) ? 100000 : 1 + static_cast<long>(rng() % 30);
         options.min_gap_s = (rng() % 3 == 0) ? 0.2 : 0.0;
