@@ -55,8 +55,14 @@ std::vector<SequenceResult> search_sequence(const std::vector<Sketch>& sketches,
     if (sketches.size() < kMinSequenceDrawings || sketches.size() > kMaxSequenceDrawings)
         throw std::invalid_argument("a sequence takes 2 to 8 drawings, got " + std::to_string(sketches.size()));
     check_options(options);
+    // Each drawing's candidate poses come from its plain search: the join
+    // keeps one row per occurrence itself, and re-ranking by drawn lengths
+    // reads a frame per pose, which over pose_limit poses would cost more
+    // than the whole join (the sequence score is the poses' angle scores).
     SearchOptions each = options.search;
     each.limit = options.pose_limit;
+    each.distinct_s = 0.0;
+    each.length_weight_deg = 0.0;
     std::vector<std::vector<SequencePose>> poses(sketches.size());
     for (std::size_t i = 0; i < sketches.size(); ++i) {
         std::vector<SearchResult> found;

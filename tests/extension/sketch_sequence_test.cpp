@@ -64,8 +64,9 @@ protected:
 
 fs::path SketchSequenceSql::dir_, SketchSequenceSql::db_path_;
 
-// Each drawing's sketch_search, limited as pose_limit limits it, joined by
-// enumeration: the same rows, in the same order.
+// Each drawing's plain sketch_search (every run kept, lengths not weighed),
+// limited as pose_limit limits it, joined by enumeration: the same rows, in
+// the same order.
 TEST_F(SketchSequenceSql, IsTheJoinOfEachDrawingsSketchSearch) {
     const std::vector<std::vector<const char*>> cases = {
         {kArmsOut, kArmsUp}, {kArmsUp, kArmsOut}, {kArmsDown, kArmsOut, kArmsUp}, {kArmsUp, kArmsDown}};
@@ -79,7 +80,8 @@ TEST_F(SketchSequenceSql, IsTheJoinOfEachDrawingsSketchSearch) {
             std::vector<std::vector<SequencePose>> poses;
             const std::string each_options =
                 db_->value("SELECT json_set(json_remove(?, '$.pose_limit', '$.max_gap_s', '$.min_gap_s'), "
-                           "'$.limit', json_extract(?, '$.pose_limit'))", {option, option});
+                           "'$.limit', json_extract(?, '$.pose_limit'), '$.distinct_s', 0, '$.length_weight_deg', 0)",
+                           {option, option});
             for (const char* d : drawings) {
                 poses.emplace_back();
                 for (const auto& r : db_->rows("SELECT clip_id, start_frame, end_frame, best_frame, score, matched_parts "

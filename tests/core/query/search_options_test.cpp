@@ -116,7 +116,7 @@ TEST(SequenceOptionsParse, DefaultsGapsAndErrors) {
 
     EXPECT_EQ(sequence_error(R"({"max_gap": 1})"),
               "unknown search option 'max_gap'; the options are limit, min_frames, tolerance_deg, rank, distinct_s, "
-              "mirror, view_deg, view_tolerance_deg, y_down (or canvas), max_gap_s, min_gap_s, pose_limit");
+              "mirror, view_deg, view_tolerance_deg, length_weight_deg, y_down (or canvas), max_gap_s, min_gap_s, pose_limit");
     EXPECT_EQ(sequence_error(R"({"max_gap_s": -1})"), "search option 'max_gap_s' must be a number of seconds in [0, 60], got -1");
     EXPECT_EQ(sequence_error(R"({"min_gap_s": "0"})"), "search option 'min_gap_s' must be a number of seconds in [0, 60], got a string");
     EXPECT_EQ(sequence_error(R"({"max_gap_s": 61})"), "search option 'max_gap_s' must be a number of seconds in [0, 60], got 61");
