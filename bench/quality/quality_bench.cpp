@@ -49,6 +49,7 @@
 #include "query/closest_frame.h"
 #include "query_set.h"
 #include "search_backend.h"
+#include "sequence_levels.h"
 
 namespace {
 
@@ -943,8 +944,12 @@ int run(const Args& args) {
 
     const std::string tables = render(args, corpus, config, levels, standard.size(), tally, notes, outcomes, mirror,
                                       sampled, undistinct);
-    std::cout << tables;
-    if (!args.doc.empty()) write_doc(args.doc, tables);
+    const auto sequences_started = Clock::now();
+    const std::string with_sequences =
+        tables + sequence_levels_section(corpus, *backends[0], sampled.sources, n, args.seed);
+    std::cerr << "sequences: " << num(seconds_since(sequences_started), "%.1f") << " s\n";
+    std::cout << with_sequences;
+    if (!args.doc.empty()) write_doc(args.doc, with_sequences);
     std::cerr << "thread-seconds: paper " << num(spent[kTimePaper], "%.1f") << ", shape "
               << num(spent[kTimeShape], "%.1f") << ", scan " << num(spent[kTimeScan], "%.1f") << ", unlimited "
               << num(spent[kTimeUnlimited], "%.1f") << ", boundary " << num(spent[kTimeBoundary], "%.1f")
