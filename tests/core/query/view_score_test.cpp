@@ -5,26 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include "right_arm_poses.h"
+
 namespace posesketch {
 namespace {
 
-// Shoulder at the origin; the upper arm and the forearm drawn as given.
-Sketch right_arm_drawn(glm::dvec2 upper, glm::dvec2 fore) {
-    Sketch s;
-    s.joints[int(Role::right_shoulder)] = glm::dvec2(0, 0);
-    s.joints[int(Role::right_elbow)] = upper;
-    s.joints[int(Role::right_wrist)] = upper + fore;
-    return s;
-}
-
-BoneFrame right_arm_held(glm::vec3 upper, glm::vec3 fore) {
-    BoneFrame f{};
-    for (auto& b : f.bones) b = glm::vec3(0, -1, 0);
-    f.bones[int(Bone::right_upper_arm)] = upper;
-    f.bones[int(Bone::right_forearm)] = fore;
-    f.root_vector = glm::vec3(0, 0, 1);
-    return f;
-}
+using testing::right_arm_drawn;
+using testing::right_arm_held;
 
 TEST(ViewScore, AnArmPointedForwardIsSeenSidewaysFromTheSide) {
     // Both bones straight forward (+Z): end-on from the front (90° each).
