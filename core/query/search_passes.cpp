@@ -39,7 +39,14 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
             it = window.emplace(clip, std::lround(options.distinct_s / frames->frame_time(clip))).first;
         return it->second;
     };
-    // Adds the length term of a result's best frame to its score.
+    // Adds the length term of a result's best frame to its score. Over a
+    // range of views the lengths are seen from the view the frame fits best:
+    // the drawing's and its mirror's views, made once.
+    std::optional<ViewedDrawing> viewed, viewed_mirror;
+    if (lengths && options.view_tolerance_deg > 0.0) {
+        viewed.emplace(sketch, options.view_deg, options.view_tolerance_deg);
+        if (mirror) viewed_mirror.emplace(*mirror, options.view_deg, options.view_tolerance_deg);
+    }
     std::vector<BoneFrame> frame;
     const auto weigh_lengths = [&](SearchResult& r) {
         frame.clear();
@@ -49,11 +56,8 @@ std::vector<SearchResult> combined_passes(const Sketch& sketch, const SearchOpti
                                     std::to_string(r.best_frame));
         const Sketch& drawing = r.mirrored ? *mirror : sketch;
         const UpAxis up = frames->up_axis(r.clip_id);
-        // Over a range of views, the lengths as seen from the view the frame fits best.
-        const double view =
-            options.view_tolerance_deg > 0.0
-                ? ViewedDrawing(drawing, options.view_deg, options.view_tolerance_deg).fit(frame.front(), up).view_deg
-                : options.view_deg;
+        const std::optional<ViewedDrawing>& range = r.mirrored ? viewed_mirror : viewed;
+        const double view = range ? range->fit(frame.front(), up).view_deg : options.view_deg;
         r.score += options.length_weight_deg * length_mismatch(drawing, frame.front(), up, view);
     };
     for (;;) {
