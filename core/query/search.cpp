@@ -95,13 +95,10 @@ std::vector<SearchResult> rows_of(const std::vector<SelectedResult>& selected, c
         r.score = s.score;
         r.best_frame = s.best_frame;
         if (options.rank == RankMode::paper && frames && viewed) {
-            LevelMatches one;
-            one.runs.push_back({s.clip, s.start_frame, s.end_frame, 0, 0});
-            one.groups = {{s.frequency}, {s.parts}};
-            std::vector<SelectedResult> fit;
-            select_viewed(*viewed, index, *frames, one, 1, fit);
-            r.score = fit.front().score;
-            r.best_frame = fit.front().best_frame;
+            const ViewedFit fit =
+                closest_viewed_frame(*viewed, *frames, r.clip_id, r.start_frame, r.end_frame, true, buffer);
+            r.score = fit.score;
+            r.best_frame = fit.best_frame;
         } else if (options.rank == RankMode::paper && frames) {
             const ShapeFit fit = closest_frame(drawing, index, *frames, r.clip_id, r.start_frame, r.end_frame, buffer);
             r.score = fit.score;

@@ -10,6 +10,22 @@
 
 namespace posesketch {
 
+ViewedFit closest_viewed_frame(const ViewedDrawing& viewed, FrameSource& frames, std::int64_t clip_id,
+                               long start_frame, long end_frame, bool fine, std::vector<BoneFrame>& buffer) {
+    buffer.clear();
+    frames.frames(clip_id, start_frame, end_frame, buffer);
+    if (static_cast<long>(buffer.size()) != end_frame - start_frame + 1)
+        throw InconsistentIndex("frame vectors of clip " + std::to_string(clip_id) + " frames " +
+                                std::to_string(start_frame) + ".." + std::to_string(end_frame) + " are missing");
+    const UpAxis up = frames.up_axis(clip_id);
+    ViewedFit best{std::numeric_limits<double>::infinity(), start_frame};
+    for (std::size_t f = 0; f < buffer.size(); ++f) {
+        const double s = (fine ? viewed.fit(buffer[f], up) : viewed.coarse_fit(buffer[f], up)).score;
+        if (s < best.score) best = {s, start_frame + static_cast<long>(f)};
+    }
+    return best;
+}
+
 long select_viewed(const ViewedDrawing& viewed, const SegmentIndex& index, FrameSource& frames,
                    const LevelMatches& level, std::size_t slots, std::vector<SelectedResult>& out) {
     const std::size_t n = level.runs.size();
@@ -20,22 +36,10 @@ long select_viewed(const ViewedDrawing& viewed, const SegmentIndex& index, Frame
     long scored = 0;
     const auto score_match = [&](std::size_t i, bool fine) {
         const CandidateRun& m = level.runs[i];
-        const std::int64_t clip_id = index.clip_id(m.clip);
-        buffer.clear();
-        frames.frames(clip_id, m.start_frame, m.end_frame, buffer);
-        if (static_cast<long>(buffer.size()) != long(m.end_frame) - m.start_frame + 1)
-            throw InconsistentIndex("frame vectors of clip " + std::to_string(clip_id) + " frames " +
-                                    std::to_string(m.start_frame) + ".." + std::to_string(m.end_frame) +
-                                    " are missing");
-        const UpAxis up = frames.up_axis(clip_id);
-        score[i] = std::numeric_limits<double>::infinity();
-        for (std::size_t f = 0; f < buffer.size(); ++f) {
-            const double s = (fine ? viewed.fit(buffer[f], up) : viewed.coarse_fit(buffer[f], up)).score;
-            if (s < score[i]) {
-                score[i] = s;
-                best[i] = m.start_frame + static_cast<long>(f);
-            }
-        }
+        const ViewedFit fit =
+            closest_viewed_frame(viewed, frames, index.clip_id(m.clip), m.start_frame, m.end_frame, fine, buffer);
+        score[i] = fit.score;
+        best[i] = fit.best_frame;
         ++scored;
     };
     const auto place = [&](std::size_t i) {

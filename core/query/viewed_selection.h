@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "index/segment_index.h"
@@ -14,6 +15,17 @@
 #include "query/view_score.h"
 
 namespace posesketch {
+
+// The frame of frames [start_frame, end_frame] of a clip that fits the
+// drawing best over its views, the earliest on ties; with `fine` false, by
+// the sifted score only (ViewedDrawing::coarse_fit). `buffer` is reused
+// between calls. Throws InconsistentIndex when the frames lack some of them.
+struct ViewedFit {
+    double score;
+    long best_frame;
+};
+ViewedFit closest_viewed_frame(const ViewedDrawing& viewed, FrameSource& frames, std::int64_t clip_id,
+                               long start_frame, long end_frame, bool fine, std::vector<BoneFrame>& buffer);
 
 // The top `slots` matches of a level (full_level or a partial one), appended
 // in rank order with their scores and best frames (the earliest on ties).
