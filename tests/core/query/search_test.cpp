@@ -403,12 +403,10 @@ TEST(Search, ARangeOfViewsScoresNoWorseThanItsCentre) {
         const auto centre = search(sketch, options, config, index, &frames);
         options.view_tolerance_deg = 30.0;
         const auto range = search(sketch, options, config, index, &frames);
-        // The range's candidate keys include the centre's: every centre row's frames come back.
-        std::map<std::tuple<std::int64_t, long>, double> best_of_frame;
+        const ViewedDrawing centre_only(sketch, 90.0, 0.0);
         for (const auto& r : range) {
             EXPECT_LE(r.start_frame, r.best_frame);
             EXPECT_GE(r.end_frame, r.best_frame);
-            const ViewedDrawing centre_only(sketch, 90.0, 0.0);
             const UpAxis up = frames.up_axis(r.clip_id);
             EXPECT_LE(r.score, centre_only.fit(SyntheticFrames::frame(r.clip_id, r.best_frame, up), up).score + 1e-9);
         }
