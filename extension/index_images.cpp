@@ -43,6 +43,12 @@ void mark_index_images_current(sqlite3* db) { exec_sql(db, sql::kMarkIndexImages
 std::shared_ptr<const SegmentIndex> load_index_from_images(sqlite3* db) {
     if (!index_images_current(db)) return nullptr;
     SegmentIndexImageReader reader;
+    {
+        Statement size(db, sql::kIndexImagesSize);
+        if (size.step() && size.column_int64(0) >= 0 && size.column_int64(1) >= 0)
+            reader.reserve(static_cast<std::size_t>(size.column_int64(0)), static_cast<std::size_t>(size.column_int64(1)));
+        size.reset();
+    }
     Statement images(db, sql::kAllIndexImages);
     try {
         while (images.step()) {

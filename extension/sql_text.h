@@ -96,6 +96,9 @@ constexpr const char* kMarkIndexImagesCurrent =
 constexpr const char* kInsertIndexImage = "INSERT OR REPLACE INTO segment_index_images(clip_id, image) VALUES (?, ?)";
 constexpr const char* kDeleteIndexImages = "DELETE FROM segment_index_images";
 constexpr const char* kAllIndexImages = "SELECT clip_id, image FROM segment_index_images ORDER BY clip_id";
+// How much the images hold, about: the clips and their frames (a clip's image
+// has its frames' cells), to size the index's arrays before reading them.
+constexpr const char* kIndexImagesSize = "SELECT count(*), total(frame_count) FROM clips";
 
 // --- sketch_search.cpp: what a search reads beyond the segments
 // Frames first..last of a clip, for scoring a row.

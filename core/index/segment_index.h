@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "base/large_array_allocator.h"
 #include "features/direction_cells.h"
 #include "features/part_keys.h"
 #include "rig/roles.h"
@@ -104,10 +105,10 @@ private:
     std::array<std::vector<Pending>, kPartCount> pending_;
     std::vector<DirectionCell> pending_directions_;
     std::vector<std::int64_t> clip_ids_;
-    std::array<std::vector<IndexedSegment>, kPartCount> segments_;
+    std::array<LargeArray<IndexedSegment>, kPartCount> segments_;
     std::vector<std::size_t> clip_frames_;         // first frame's row in frame_directions_, per clip
     std::vector<std::uint8_t> directed_;           // per clip: has_directions
-    std::vector<DirectionCell> frame_directions_;  // kBoneCount a frame
+    LargeArray<DirectionCell> frame_directions_;   // kBoneCount a frame
     std::array<std::vector<std::uint32_t>, kPartCount> clip_starts_;  // clip_count + 1 offsets
     static constexpr std::size_t kPartSets = 1u << kPartCount;
     mutable std::array<std::mutex, kPartSets> building_;  // per set: held while it is built

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <new>
+#include <stdexcept>
 
 namespace posesketch {
 
@@ -82,6 +84,23 @@ SegmentIndexImageReader::SegmentIndexImageReader() : index_(std::make_shared<Seg
     index_->clip_frames_.assign(1, 0);
 }
 
+void SegmentIndexImageReader::reserve(std::size_t clips, std::size_t frames) {
+    if (!index_) return;
+    SegmentIndex& index = *index_;
+    index.clip_ids_.reserve(clips);
+    index.directed_.reserve(clips);
+    index.clip_frames_.reserve(clips + 1);
+    for (auto& starts : index.clip_starts_) starts.reserve(clips + 1);
+    // A hint from rows a user may have written: one too large for memory is
+    // ignored, not an error.
+    try {
+        if (frames <= (std::size_t(-1) / sizeof(DirectionCell)) / kBoneCount)
+            index.frame_directions_.reserve(frames * kBoneCount);
+    } catch (const std::bad_alloc&) {
+    } catch (const std::length_error&) {
+    }
+}
+
 void SegmentIndexImageReader::add(std::int64_t clip_id, const void* data, std::size_t size) {
     if (!index_) throw std::logic_error("SegmentIndexImageReader::add after finish() or a bad image");
     SegmentIndex& index = *index_;
@@ -144,6 +163,7 @@ void SegmentIndexImageReader::add(std::int64_t clip_id, const void* data, std::s
     }
     if (directed && std::int64_t(last_frame) + 1 != std::int64_t(frames))
         bad("has " + std::to_string(frames) + " frames of cells but segments up to frame " + std::to_string(last_frame));
+    // Not zeroed first (LargeArray): every cell is written just below.
     const std::size_t first_cell = index.frame_directions_.size();
     index.frame_directions_.resize(first_cell + std::size_t(frames) * kBoneCount);
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__

@@ -46,6 +46,10 @@ std::string encode_clip_image(const SegmentIndex& index, std::uint32_t clip);
 class SegmentIndexImageReader {
 public:
     SegmentIndexImageReader();
+    // Room for this many clips and frames of cells, so that the arrays are
+    // filled in place, never copied to a larger one (megabytes at a million
+    // frames). A hint only: more still fit, at the price of a copy.
+    void reserve(std::size_t clips, std::size_t frames);
     // clip_id: the clip the image is stored under, which it must name too.
     // Throws BadIndexImage; the reader is then unusable.
     void add(std::int64_t clip_id, const void* bytes, std::size_t size);

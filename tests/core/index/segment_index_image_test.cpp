@@ -50,8 +50,27 @@ std::shared_ptr<SegmentIndex> random_index(std::mt19937& rng) {
     return index;
 }
 
-std::shared_ptr<SegmentIndex> from_images(const SegmentIndex& index) {
+// reserve: the frames hint given to the reader (a hint only: none, too few,
+// too many, or more than memory holds, the index read is the same).
+enum class Hint { kNone, kExact, kTooFew, kTooMany, kBeyondMemory, kOverflowing };
+
+std::shared_ptr<SegmentIndex> from_images(const SegmentIndex& index, Hint hint = Hint::kNone) {
     SegmentIndexImageReader reader;
+    std::size_t frames = 0;
+    for (std::uint32_t c = 0; c < index.clip_count(); ++c) {
+        std::int32_t last = -1;
+        for (int p = 0; p < kPartCount; ++p)
+            if (index.begin(Part(p), c) != index.end(Part(p), c)) last = std::max(last, (index.end(Part(p), c) - 1)->end_frame);
+        frames += index.has_directions(c) ? std::size_t(last + 1) : 0;
+    }
+    switch (hint) {
+        case Hint::kNone: break;
+        case Hint::kExact: reader.reserve(index.clip_count(), frames); break;
+        case Hint::kTooFew: reader.reserve(index.clip_count() / 2, frames / 3); break;
+        case Hint::kTooMany: reader.reserve(3 * index.clip_count(), 5 * frames + 100); break;
+        case Hint::kBeyondMemory: reader.reserve(7, std::size_t(1) << 40); break;  // 20 TB of cells
+        case Hint::kOverflowing: reader.reserve(7, std::size_t(-1) / 4); break;
+    }
     for (std::uint32_t c = 0; c < index.clip_count(); ++c) {
         const std::string image = encode_clip_image(index, c);
         reader.add(index.clip_id(c), image.data(), image.size());
@@ -93,7 +112,7 @@ TEST(SegmentIndexImage, AssembledFromImagesIsTheIndexBuiltFromSegments) {
     int with_directions = 0, without = 0;
     for (int trial = 0; trial < 150; ++trial) {
         const auto built = random_index(rng);
-        const auto read = from_images(*built);
+        const auto read = from_images(*built, Hint(trial % 6));
         expect_same(*built, *read);
         for (std::uint32_t c = 0; c < built->clip_count(); ++c) (built->has_directions(c) ? with_directions : without)++;
         // Images of what was read are the images it was read from.

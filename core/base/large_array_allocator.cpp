@@ -1,0 +1,59 @@
+// Large arrays mapped on their own, in huge pages where offered (large_array_allocator.h).
+#include "base/large_array_allocator.h"
+
+#include <cstdint>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace posesketch {
+
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+
+// Whole huge pages: a mapping's tail shorter than one would take 4 KiB pages,
+// a fault each. At most one huge page more than asked, in arrays of at
+// least kLargeArrayBytes.
+std::size_t mapped_bytes(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
+
+}  // namespace
+
+void* large_alloc(std::size_t bytes) {
+    if (bytes < kLargeArrayBytes) return ::operator new(bytes);
+    const std::size_t size = mapped_bytes(bytes);
+    if (size < bytes || size + kHugePage < size) throw std::bad_alloc();
+    // One huge page more than needed, then the unaligned ends given back:
+    // the kernel aligns a mapping to 4 KiB only.
+    void* raw = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const auto start = reinterpret_cast<std::uintptr_t>(raw);
+    const std::uintptr_t aligned = (start + kHugePage - 1) & ~std::uintptr_t(kHugePage - 1);
+    if (aligned > start) ::munmap(raw, aligned - start);
+    const std::uintptr_t end = start + size + kHugePage;
+    if (end > aligned + size) ::munmap(reinterpret_cast<void*>(aligned + size), end - (aligned + size));
+    // Advice only: without huge pages the mapping works with normal ones.
+    ::madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);
+    return reinterpret_cast<void*>(aligned);
+}
+
+void large_free(void* p, std::size_t bytes) noexcept {
+    if (!p) return;
+    if (bytes < kLargeArrayBytes) {
+        ::operator delete(p);
+        return;
+    }
+    ::munmap(p, mapped_bytes(bytes));
+}
+
+#else
+
+void* large_alloc(std::size_t bytes) { return ::operator new(bytes); }
+void large_free(void* p, std::size_t) noexcept { ::operator delete(p); }
+
+#endif
+
+}  // namespace posesketch
