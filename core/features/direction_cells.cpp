@@ -9,13 +9,17 @@
 namespace posesketch {
 namespace {
 
-long floor_div(long a, long b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+// Floor division by kCellsPerArcCell, a power of two: an arithmetic shift
+// (what GCC and Clang do to a negative value, and C++20 requires).
+constexpr int kArcCellShift = 8;
+static_assert(kCellsPerArcCell == 1u << kArcCellShift, "kCellsPerArcCell is 2^kArcCellShift");
+inline long floor_div_cells(long a) { return a >> kArcCellShift; }
 
 // The arc of arc cells from the one holding unwrapped cell `low` to the one
 // holding `high`.
-AngleArc arc_between(long low, long high) {
+inline AngleArc arc_between(long low, long high) {
     AngleArc arc;  // the whole circle
-    const long first = floor_div(low, kCellsPerArcCell), final = floor_div(high, kCellsPerArcCell);
+    const long first = floor_div_cells(low), final = floor_div_cells(high);
     if (final - first + 1 >= AngleArc::kWholeCircle) return arc;
     arc.start = static_cast<std::uint8_t>(first & (kArcCells - 1));
     arc.extent = static_cast<std::uint8_t>(final - first + 1);
@@ -55,36 +59,36 @@ AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t
 }
 
 void arcs_of_rows(const DirectionCell* rows, std::size_t frames, AngleArc* arcs) {
-    // arc_of_cells bone by bone, the bones side by side (the compiler's
-    // vectors): a bone without a direction somewhere is marked and its
-    // unwrapping, meaningless from there on, ignored.
     if (frames == 1) {  // most runs of a large set: one cell, one arc cell
         for (int b = 0; b < kBoneCount; ++b)
             arcs[b] = rows[b] == kNoDirection ? AngleArc{}
                                               : AngleArc{static_cast<std::uint8_t>(rows[b] / kCellsPerArcCell), 1};
         return;
     }
-    std::int64_t unwrapped[kBoneCount], low[kBoneCount], high[kBoneCount];
-    std::uint16_t last[kBoneCount];
-    std::uint8_t none[kBoneCount];
+    // arc_of_cells of each bone, bone by bone with its state in registers
+    // (most runs are a few frames long, and their rows stay in the cache from
+    // the first bone to the last), except that a bone without a direction
+    // somewhere is only marked: no early exit in the loop.
     for (int b = 0; b < kBoneCount; ++b) {
-        const DirectionCell c = frames ? rows[b] : kNoDirection;
-        unwrapped[b] = low[b] = high[b] = c;
-        last[b] = c;
-        none[b] = c == kNoDirection;
-    }
-    for (std::size_t f = 1; f < frames; ++f) {
-        const DirectionCell* row = rows + f * kBoneCount;
-        for (int b = 0; b < kBoneCount; ++b) {
-            const DirectionCell c = row[b];
-            none[b] |= c == kNoDirection;
-            unwrapped[b] += static_cast<std::int16_t>(static_cast<DirectionCell>(c - last[b]));
-            low[b] = std::min(low[b], unwrapped[b]);
-            high[b] = std::max(high[b], unwrapped[b]);
-            last[b] = c;
+        if (frames == 0) {
+            arcs[b] = AngleArc{};
+            continue;
         }
+        const DirectionCell* cell = rows + b;
+        DirectionCell last = *cell;
+        bool none = last == kNoDirection;
+        long unwrapped = last, low = last, high = last;
+        for (std::size_t f = 1; f < frames; ++f) {
+            cell += kBoneCount;
+            const DirectionCell c = *cell;
+            none |= c == kNoDirection;
+            unwrapped += static_cast<std::int16_t>(static_cast<DirectionCell>(c - last));  // the shorter way round
+            low = std::min(low, unwrapped);
+            high = std::max(high, unwrapped);
+            last = c;
+        }
+        arcs[b] = none ? AngleArc{} : arc_between(low, high);
     }
-    for (int b = 0; b < kBoneCount; ++b) arcs[b] = none[b] ? AngleArc{} : arc_between(low[b], high[b]);
 }
 
 }  // namespace posesketch

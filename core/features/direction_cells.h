@@ -61,8 +61,8 @@ struct AngleArc {
 AngleArc arc_of_cells(const DirectionCell* cells, std::size_t count, std::size_t stride);
 
 // arc_of_cells of each of the ten bones over `frames` rows of kBoneCount
-// cells (Bone order), in one pass over the rows: what a run's arcs cost when
-// there are hundreds of thousands of short runs.
+// cells (Bone order), in one call: what a run's arcs cost when there are
+// hundreds of thousands of short runs.
 void arcs_of_rows(const DirectionCell* rows, std::size_t frames, AngleArc* arcs);
 
 // A lower bound, in arc cells, of the angle between any direction of arc

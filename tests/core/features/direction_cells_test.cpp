@@ -84,13 +84,13 @@ TEST(ArcOfCells, EveryDirectionAddedLiesInTheArc) {
     }
 }
 
-// The ten bones' arcs in one pass are each bone's arc_of_cells: rows of
-// every length from none on, turning slowly or fast, across the wrap, with
-// cells of no direction here and there.
+// The ten bones' arcs in one call are each bone's arc_of_cells: rows of
+// every length from none on (and a few of thousands), turning slowly or
+// fast, across the wrap, with cells of no direction here and there.
 TEST(ArcsOfRows, EachBoneIsItsArcOfCells) {
     std::mt19937 rng(17);
-    for (int trial = 0; trial < 3000; ++trial) {
-        const std::size_t frames = trial % 40;
+    for (int trial = 0; trial < 3010; ++trial) {
+        const std::size_t frames = trial < 3000 ? trial % 40 : 1000 + 700 * (trial - 3000);
         const int spread = trial % 3 == 0 ? 40000 : trial % 3 == 1 ? 3000 : 200;
         std::vector<DirectionCell> rows(std::max<std::size_t>(frames, 1) * kBoneCount);
         for (int b = 0; b < kBoneCount; ++b) {
