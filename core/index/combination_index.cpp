@@ -64,8 +64,8 @@ private:
 // combination's number in order of first appearance.
 struct CombinationIndex::JoinedRuns {
     std::vector<Keys> keys_of;  // per combination number
-    std::vector<CombinationRun> runs;
-    std::vector<std::uint32_t> combination_of;  // per run
+    LargeArray<CombinationRun> runs;
+    LargeArray<std::uint32_t> combination_of;  // per run
 };
 
 // The time intersections of the members' segments, clip by clip: one sweep
@@ -113,15 +113,15 @@ CombinationIndex::JoinedRuns CombinationIndex::join_segments(const SegmentIndex&
     return joined;
 }
 
-CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts) : parts_(parts) {
+CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts) : segments_(segments), parts_(parts) {
     std::vector<Part> members;
     for (int p = 0; p < kPartCount; ++p)
         if (parts & (1u << p)) members.push_back(static_cast<Part>(p));
     if (members.empty()) throw std::invalid_argument("CombinationIndex: no parts");
 
     const JoinedRuns joined = join_segments(segments, members);
-    const std::vector<std::uint32_t> placed = order_combinations(joined);
-    store_runs(segments, members, joined.runs, placed);
+    const LargeArray<std::uint32_t> placed = order_combinations(joined);
+    store_runs(members, joined.runs, placed);
     number_part_keys(members);
 }
 
@@ -132,9 +132,9 @@ CombinationIndex::CombinationIndex(const SegmentIndex& segments, PartMask parts)
 // each combination's runs in the paper's order among runs of one frequency
 // (run_order.h's paper_before: longer, then earlier in the database) in
 // linear time.
-std::vector<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns& joined) {
+LargeArray<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns& joined) {
     const std::vector<Keys>& keys_of = joined.keys_of;
-    const std::vector<CombinationRun>& runs = joined.runs;
+    const LargeArray<CombinationRun>& runs = joined.runs;
     std::vector<std::uint32_t> order(keys_of.size());
     std::iota(order.begin(), order.end(), 0u);
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys_of[a] < keys_of[b]; });
@@ -148,7 +148,7 @@ std::vector<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns
         combinations_[i] = {keys_of[order[i]], first[i], first[i + 1] - first[i], 0};
     // Longest first, stable: two passes of 16 bits over the complement of the
     // length (lengths fit 31 bits, kMaxFrameNumber).
-    std::vector<std::uint32_t> by_length(runs.size()), scratch(runs.size());
+    LargeArray<std::uint32_t> by_length(runs.size()), scratch(runs.size());  // not zeroed: written whole
     std::iota(by_length.begin(), by_length.end(), 0u);
     for (int shift = 0; shift < 32; shift += 16) {
         std::vector<std::uint32_t> count((1u << 16) + 1, 0);
@@ -160,57 +160,92 @@ std::vector<std::uint32_t> CombinationIndex::order_combinations(const JoinedRuns
         for (std::uint32_t r : by_length) scratch[count[digit(r)]++] = r;
         by_length.swap(scratch);
     }
-    std::vector<std::uint32_t> placed(runs.size());
+    LargeArray<std::uint32_t> placed(runs.size());  // written whole: each run has one place
     std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
     for (std::uint32_t r : by_length) placed[fill[position[joined.combination_of[r]]]++] = r;
     return placed;
 }
 
-// The runs in their places, each with the arcs of the set's bones over its
-// frames (padded by a block), and each combination's shortest run. The arcs
-// are computed in the joined order, which reads the cells of each clip once
-// and in memory order, every bone in one pass, and written to their places.
-void CombinationIndex::store_runs(const SegmentIndex& segments, const std::vector<Part>& members,
-                                  const std::vector<CombinationRun>& runs, const std::vector<std::uint32_t>& placed) {
+// The runs in their places and each combination's shortest run; room for
+// the arcs of the set's bones (computed on first use: compute_arcs).
+void CombinationIndex::store_runs(const std::vector<Part>& members, const LargeArray<CombinationRun>& runs,
+                                  const LargeArray<std::uint32_t>& placed) {
     const std::size_t n = runs.size();
-    runs_.resize(n);
-    std::vector<std::uint32_t> place_of(n);
+    runs_.resize(n);  // not zeroed (LargeArray): written whole here
+    // The reads are in random order: each is asked for well before it is needed.
+    constexpr std::size_t kAhead = 16;
     for (std::size_t i = 0; i < n; ++i) {
+        if (i + kAhead < n) __builtin_prefetch(&runs[placed[i + kAhead]]);
         runs_[i] = runs[placed[i]];
-        place_of[placed[i]] = static_cast<std::uint32_t>(i);
-    }
-    // Arcs for the set's own bones only: the bones of other parts would cost
-    // as much memory again for a bound that only partial matches use.
-    int bones[kBoneCount];
-    std::uint8_t* starts[kBoneCount];
-    std::uint8_t* extents[kBoneCount];
-    int width = 0;
-    for (Part part : members)
-        for (Bone bone : part_bones(part)) {
-            const int b = static_cast<int>(bone);
-            has_arcs_[b] = true;
-            arc_starts_[b].assign(n + kRunBlock, 0);
-            arc_extents_[b].assign(n + kRunBlock, 0);
-            bones[width] = b;
-            starts[width] = arc_starts_[b].data();
-            extents[width] = arc_extents_[b].data();
-            ++width;
-        }
-    AngleArc arcs[kBoneCount];  // whole circles in clips without directions
-    for (std::size_t r = 0; r < n; ++r) {
-        const CombinationRun& run = runs[r];
-        if (segments.has_directions(run.clip))
-            arcs_of_rows(segments.directions(run.clip, run.start_frame), static_cast<std::size_t>(run.frame_count()), arcs);
-        else
-            std::fill(arcs, arcs + kBoneCount, AngleArc{});
-        const std::uint32_t i = place_of[r];
-        for (int k = 0; k < width; ++k) {
-            starts[k][i] = arcs[bones[k]].start;
-            extents[k][i] = arcs[bones[k]].extent;
-        }
     }
     for (Combination& c : combinations_)
         c.shortest_run = static_cast<std::int32_t>(runs_[c.first_run + c.run_count - 1].frame_count());
+
+    // Arcs for the set's own bones only: the bones of other parts would cost
+    // as much memory again for a bound that only partial matches use.
+    for (Part part : members)
+        for (Bone bone : part_bones(part)) arc_bones_[arc_bone_count_++] = static_cast<int>(bone);
+    const std::size_t padded = n + kRunBlock;
+    arcs_.resize(2 * arc_bone_count_ * padded);  // not zeroed: runs' arcs are written before they are read
+    for (int k = 0; k < arc_bone_count_; ++k) {
+        const int b = arc_bones_[k];
+        has_arcs_[b] = true;
+        arc_starts_[b] = arcs_.data() + 2 * k * padded;
+        arc_extents_[b] = arc_starts_[b] + padded;
+        std::fill(arc_starts_[b] + n, arc_starts_[b] + padded, std::uint8_t(0));
+        std::fill(arc_extents_[b] + n, arc_extents_[b] + padded, std::uint8_t(0));
+    }
+    arc_block_done_.assign((n + kArcBlockRuns - 1) / kArcBlockRuns, 0);
+    arcs_ready_ = std::vector<std::atomic<std::uint8_t>>(combinations_.size());
+    for (auto& ready : arcs_ready_) ready.store(0, std::memory_order_relaxed);
+}
+
+// The arcs of every block holding a run of c or the padding after them
+// (DrawingCells::run_bounds reads up to kRunBlock - 1 runs past its last).
+void CombinationIndex::compute_arcs(const Combination& c) const {
+    std::lock_guard<std::mutex> lock(arcs_mutex_);
+    auto& ready = arcs_ready_[static_cast<std::size_t>(&c - combinations_.data())];
+    if (ready.load(std::memory_order_relaxed)) return;
+    const std::size_t end = std::min<std::size_t>(std::size_t(c.first_run) + c.run_count + kRunBlock, runs_.size());
+    for (std::size_t block = c.first_run / kArcBlockRuns; block * kArcBlockRuns < end; ++block)
+        if (!arc_block_done_[block]) {
+            compute_arc_block(block);
+            arc_block_done_[block] = 1;
+        }
+    ready.store(1, std::memory_order_release);
+}
+
+// Each run's arcs of every bone in one pass over its frames (arcs_of_rows);
+// whole circles in clips without directions.
+void CombinationIndex::compute_arc_block(std::size_t block) const {
+    const std::size_t first = block * kArcBlockRuns, last = std::min(first + kArcBlockRuns, runs_.size());
+    AngleArc arcs[kBoneCount];
+    // A combination's runs lie in clips all over the index: each run's cells
+    // are asked for a few runs ahead, so that the misses overlap.
+    constexpr std::size_t kAhead = 6;
+    const auto prefetch = [&](std::size_t i) {
+        const CombinationRun& run = runs_[i];
+        if (!segments_.has_directions(run.clip)) return;
+        const char* from = reinterpret_cast<const char*>(segments_.directions(run.clip, run.start_frame));
+        const char* to = reinterpret_cast<const char*>(segments_.directions(run.clip, run.end_frame) + kBoneCount) - 1;
+        for (; from <= to; from += 64) __builtin_prefetch(from);
+        __builtin_prefetch(to);
+    };
+    for (std::size_t i = first; i < std::min(first + kAhead, runs_.size()); ++i) prefetch(i);
+    for (std::size_t i = first; i < last; ++i) {
+        if (i + kAhead < runs_.size()) prefetch(i + kAhead);
+        const CombinationRun& run = runs_[i];
+        if (segments_.has_directions(run.clip))
+            arcs_of_rows(segments_.directions(run.clip, run.start_frame), static_cast<std::size_t>(run.frame_count()),
+                         arcs);
+        else
+            std::fill(arcs, arcs + kBoneCount, AngleArc{});
+        for (int k = 0; k < arc_bone_count_; ++k) {
+            const int b = arc_bones_[k];
+            arc_starts_[b][i] = arcs[b].start;
+            arc_extents_[b][i] = arcs[b].extent;
+        }
+    }
 }
 
 // Per member, its distinct keys and each combination's key as a number into
@@ -317,7 +352,7 @@ std::size_t CombinationIndex::runs_at_least(const Combination& c, long min_frame
 
 std::size_t CombinationIndex::memory_bytes() const {
     std::size_t bytes = combinations_.capacity() * sizeof(Combination) + runs_.capacity() * sizeof(CombinationRun);
-    for (int b = 0; b < kBoneCount; ++b) bytes += arc_starts_[b].capacity() + arc_extents_[b].capacity();
+    bytes += arcs_.capacity() + arc_block_done_.capacity() + arcs_ready_.capacity();
     for (int p = 0; p < kPartCount; ++p)
         bytes += part_keys_[p].capacity() * sizeof(PartKey) + key_numbers_[p].capacity() * sizeof(std::uint32_t);
     return bytes;

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <memory>
 #include <set>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -178,6 +180,136 @@ TEST(CombinationIndex, MatchingFindsExactlyTheCombinationsOfCandidateKeys) {
         }
         EXPECT_EQ(found, want) << "trial " << trial;
     }
+}
+
+// Clips with direction cells that turn a little from frame to frame (now and
+// then across the wrap, now and then none), some with a gap where a short run
+// left no segment (no directions there: whole circles), many runs of each
+// combination so that they span several of the index's blocks of arcs.
+std::shared_ptr<SegmentIndex> index_with_directions(std::mt19937& rng, int clips) {
+    auto index = std::make_shared<SegmentIndex>();
+    std::int64_t id = 1;
+    for (int c = 0; c < clips; ++c, id += 1 + rng() % 3) {
+        const long frames = 1 + rng() % 150;
+        const long min_frames = rng() % 5 == 0 ? 3 : 1;
+        for (int p = 0; p < kPartCount; ++p) {
+            std::vector<PartKey> keys(frames);
+            std::vector<std::uint16_t> cells(2 * frames);
+            PartKey key = 1 + rng() % 2;
+            std::uint16_t a = rng(), b = rng();
+            for (long f = 0; f < frames; ++f) {
+                if (rng() % 4 == 0) key = 1 + rng() % 2;
+                a += static_cast<std::uint16_t>(rng() % 3001) - 1500;
+                b += static_cast<std::uint16_t>(rng() % 301) - 150;
+                keys[f] = key;
+                cells[2 * f] = rng() % 80 == 0 ? 0 : a;
+                cells[2 * f + 1] = b ? b : 1;
+            }
+            for (long f = 0; f < frames;) {
+                long g = f;
+                while (g < frames && keys[g] == keys[f]) ++g;
+                if (g - f >= min_frames) index->add(Part(p), keys[f], id, f, g - 1, cells.data() + 2 * f);
+                f = g;
+            }
+        }
+    }
+    index->finish();
+    return index;
+}
+
+// What a combination's arcs must be: per run and bone of the set, the arc of
+// its frames' cells, a whole circle in a clip without directions.
+void expect_arcs_of_cells(const SegmentIndex& index, const CombinationIndex& combos, const Combination& c,
+                          PartMask mask) {
+    for (int p = 0; p < kPartCount; ++p) {
+        if (!(mask >> p & 1)) continue;
+        for (Bone bone : part_bones(Part(p))) {
+            const int b = static_cast<int>(bone);
+            ASSERT_TRUE(combos.has_arcs(b));
+            const std::uint8_t* starts = combos.arc_starts(c, b);
+            const std::uint8_t* extents = combos.arc_extents(c, b);
+            for (std::uint32_t i = 0; i < c.run_count; ++i) {
+                const CombinationRun& run = combos.runs_begin(c)[i];
+                const AngleArc want = index.has_directions(run.clip)
+                                          ? arc_of_cells(index.directions(run.clip, run.start_frame) + b,
+                                                         static_cast<std::size_t>(run.frame_count()), kBoneCount)
+                                          : AngleArc{};
+                ASSERT_EQ((AngleArc{starts[i], extents[i]}), want)
+                    << "mask " << mask << " run " << i << " of " << c.run_count << " bone " << b;
+            }
+        }
+    }
+}
+
+// The arcs are computed on first use, block by block: whatever the order the
+// combinations are first read in, each run's are its cells' arcs, and the
+// padding after the last run reads as zeros.
+TEST(CombinationIndex, ArcsAreTheArcsOfEachRunsCellsInAnyOrderOfFirstUse) {
+    std::mt19937 rng(4242);
+    long runs = 0, whole = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        const auto index = index_with_directions(rng, 20 + trial * 15);
+        for (std::uint32_t c = 0; c < index->clip_count(); ++c) whole += !index->has_directions(c);
+        for (PartMask mask = 1; mask < 32; ++mask) {
+            const CombinationIndex& combos = index->combinations(mask);
+            std::array<const std::vector<PartKey>*, kPartCount> all{};
+            const std::vector<PartKey> every_key = {1, 2};
+            for (int p = 0; p < kPartCount; ++p)
+                if (mask >> p & 1) all[p] = &every_key;
+            std::vector<const Combination*> found;
+            combos.matching(all, found);
+            ASSERT_EQ(found.size(), combos.combination_count());
+            if (trial % 2) std::reverse(found.begin(), found.end());
+            else std::shuffle(found.begin(), found.end(), rng);
+            for (const Combination* c : found) expect_arcs_of_cells(*index, combos, *c, mask);
+            // The last run's block is padded with zeros.
+            const Combination* last = *std::max_element(found.begin(), found.end(), [](auto* a, auto* b) {
+                return a->first_run < b->first_run;
+            });
+            const int bone = static_cast<int>(part_bones(Part(__builtin_ctz(mask)))[0]);
+            for (std::size_t i = last->run_count; i < last->run_count + kRunBlock; ++i) {
+                EXPECT_EQ(combos.arc_starts(*last, bone)[i], 0);
+                EXPECT_EQ(combos.arc_extents(*last, bone)[i], 0);
+            }
+            runs += static_cast<long>(combos.run_count());
+        }
+    }
+    EXPECT_GT(runs, 20000);
+    EXPECT_GT(whole, 20);
+}
+
+// Searches on several threads share one index: threads reading the arcs of
+// the same combinations first, at once, each see every run's arcs.
+TEST(CombinationIndex, ArcsFirstReadOnSeveralThreadsAtOnce) {
+    std::mt19937 rng(77);
+    const auto index = index_with_directions(rng, 300);
+    const PartMask mask = 0b11111;
+    const CombinationIndex& combos = index->combinations(mask);
+    std::array<const std::vector<PartKey>*, kPartCount> all{};
+    const std::vector<PartKey> every_key = {1, 2};
+    for (int p = 0; p < kPartCount; ++p) all[p] = &every_key;
+    std::vector<const Combination*> found;
+    combos.matching(all, found);
+    ASSERT_GT(combos.run_count(), 2000u);
+    // Per thread, per combination (in the order of found), its bones' arcs.
+    std::vector<std::vector<std::vector<std::uint8_t>>> seen(4, std::vector<std::vector<std::uint8_t>>(found.size()));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            for (std::size_t k = 0; k < found.size(); ++k) {
+                const std::size_t n = t % 2 ? found.size() - 1 - k : k;  // two threads from each end
+                const Combination& c = *found[n];
+                for (int b = 0; b < kBoneCount; ++b) {
+                    const std::uint8_t* starts = combos.arc_starts(c, b);
+                    const std::uint8_t* extents = combos.arc_extents(c, b);
+                    seen[t][n].insert(seen[t][n].end(), starts, starts + c.run_count);
+                    seen[t][n].insert(seen[t][n].end(), extents, extents + c.run_count);
+                }
+            }
+        });
+    for (auto& t : threads) t.join();
+    for (const Combination* c : found) expect_arcs_of_cells(*index, combos, *c, mask);
+    for (int t = 1; t < 4; ++t) EXPECT_EQ(seen[t], seen[0]) << "thread " << t;
 }
 
 TEST(CombinationIndex, HandWorkedArms) {
