@@ -101,8 +101,8 @@ grep '^CONNECTIONS|' "$results" | sed 's/^CONNECTIONS|/|/'
 echo
 echo "### Cold start: a new connection's first search, no other connection holding the index (ms; $COLD_STARTS connections)"
 echo
-echo "| corpus copies | frames | segments | segment rows read | index built from them | full-body combination index | first search median / min / max | its CPU time | then the paper ranking | warm shape p50 | warm paper p50 | index loads |"
-echo "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---|"
+echo "| corpus copies | frames | segments | segment rows read | index built from them | full-body combination index | first search median / min / max | its CPU time | its page faults | then the paper ranking | warm shape p50 | warm paper p50 | index loads |"
+echo "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|"
 grep '^COLD|' "$results" | sed 's/^COLD|/|/'
 echo
 echo "### Search p50 (ms) by number of full matches"

@@ -25,6 +25,7 @@
 // goes (reading the segments' rows, laying them out, the full-body
 // combination index) and the warm p50 of the same searches.
 #include <sqlite3.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -65,6 +66,14 @@ double cpu_ms() {
     timespec t{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+
+// The process's minor page faults so far: each is a fresh page the kernel
+// handed over (and cleared), which on a virtual machine costs microseconds.
+long minor_faults() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_minflt;
 }
 
 struct Args {
@@ -247,7 +256,7 @@ int run_connections(const Args& args) {
 }
 
 // | label | frames | segments | rows | load | full body | fresh first search median / min / max |
-//   its CPU time median | then its paper search | warm shape p50 | warm paper p50 | index loads |
+//   its CPU time median | its page faults median | then its paper search | warm shape p50 | warm paper p50 | index loads |
 int run_cold_start(const Args& args) {
     std::vector<BenchSketch> sketches;
     long frames = 0;
@@ -284,10 +293,11 @@ int run_cold_start(const Args& args) {
     const char* paper_sql =
         "SELECT rank, clip_id, start_frame, end_frame, parts, frequency FROM sketch_search(?1, '{\"rank\": \"paper\"}')";
     const std::uint64_t loads = segment_index_loads(), image_loads = index_image_loads();
-    std::vector<double> first_ms, first_cpu_ms, paper_first_ms;
+    std::vector<double> first_ms, first_cpu_ms, first_faults, paper_first_ms;
     for (int i = 0; i < args.cold_start; ++i) {
         const auto t = Clock::now();
         const double cpu = cpu_ms();
+        const long faults = minor_faults();
         sqlite3* db = open_connection(args);
         {
             Statement shape(db, shape_sql);
@@ -295,6 +305,7 @@ int run_cold_start(const Args& args) {
             run_to_end(shape);
             first_ms.push_back(ms_since(t));
             first_cpu_ms.push_back(cpu_ms() - cpu);
+            first_faults.push_back(double(minor_faults() - faults));
             Statement paper(db, paper_sql);
             paper.bind_text(1, sketches[0].joints_json);
             const auto p = Clock::now();
@@ -321,12 +332,13 @@ int run_cold_start(const Args& args) {
     }
     sqlite3_close_v2(db);
     const Latency first = summarize(first_ms);
-    std::printf("COLD| %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s | %s | %s | %llu of %d (%llu from images) |\n",
+    std::printf("COLD| %s | %s | %s | %s | %s | %s | %s / %s / %s | %s | %s | %s | %s | %s | %llu of %d (%llu from images) |\n",
                 args.label.empty() ? args.db.c_str() : args.label.c_str(), grouped(frames).c_str(),
                 grouped(long(segments)).c_str(), fmt(rows_ms, 1).c_str(), fmt(load_ms, 1).c_str(),
                 fmt(combination_ms, 1).c_str(), fmt(first.p50, 1).c_str(),
                 fmt(*std::min_element(first_ms.begin(), first_ms.end()), 1).c_str(), fmt(first.max, 1).c_str(),
-                fmt(percentile(first_cpu_ms, 0.5), 1).c_str(), fmt(percentile(paper_first_ms, 0.5), 2).c_str(), fmt(percentile(shape_ms, 0.5), 3).c_str(),
+                fmt(percentile(first_cpu_ms, 0.5), 1).c_str(), grouped(long(percentile(first_faults, 0.5))).c_str(),
+                fmt(percentile(paper_first_ms, 0.5), 2).c_str(), fmt(percentile(shape_ms, 0.5), 3).c_str(),
                 fmt(percentile(paper_ms, 0.5), 3).c_str(), static_cast<unsigned long long>(fresh_loads),
                 args.cold_start, static_cast<unsigned long long>(from_images));
     return 0;
