@@ -220,20 +220,7 @@ void CombinationIndex::compute_arcs(const Combination& c) const {
 void CombinationIndex::compute_arc_block(std::size_t block) const {
     const std::size_t first = block * kArcBlockRuns, last = std::min(first + kArcBlockRuns, runs_.size());
     AngleArc arcs[kBoneCount];
-    // A combination's runs lie in clips all over the index: each run's cells
-    // are asked for a few runs ahead, so that the misses overlap.
-    constexpr std::size_t kAhead = 6;
-    const auto prefetch = [&](std::size_t i) {
-        const CombinationRun& run = runs_[i];
-        if (!segments_.has_directions(run.clip)) return;
-        const char* from = reinterpret_cast<const char*>(segments_.directions(run.clip, run.start_frame));
-        const char* to = reinterpret_cast<const char*>(segments_.directions(run.clip, run.end_frame) + kBoneCount) - 1;
-        for (; from <= to; from += 64) __builtin_prefetch(from);
-        __builtin_prefetch(to);
-    };
-    for (std::size_t i = first; i < std::min(first + kAhead, runs_.size()); ++i) prefetch(i);
     for (std::size_t i = first; i < last; ++i) {
-        if (i + kAhead < runs_.size()) prefetch(i + kAhead);
         const CombinationRun& run = runs_[i];
         if (segments_.has_directions(run.clip))
             arcs_of_rows(segments_.directions(run.clip, run.start_frame), static_cast<std::size_t>(run.frame_count()),
