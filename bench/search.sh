@@ -20,8 +20,9 @@
 #    they all answer alike (they share one index in memory);
 #  - cold start: COLD_STARTS (7) times, a new connection's first search with
 #    no other connection holding the index (the index loaded from the
-#    database's index images), beside reading the segment rows, building the
-#    index from them and the full-body combination index alone.
+#    database's index images), its CPU time and minor page faults, beside
+#    reading the segment rows, building the index from them and the
+#    full-body combination index alone.
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
 # PRAGMAS (settings for the timed connection, ';'-separated, e.g.
