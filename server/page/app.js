@@ -424,18 +424,28 @@ function partChips(result) {
   return out + `<span class="of">${result.parts.length} of ${PART_LABELS.length}</span></span>`;
 }
 
+// What a score means, said where it is shown. A single pose's score in the
+// default ranking adds the drawn lengths' mismatch (length_weight_deg) to the
+// mean bone angle, so it is not a plain angle; the paper ranking and a
+// sequence's poses score by the angles alone.
+function scoreMeaning(sequence) {
+  if (sequence) return 'the mean angle in degrees between the drawings and their poses; lower is closer';
+  if (state.options.rank === 'paper') return 'the mean angle in degrees between the drawn bones and the best frame\'s; lower is closer';
+  return 'the mean angle in degrees between the drawn bones and the best frame\'s, with drawn lengths weighed in; lower is closer';
+}
+
 // A sequence: each pose with its drawing laid over it, in order.
 function sequenceCard(r, drawings) {
   const selected = state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame;
   const thumbs = r.frames.map((frame, i) => thumbnail(
     { clip: r.clip, best_frame: frame, pose: r.poses[i], depth: r.depths[i] }, drawings[i])).join('');
-  const score = r.score === null ? '–' : `${fmt(r.score)}°`;
+  const score = r.score === null ? '–' : `score ${fmt(r.score)}`;
   return `<li><button type="button" class="card${selected ? ' selected' : ''}" data-rank="${r.rank}">` +
     `<span class="thumbs">${thumbs}</span>` +
     '<span class="meta">' +
     `<span class="rank">#${r.rank}</span><span class="clip" title="${escapeText(r.clip)}">${escapeText(r.clip)}</span>` +
     `<span class="frames">frames ${r.frames.join(' → ')}</span>` +
-    `<span class="numbers" title="duration of the occurrence · mean angle between the drawings and their poses">` +
+    `<span class="numbers" title="duration of the occurrence · ${escapeText(scoreMeaning(true))}">` +
     `${fmt(r.duration_s, 2)} s · ${score}</span>` +
     `<span class="parts"><span class="of">${r.matched_parts} parts matched over ${r.frames.length} poses</span></span>` +
     '</span></button></li>';
@@ -444,13 +454,13 @@ function sequenceCard(r, drawings) {
 function card(r, drawing) {
   const selected = state.selected && state.selected.clip_id === r.clip_id && state.selected.start_frame === r.start_frame;
   const frames = r.start_frame === r.end_frame ? `frame ${r.start_frame}` : `frames ${r.start_frame}–${r.end_frame}`;
-  const score = r.score === null ? '–' : `${fmt(r.score)}°`;
+  const score = r.score === null ? '–' : `score ${fmt(r.score)}`;
   return `<li><button type="button" class="card${selected ? ' selected' : ''}" data-rank="${r.rank}">` +
     thumbnail(r, drawing) +
     '<span class="meta">' +
     `<span class="rank">#${r.rank}</span><span class="clip" title="${escapeText(r.clip)}">${escapeText(r.clip)}</span>` +
     `<span class="frames">${frames}</span>` +
-    `<span class="numbers" title="duration of the range · mean angle between the drawn bones and the best frame's">` +
+    `<span class="numbers" title="duration of the range · ${escapeText(scoreMeaning(false))}">` +
     `${fmt(r.duration_s, 2)} s · ${score}</span>` +
     partChips(r) + '</span></button></li>';
 }
@@ -576,7 +586,7 @@ function renderFacts(clip, result) {
     add('Matched', result.parts.length === PART_LABELS.length ? 'the whole body'
       : result.parts.map((p) => p.replace('_', ' ')).join(', ') || 'nothing');
   }
-  add('Score', result.score === null ? '–' : `${fmt(result.score)}° from the drawing`);
+  add('Score', result.score === null ? '–' : `${fmt(result.score)}: ${scoreMeaning(Boolean(result.frames))}`);
   add('Clip', `${clip.frame_count.toLocaleString('en')} frames at ${fmt(clip.fps, 0)} fps, ${fmt(clip.duration_s, 1)} s`);
   add('Skeleton', `${clip.skeleton.joints} joints, ${clip.skeleton.up_axis.toUpperCase()} up`);
   add('File', clip.source_path);
