@@ -16,6 +16,7 @@
 
 #include "features/segments.h"
 #include "index/segment_index.h"
+#include "random_index.h"
 
 namespace posesketch {
 namespace {
@@ -182,41 +183,6 @@ TEST(CombinationIndex, MatchingFindsExactlyTheCombinationsOfCandidateKeys) {
     }
 }
 
-// Clips with direction cells that turn a little from frame to frame (now and
-// then across the wrap, now and then none), some with a gap where a short run
-// left no segment (no directions there: whole circles), many runs of each
-// combination so that they span several of the index's blocks of arcs.
-std::shared_ptr<SegmentIndex> index_with_directions(std::mt19937& rng, int clips) {
-    auto index = std::make_shared<SegmentIndex>();
-    std::int64_t id = 1;
-    for (int c = 0; c < clips; ++c, id += 1 + rng() % 3) {
-        const long frames = 1 + rng() % 150;
-        const long min_frames = rng() % 5 == 0 ? 3 : 1;
-        for (int p = 0; p < kPartCount; ++p) {
-            std::vector<PartKey> keys(frames);
-            std::vector<std::uint16_t> cells(2 * frames);
-            PartKey key = 1 + rng() % 2;
-            std::uint16_t a = rng(), b = rng();
-            for (long f = 0; f < frames; ++f) {
-                if (rng() % 4 == 0) key = 1 + rng() % 2;
-                a += static_cast<std::uint16_t>(rng() % 3001) - 1500;
-                b += static_cast<std::uint16_t>(rng() % 301) - 150;
-                keys[f] = key;
-                cells[2 * f] = rng() % 80 == 0 ? 0 : a;
-                cells[2 * f + 1] = b ? b : 1;
-            }
-            for (long f = 0; f < frames;) {
-                long g = f;
-                while (g < frames && keys[g] == keys[f]) ++g;
-                if (g - f >= min_frames) index->add(Part(p), keys[f], id, f, g - 1, cells.data() + 2 * f);
-                f = g;
-            }
-        }
-    }
-    index->finish();
-    return index;
-}
-
 // What a combination's arcs must be: per run and bone of the set, the arc of
 // its frames' cells, a whole circle in a clip without directions.
 void expect_arcs_of_cells(const SegmentIndex& index, const CombinationIndex& combos, const Combination& c,
@@ -248,12 +214,12 @@ TEST(CombinationIndex, ArcsAreTheArcsOfEachRunsCellsInAnyOrderOfFirstUse) {
     std::mt19937 rng(4242);
     long runs = 0, whole = 0;
     for (int trial = 0; trial < 12; ++trial) {
-        const auto index = index_with_directions(rng, 20 + trial * 15);
+        const auto index = testing::random_index_with_directions(rng, 20 + trial * 15, 150);
         for (std::uint32_t c = 0; c < index->clip_count(); ++c) whole += !index->has_directions(c);
         for (PartMask mask = 1; mask < 32; ++mask) {
             const CombinationIndex& combos = index->combinations(mask);
             std::array<const std::vector<PartKey>*, kPartCount> all{};
-            const std::vector<PartKey> every_key = {1, 2};
+            const std::vector<PartKey> every_key = {1, 2, 3};
             for (int p = 0; p < kPartCount; ++p)
                 if (mask >> p & 1) all[p] = &every_key;
             std::vector<const Combination*> found;
@@ -282,11 +248,11 @@ TEST(CombinationIndex, ArcsAreTheArcsOfEachRunsCellsInAnyOrderOfFirstUse) {
 // the same combinations first, at once, each see every run's arcs.
 TEST(CombinationIndex, ArcsFirstReadOnSeveralThreadsAtOnce) {
     std::mt19937 rng(77);
-    const auto index = index_with_directions(rng, 300);
+    const auto index = testing::random_index_with_directions(rng, 300, 150);
     const PartMask mask = 0b11111;
     const CombinationIndex& combos = index->combinations(mask);
     std::array<const std::vector<PartKey>*, kPartCount> all{};
-    const std::vector<PartKey> every_key = {1, 2};
+    const std::vector<PartKey> every_key = {1, 2, 3};
     for (int p = 0; p < kPartCount; ++p) all[p] = &every_key;
     std::vector<const Combination*> found;
     combos.matching(all, found);

@@ -11,43 +11,14 @@
 #include <gtest/gtest.h>
 
 #include "index/combination_index.h"
+#include "random_index.h"
 
 namespace posesketch {
 namespace {
 
-// Random clips with keys from a small alphabet, cells that turn a little
-// from frame to frame (now and then across the wrap, now and then none), and
-// with min_frames > 1 gaps where short runs leave no segment (no directions).
+// Up to six clips of up to 90 frames (random_index.h).
 std::shared_ptr<SegmentIndex> random_index(std::mt19937& rng) {
-    auto index = std::make_shared<SegmentIndex>();
-    std::int64_t id = 1 + rng() % 5;
-    const int clips = 1 + rng() % 6;
-    for (int c = 0; c < clips; ++c, id += 1 + rng() % 40) {
-        const long frames = 1 + rng() % 90;
-        const long min_frames = rng() % 4 == 0 ? 2 : 1;
-        for (int p = 0; p < kPartCount; ++p) {
-            std::vector<PartKey> keys(frames);
-            std::vector<std::uint16_t> cells(2 * frames);
-            PartKey key = 1 + rng() % 3;
-            std::uint16_t a = rng(), b = rng();
-            for (long f = 0; f < frames; ++f) {
-                if (rng() % 6 == 0) key = 1 + rng() % 3;
-                a += static_cast<std::uint16_t>(rng() % 2001) - 1000;
-                b += static_cast<std::uint16_t>(rng() % 301) - 150;
-                keys[f] = key;
-                cells[2 * f] = rng() % 50 == 0 ? 0 : a;
-                cells[2 * f + 1] = b ? b : 1;
-            }
-            for (long f = 0; f < frames;) {
-                long g = f;
-                while (g < frames && keys[g] == keys[f]) ++g;
-                if (g - f >= min_frames) index->add(Part(p), keys[f], id, f, g - 1, cells.data() + 2 * f);
-                f = g;
-            }
-        }
-    }
-    index->finish();
-    return index;
+    return testing::random_index_with_directions(rng, 1 + rng() % 6, 90);
 }
 
 // reserve: the frames hint given to the reader (a hint only: none, too few,
