@@ -2,6 +2,8 @@
 #include "base/large_array_allocator.h"
 
 #include <cstdint>
+#include <fstream>
+#include <string>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -20,10 +22,33 @@ constexpr std::size_t kHugePage = std::size_t(2) << 20;
 // least kLargeArrayBytes.
 std::size_t mapped_bytes(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 
+// Whether the kernel gives huge pages to a mapping that asks ("[always]" or
+// "[madvise]"). Without them a mapping of its own would be faulted in 4 KiB
+// at a time on every allocation, where malloc may reuse memory: the arrays
+// then go through operator new as the small ones do. A build without file
+// access does not read the setting and maps them anyway.
+bool huge_pages_offered() {
+#if defined(POSESKETCH_NO_FILE_ACCESS)
+    return true;
+#else
+    static const bool offered = [] {
+        std::ifstream file("/sys/kernel/mm/transparent_hugepage/enabled");
+        std::string modes;
+        std::getline(file, modes);
+        return modes.find("[always]") != std::string::npos || modes.find("[madvise]") != std::string::npos;
+    }();
+    return offered;
+#endif
+}
+
+bool mapped_on_its_own(std::size_t bytes) { return bytes >= kLargeArrayBytes && huge_pages_offered(); }
+
 }  // namespace
 
+bool large_arrays_in_huge_pages() { return huge_pages_offered(); }
+
 void* large_alloc(std::size_t bytes) {
-    if (bytes < kLargeArrayBytes) return ::operator new(bytes);
+    if (!mapped_on_its_own(bytes)) return ::operator new(bytes);
     const std::size_t size = mapped_bytes(bytes);
     if (size < bytes || size + kHugePage < size) throw std::bad_alloc();
     // One huge page more than needed, then the unaligned ends given back:
@@ -42,7 +67,7 @@ void* large_alloc(std::size_t bytes) {
 
 void large_free(void* p, std::size_t bytes) noexcept {
     if (!p) return;
-    if (bytes < kLargeArrayBytes) {
+    if (!mapped_on_its_own(bytes)) {
         ::operator delete(p);
         return;
     }
@@ -51,6 +76,7 @@ void large_free(void* p, std::size_t bytes) noexcept {
 
 #else
 
+bool large_arrays_in_huge_pages() { return false; }
 void* large_alloc(std::size_t bytes) { return ::operator new(bytes); }
 void large_free(void* p, std::size_t) noexcept { ::operator delete(p); }
 

@@ -15,8 +15,10 @@
 // MADV_HUGEPAGE; the default "madvise" mode gives them only to memory that
 // asks): one fault and one page clear per 2 MiB instead of 512 faults, the
 // same cost whatever the process freed before, and unmapped when freed, so
-// nothing lingers. Smaller arrays go through operator new as before. Where
-// huge pages are not offered, the mapping works with normal pages.
+// nothing lingers. Smaller arrays go through operator new as before, and so
+// do large ones where the kernel offers no huge pages (not Linux, or
+// transparent huge pages "never"): mapped on their own, they would then be
+// faulted in 4 KiB at a time on every allocation.
 //
 // And construct() without arguments default-initialises: a vector<T,
 // LargeArrayAllocator<T>>'s resize(n) leaves trivial elements unwritten (the
@@ -33,6 +35,10 @@ namespace posesketch {
 
 // Arrays from this size on are mapped on their own (huge pages).
 constexpr std::size_t kLargeArrayBytes = std::size_t(1) << 20;
+
+// Whether arrays of kLargeArrayBytes and more are mapped on their own in
+// huge pages here (read once from the kernel's settings).
+bool large_arrays_in_huge_pages();
 
 // Raw memory of at least `bytes`, aligned for any type; large_free with the
 // same size gives it back.

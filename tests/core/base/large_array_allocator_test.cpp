@@ -1,6 +1,7 @@
 // LargeArrayAllocator: arrays below and above kLargeArrayBytes hold what is
 // written to them through growth, copies and reuse; large ones start at a
-// huge page boundary on Linux; assign() still zeroes what it is asked to.
+// huge page boundary where the kernel offers huge pages; assign() still
+// zeroes what it is asked to.
 #include "base/large_array_allocator.h"
 
 #include <cstdint>
@@ -31,15 +32,12 @@ TEST(LargeArrayAllocator, GrowingAcrossTheThresholdKeepsTheElements) {
     for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(a[i], i * 3);
 }
 
-TEST(LargeArrayAllocator, LargeArraysStartAtAHugePageOnLinux) {
-#if defined(__linux__)
+TEST(LargeArrayAllocator, LargeArraysStartAtAHugePageWhereTheKernelOffersThem) {
+    if (!large_arrays_in_huge_pages()) GTEST_SKIP() << "no transparent huge pages here: large arrays use operator new";
     LargeArray<std::uint8_t> a(5 * kLargeArrayBytes / 2);
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(a.data()) % (std::uintptr_t(2) << 20), 0u);
     a.back() = 1;  // the end is mapped
     EXPECT_EQ(a.back(), 1);
-#else
-    GTEST_SKIP() << "huge pages are asked for on Linux only";
-#endif
 }
 
 TEST(LargeArrayAllocator, AssignZeroesReusedMemory) {
