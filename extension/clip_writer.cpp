@@ -57,13 +57,13 @@ namespace {
 
 // Binds one segment's row from parameter first on; its directions blob is
 // bound in place and must outlive the statement's next step.
-void bind_segment(Statement& insert, int first, std::int64_t clip_id, const Segment& segment,
-                  const unsigned char* directions, std::size_t directions_size) {
-    insert.bind(first, static_cast<std::int64_t>(segment.part))
-        .bind(first + 1, static_cast<std::int64_t>(segment.key))
+void bind_segment(Statement& insert, int first, std::int64_t clip_id, Part part, PartKey key, long start_frame,
+                  long end_frame, const unsigned char* directions, std::size_t directions_size) {
+    insert.bind(first, static_cast<std::int64_t>(part))
+        .bind(first + 1, static_cast<std::int64_t>(key))
         .bind(first + 2, clip_id)
-        .bind(first + 3, static_cast<std::int64_t>(segment.start_frame))
-        .bind(first + 4, static_cast<std::int64_t>(segment.end_frame))
+        .bind(first + 3, static_cast<std::int64_t>(start_frame))
+        .bind(first + 4, static_cast<std::int64_t>(end_frame))
         .bind_static_blob(first + 5, directions, directions_size);
 }
 
@@ -72,7 +72,8 @@ void bind_segment(Statement& insert, int first, std::int64_t clip_id, const Segm
 void insert_segment(Statement& insert, std::int64_t clip_id, const Segment& segment) {
     thread_local std::vector<unsigned char> directions;
     encode_direction_cells(segment.directions, directions);
-    bind_segment(insert, 1, clip_id, segment, directions.data(), directions.size());
+    bind_segment(insert, 1, clip_id, segment.part, segment.key, segment.start_frame, segment.end_frame,
+                 directions.data(), directions.size());
     insert.run();
 }
 
@@ -95,6 +96,7 @@ void ClipWriter::start(const ClipIdentity& identity) {
     pending_.clear();
     pending_bytes_.clear();
     segments_.clear();
+    segment_bytes_.clear();
     clip_index_ = std::make_unique<SegmentIndex>();
     frame_time_ = 0.0;
 }
@@ -244,29 +246,22 @@ void ClipWriter::write_pending_one_by_one() {
 void ClipWriter::segment(const Segment& segment) {
     clip_index_->add(segment.part, segment.key, identity_.clip_id, segment.start_frame, segment.end_frame,
                      segment.directions.empty() ? nullptr : segment.directions.data());
-    segments_.push_back(segment);
-    if (segments_.size() >= kSegmentsPerBatch) write_segments();
+    const std::size_t offset = segment_bytes_.size();
+    append_direction_cells(segment.directions, segment_bytes_);
+    segments_.push_back(PendingSegment{segment.part, segment.key, segment.start_frame, segment.end_frame, offset,
+                                       segment_bytes_.size() - offset});
 }
 
 void ClipWriter::write_segments() {
     // One clip: (part, key, start_frame) is the primary key's order.
-    std::sort(segments_.begin(), segments_.end(), [](const Segment& a, const Segment& b) {
+    std::sort(segments_.begin(), segments_.end(), [](const PendingSegment& a, const PendingSegment& b) {
         return std::tie(a.part, a.key, a.start_frame) < std::tie(b.part, b.key, b.start_frame);
     });
-    // Every blob is encoded before any is bound: the buffer does not move afterwards.
-    std::vector<std::size_t> offsets;
-    offsets.reserve(segments_.size() + 1);
-    segment_bytes_.clear();
-    std::vector<unsigned char> one;
-    for (const Segment& s : segments_) {
-        offsets.push_back(segment_bytes_.size());
-        encode_direction_cells(s.directions, one);
-        segment_bytes_.insert(segment_bytes_.end(), one.begin(), one.end());
-    }
-    offsets.push_back(segment_bytes_.size());
     const std::int64_t clip = identity_.clip_id;
     const auto bind_row = [&](Statement& insert, int first, std::size_t i) {
-        bind_segment(insert, first, clip, segments_[i], segment_bytes_.data() + offsets[i], offsets[i + 1] - offsets[i]);
+        const PendingSegment& s = segments_[i];
+        bind_segment(insert, first, clip, s.part, s.key, s.start_frame, s.end_frame,
+                     segment_bytes_.data() + s.directions_offset, s.directions_size);
     };
     std::size_t i = 0;
     for (; i + kSegmentRowsPerInsert <= segments_.size(); i += kSegmentRowsPerInsert) {
@@ -278,13 +273,18 @@ void ClipWriter::write_segments() {
         insert_segment_.run();
     }
     segments_.clear();
+    segment_bytes_.clear();
 }
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();
-    write_segments();
     clip_index_->finish();
+    // The image first: its blob (about 20 bytes a frame) pushes the frames'
+    // last pages out of the cache, into the WAL, once and for good; written
+    // after the segments, it would push out posesketch_meta's page too, which
+    // the clip's last statements change again (see PendingSegment).
     write_index_images(db_, *clip_index_);
+    write_segments();
     Statement insert(db_, sql::kInsertClip);
     insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));

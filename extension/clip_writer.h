@@ -2,8 +2,8 @@
 // every clip of the same rig, up axis and role overrides), its joints and
 // roles, each frame's channels, vectors and keys, the segments and the clip's
 // index image (index_images.h), and last the clips row and the clip's warnings. Statements are prepared once and reused for every clip; the
-// caller owns the transaction. Segments are held back and written in their
-// primary key's order, a batch at a time (see kSegmentsPerBatch).
+// caller owns the transaction. Segments are held back to the clip's end and
+// written then, in their primary key's order (see PendingSegment).
 #pragma once
 
 #include <array>
@@ -65,11 +65,26 @@ private:
     static constexpr int kRowsPerInsert = 64;
     // A clip's segments arrive in time order but sit in the table in (part,
     // key) order: written as they come, each lands on another page. Sorted
-    // first, a batch of them walks the table once, kSegmentRowsPerInsert
-    // rows a statement. A batch holds at most kSegmentsPerBatch, so that
-    // memory does not grow with the clip.
-    static constexpr std::size_t kSegmentsPerBatch = 4096;
+    // first, they walk the table once, kSegmentRowsPerInsert rows a
+    // statement. They are all written at the clip's end, after its frames:
+    // written in batches along the way, each batch changed again the pages
+    // of the batches before it (and posesketch_meta's, through the stamp
+    // trigger), which by then had left SQLite's cache for the WAL. A page
+    // written to the WAL twice in one transaction makes the commit read back
+    // and checksum every frame after the first such page: on a 60 MB file,
+    // 85% of the WAL read again, at the commit, with nothing else to do
+    // (docs/ingest-bench.md). The clip's segments already sit in memory
+    // whole for its index image; held here too they cost 4 bytes a frame
+    // per part and 40 a segment.
     static constexpr int kSegmentRowsPerInsert = 32;
+    struct PendingSegment {
+        Part part;
+        PartKey key;
+        long start_frame;
+        long end_frame;
+        std::size_t directions_offset;  // into segment_bytes_
+        std::size_t directions_size;
+    };
     struct PendingFrame {
         std::int64_t frame;
         std::size_t channels_offset;  // into pending_bytes_
@@ -107,8 +122,8 @@ private:
     Statement insert_segment_;
     Statement insert_segments_batch_;
 
-    std::vector<Segment> segments_;
-    std::vector<unsigned char> segment_bytes_;  // the batch's direction blobs, end to end
+    std::vector<PendingSegment> segments_;
+    std::vector<unsigned char> segment_bytes_;  // the clip's direction blobs, end to end
     // The clip's segments as the in-memory index holds them, for its image.
     std::unique_ptr<SegmentIndex> clip_index_;
 };

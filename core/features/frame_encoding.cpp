@@ -310,10 +310,17 @@ float read_float32_le(const unsigned char* p) {
 }
 
 void encode_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out) {
-    out.resize(2 * cells.size());
+    out.clear();
+    append_direction_cells(cells, out);
+}
+
+void append_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out) {
+    const std::size_t at = out.size();
+    out.resize(at + 2 * cells.size());
+    unsigned char* p = out.data() + at;
     for (std::size_t i = 0; i < cells.size(); ++i) {
-        out[2 * i] = static_cast<unsigned char>(cells[i] & 0xFF);
-        out[2 * i + 1] = static_cast<unsigned char>(cells[i] >> 8);
+        p[2 * i] = static_cast<unsigned char>(cells[i] & 0xFF);
+        p[2 * i + 1] = static_cast<unsigned char>(cells[i] >> 8);
     }
 }
 

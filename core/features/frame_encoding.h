@@ -53,6 +53,8 @@ BoneFrame decode_vectors(const void* blob, std::size_t size);
 // A segment's direction cells (Segment::directions) as segments.directions
 // stores them: each a little-endian uint16.
 void encode_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out);
+// The same blob added at the end of out.
+void append_direction_cells(const std::vector<std::uint16_t>& cells, std::vector<unsigned char>& out);
 // Replaces out with the cells of such a blob. Throws std::invalid_argument
 // for an odd size.
 void decode_direction_cells(const void* blob, std::size_t size, std::vector<std::uint16_t>& out);

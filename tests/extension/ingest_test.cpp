@@ -15,6 +15,7 @@
 
 #include "database.h"
 #include "features/frame_encoding.h"
+#include "index_images.h"
 #include "features/part_keys.h"
 #include "statement.h"
 #include "test_clips.h"
@@ -465,7 +466,7 @@ TEST_F(IngestTest, SegmentsOfALongClipAreTheRunsOfItsFrameKeys) {
         for (const std::string& r : rows) expected += r + "\n";
         runs += static_cast<long>(rows.size());
     }
-    EXPECT_GT(runs, 2 * 4096 + 32) << "the clip should fill two batches and then some";
+    EXPECT_GT(runs, 2 * 4096 + 32) << "the clip should fill many statements and then some";
     EXPECT_NE(runs % 32, 0) << "the last statement should be short";
     // Compared line by line: a diff of the whole text would take minutes to print.
     const std::string stored = db_->rows("SELECT part, key, clip_id, start_frame, end_frame, length(directions) "
@@ -476,6 +477,49 @@ TEST_F(IngestTest, SegmentsOfALongClipAreTheRunsOfItsFrameKeys) {
     EXPECT_EQ(stored.size(), expected.size());
     EXPECT_EQ(stored.substr(line, stored.find('\n', line) - line), expected.substr(line, expected.find('\n', line) - line))
         << "first difference, at byte " << at;
+}
+
+// Every page a clip's transaction changes reaches the WAL once. A page
+// written twice in one transaction is overwritten in its WAL frame, and then
+// the commit reads back and checksums every frame after it (on a 60 MB file,
+// most of the WAL). Segments written in batches along the clip did that: each
+// batch changed the pages of the ones before, gone from the cache by then.
+// The cache is made small here, so that the clip's pages leave it early.
+TEST_F(IngestTest, ALongClipWritesEachPageToTheWalOnce) {
+    // In place of the automatic checkpoints, which would start the WAL over.
+    int wal_frames = 0;  // after the last commit
+    sqlite3_wal_hook(
+        db_->get(),
+        [](void* out, sqlite3*, const char*, int frames) {
+            *static_cast<int*>(out) = frames;
+            return SQLITE_OK;
+        },
+        &wal_frames);
+    ensure_schema(db_->get());  // in WAL mode, 16 KiB pages
+    db_->text("PRAGMA cache_size = 64");  // pages, of a quarter of the clip's
+    IndexConfig config;
+    for (auto& part : config.cells)
+        for (BoneCells& bone : part) bone = {10.0, 10.0};  // many segments: more than the batches were
+    write_index_config(db_->get(), config);
+    rewrite_index_images(db_->get());  // current again, so that the import writes its clip's image only
+    ClipSpec spec;
+    spec.frames = 6000;
+    spec.motion = 2.0;
+    const fs::path path = clip("long.bvh", spec);
+    const int frames_before = wal_frames;
+    int ignored = 0, written = 0;
+    sqlite3_db_status(db_->get(), SQLITE_DBSTATUS_CACHE_WRITE, &ignored, &ignored, 1);  // from 0
+    import(path);
+    sqlite3_db_status(db_->get(), SQLITE_DBSTATUS_CACHE_WRITE, &written, &ignored, 0);
+    sqlite3_wal_hook(db_->get(), nullptr, nullptr);
+
+    EXPECT_GT(db_->number("SELECT count(*) FROM segments"), 3 * 4096);
+    const int grew = wal_frames - frames_before;
+    EXPECT_GT(grew, 250) << "the clip should fill many pages";
+    // Not quite none: SQLite balances a full page with its left neighbours,
+    // which may have left the cache already (one page in this clip; written
+    // in batches, the segments were 150).
+    EXPECT_LE(written - grew, grew / 50) << written << " pages written, for " << grew << " frames of the WAL";
 }
 
 // A parser thread feeding the writer through a ClipQueue leaves the same

@@ -274,6 +274,11 @@ TEST(DirectionCells, LittleEndianPairsThatReadBack) {
     decode_direction_cells(blob.data(), blob.size(), back);
     EXPECT_EQ(back, cells);
     EXPECT_THROW(decode_direction_cells(blob.data(), 3, back), std::invalid_argument);
+    // Encoding replaces what out held; appending keeps it.
+    encode_direction_cells({0x0102}, blob);
+    EXPECT_EQ(blob, (std::vector<unsigned char>{2, 1}));
+    append_direction_cells(cells, blob);
+    EXPECT_EQ(blob, (std::vector<unsigned char>{2, 1, 0, 0, 1, 0, 0x34, 0x12, 0xFF, 0xFF}));
 }
 
 }  // namespace
