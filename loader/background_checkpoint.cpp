@@ -33,6 +33,9 @@ BackgroundCheckpoint::BackgroundCheckpoint(sqlite3* db) : db_(db) {
     const char* file = sqlite3_db_filename(db, "main");
     if (!file || !*file || !in_wal_mode(db)) return;
     path_ = file;
+    // The writer's VFS, so that this connection's writes are treated as its own.
+    sqlite3_vfs* vfs = nullptr;
+    if (sqlite3_file_control(db, "main", SQLITE_FCNTL_VFS_POINTER, &vfs) == SQLITE_OK && vfs) vfs_ = vfs->zName;
     thread_ = std::thread([this] { run(); });
     sqlite3_wal_hook(db_, &BackgroundCheckpoint::on_commit, this);
 }
@@ -67,7 +70,7 @@ int BackgroundCheckpoint::on_commit(void* self, sqlite3* db, const char* schema,
 
 void BackgroundCheckpoint::run() {
     sqlite3* db = nullptr;
-    if (sqlite3_open_v2(path_.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    if (sqlite3_open_v2(path_.c_str(), &db, SQLITE_OPEN_READWRITE, vfs_.empty() ? nullptr : vfs_.c_str()) != SQLITE_OK) {
         // Without a connection of its own the WAL just grows until the
         // writer's last commit checkpoints it at close.
         sqlite3_close(db);

@@ -30,6 +30,7 @@ private:
 
     sqlite3* db_;
     std::string path_;
+    std::string vfs_;
     int requested_at_ = 0;  // WAL size at the last request (writer's thread only)
     std::mutex mutex_;
     std::condition_variable wake_;

@@ -22,6 +22,7 @@
 #include "reindex.h"
 #include "sqlite_api.h"
 #include "statement.h"
+#include "write_behind_vfs.h"
 
 extern "C" int sqlite3_posesketch_init(sqlite3* db, char** error_message, const sqlite3_api_routines* api);
 
@@ -38,8 +39,8 @@ constexpr int kBusyTimeoutMs = 60000;
 
 class Connection {
 public:
-    Connection(const std::string& path, int flags) {
-        const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+    Connection(const std::string& path, int flags, const char* vfs = nullptr) {
+        const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, vfs);
         if (rc != SQLITE_OK) throw_sqlite_error(db_, rc, path);
     }
     ~Connection() { sqlite3_close(db_); }
@@ -227,7 +228,7 @@ int run(int argc, const char* const* argv) {
             Connection connection(options.database, SQLITE_OPEN_READONLY);
             return run_export(connection.get(), options);
         }
-        Connection connection(options.database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+        Connection connection(options.database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, write_behind_vfs());
         open_for_import(connection.get());
         return options.reindex ? run_reindex(connection.get(), options) : run_import(connection.get(), options);
     } catch (const SqliteError& e) {
