@@ -56,7 +56,7 @@ set_target_properties(posesketch_core PROPERTIES CXX_VISIBILITY_PRESET hidden VI
 # GCC's -O2 vectorizes only loops that need no epilogue; the shape ranking's
 # bound over many runs (DrawingBounds::add_arc_distances) is one that pays.
 target_compile_options(posesketch_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=cheap>)
-target_link_libraries(posesketch_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(posesketch_core PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(posesketch_core PUBLIC GLM_FORCE_XYZW_ONLY)
 if(POSESKETCH_NO_FILE_ACCESS)
   target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)

@@ -1,8 +1,13 @@
 #include "base/sha256.h"
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define POSESKETCH_SHA_NI 1
@@ -227,10 +232,85 @@ std::string Sha256::hex_digest() {
     return hex;
 }
 
+// Hashes the chunks it is given, in order, on its own thread. At most
+// kQueuedChunks wait at a time; the reader waits for room beyond that, so
+// that memory stays a few of its chunks whatever the file's size.
+class HashingSource::Worker {
+public:
+    explicit Worker(Sha256& sha) : sha_(sha), thread_([this] { run(); }) {}
+    ~Worker() { finish(); }
+
+    void add(const char* data, std::size_t n) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [&] { return queued_.size() < kQueuedChunks; });
+        std::vector<char> chunk;
+        if (!spare_.empty()) {
+            chunk = std::move(spare_.back());
+            spare_.pop_back();
+        }
+        lock.unlock();
+        chunk.assign(data, data + n);  // outside the lock: the copy is the reader's one cost
+        lock.lock();
+        queued_.push_back(std::move(chunk));
+        changed_.notify_all();
+    }
+
+    // Every chunk added is hashed when this returns.
+    void finish() {
+        if (!thread_.joinable()) return;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            done_ = true;
+        }
+        changed_.notify_all();
+        thread_.join();
+    }
+
+private:
+    static constexpr std::size_t kQueuedChunks = 4;
+
+    void run() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        for (;;) {
+            changed_.wait(lock, [&] { return done_ || !queued_.empty(); });
+            if (queued_.empty()) return;  // done, and nothing left
+            std::vector<char> chunk = std::move(queued_.front());
+            queued_.pop_front();
+            changed_.notify_all();
+            lock.unlock();
+            sha_.update(chunk.data(), chunk.size());
+            lock.lock();
+            spare_.push_back(std::move(chunk));
+        }
+    }
+
+    Sha256& sha_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<std::vector<char>> queued_;
+    std::vector<std::vector<char>> spare_;  // chunks hashed, kept for their memory
+    bool done_ = false;
+    std::thread thread_;  // last: starts once the rest is built
+};
+
+HashingSource::HashingSource(ByteSource& inner) : inner_(inner) {}
+
+HashingSource::~HashingSource() = default;
+
 std::size_t HashingSource::read(char* buf, std::size_t n) {
-    std::size_t got = inner_.read(buf, n);
-    sha_.update(buf, got);
+    const std::size_t got = inner_.read(buf, n);
+    if (!worker_ && bytes_ + got > kHashedInline) worker_ = std::make_unique<Worker>(sha_);
+    if (worker_)
+        worker_->add(buf, got);
+    else
+        sha_.update(buf, got);
+    bytes_ += got;
     return got;
+}
+
+std::string HashingSource::hex_digest() {
+    if (worker_) worker_->finish();
+    return sha_.hex_digest();
 }
 
 }  // namespace posesketch

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "test_data.h"
 #include "trickle_source.h"
@@ -97,6 +98,31 @@ TEST(HashingSource, MatchesHashingTheSameBytesDirectly) {
         EXPECT_EQ(hashing.bytes(), data.size());
         EXPECT_EQ(hashing.hex_digest(), sha256_hex(data)) << step;
     }
+}
+
+// Past its first few MB a source hashes on a thread of its own: the digest
+// is still of exactly the bytes read, whatever their chunks, and a source
+// given up before its end stops that thread.
+TEST(HashingSource, LargeInputsHashedOnAThreadGiveTheSameDigest) {
+    std::string data;
+    const std::size_t size = 3 * HashingSource::kHashedInline + 12345;
+    data.reserve(size);
+    for (std::size_t i = 0; data.size() < size; ++i) data += char(i * 2654435761u >> 13);
+    for (std::size_t step : {std::size_t{4093}, std::size_t{1} << 18, size}) {
+        testing::TrickleSource inner(data, step);
+        HashingSource hashing(inner);
+        std::string copied;
+        std::vector<char> buf(300000);
+        std::size_t n;
+        while ((n = hashing.read(buf.data(), buf.size())) > 0) copied.append(buf.data(), n);
+        EXPECT_TRUE(copied == data) << step;
+        EXPECT_EQ(hashing.bytes(), data.size());
+        EXPECT_EQ(hashing.hex_digest(), sha256_hex(data)) << step;
+    }
+    MemorySource inner(data);
+    HashingSource abandoned(inner);
+    std::vector<char> buf(1 << 20);
+    for (int i = 0; i < 6; ++i) abandoned.read(buf.data(), buf.size());
 }
 
 TEST(HashingSource, EmptyInput) {
