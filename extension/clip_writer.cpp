@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <future>
 #include <tuple>
 
 #include "features/frame_encoding.h"
-#include "index_images.h"
+#include "index/segment_index_image.h"
 #include "sql_text.h"
 
 namespace posesketch {
@@ -278,13 +279,23 @@ void ClipWriter::write_segments() {
 
 void ClipWriter::end_clip(const ClipSummary& summary) {
     write_pending_one_by_one();
-    clip_index_->finish();
-    // The image first: its blob (about 20 bytes a frame) pushes the frames'
-    // last pages out of the cache, into the WAL, once and for good; written
-    // after the segments, it would push out posesketch_meta's page too, which
-    // the clip's last statements change again (see PendingSegment).
-    write_index_images(db_, *clip_index_);
+    // A long clip's image is made on a thread of its own while its segments
+    // are written (on the 60 MB file, 21 ms of 60 beside them), a short one's
+    // here: a thread costs more than it saves below a few thousand segments.
+    // The bytes are the same either way.
+    const auto make_image = [this] {
+        clip_index_->finish();
+        return clip_index_->clip_count() ? encode_clip_image(*clip_index_, 0) : std::string();
+    };
+    std::future<std::string> image;
+    if (segments_.size() >= kSegmentsForImageThread) image = std::async(std::launch::async, make_image);
     write_segments();
+    const std::string bytes = image.valid() ? image.get() : make_image();
+    if (!bytes.empty()) {
+        Statement insert_image(db_, sql::kInsertIndexImage);
+        insert_image.bind(1, identity_.clip_id).bind_static_blob(2, bytes.data(), bytes.size());
+        insert_image.run();
+    }
     Statement insert(db_, sql::kInsertClip);
     insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));

@@ -77,6 +77,7 @@ private:
     // whole for its index image; held here too they cost 4 bytes a frame
     // per part and 40 a segment.
     static constexpr int kSegmentRowsPerInsert = 32;
+    static constexpr std::size_t kSegmentsForImageThread = 4096;
     struct PendingSegment {
         Part part;
         PartKey key;
