@@ -194,12 +194,14 @@ bool decimal_form(const double* values, int count, int& decimals, std::vector<st
 
 namespace {
 
-// Appends the decimal blob and returns its size.
+// Appends the decimal blob and returns its size. Written into a scratch
+// buffer first: sized to out for the longest varints, out would be filled
+// with zeros three times longer than the blob for every row.
 std::size_t write_decimal(const std::vector<std::uint64_t>& digits, int decimals, std::string& out) {
-    const std::size_t start = out.size();
     constexpr std::size_t kLongestVarint = 10;
-    out.resize(start + 2 + kLongestVarint * digits.size());
-    auto* const first = reinterpret_cast<unsigned char*>(out.data()) + start;
+    thread_local std::vector<unsigned char> scratch;  // grows to the longest row, never shrinks
+    if (scratch.size() < 2 + kLongestVarint * digits.size()) scratch.resize(2 + kLongestVarint * digits.size());
+    unsigned char* const first = scratch.data();
     unsigned char* p = first;
     *p++ = kChannelsDecimal;
     *p++ = static_cast<unsigned char>(decimals);
@@ -208,7 +210,7 @@ std::size_t write_decimal(const std::vector<std::uint64_t>& digits, int decimals
         *p++ = static_cast<unsigned char>(x);
     }
     const std::size_t size = static_cast<std::size_t>(p - first);
-    out.resize(start + size);
+    out.append(reinterpret_cast<const char*>(first), size);
     return size;
 }
 
