@@ -56,7 +56,7 @@ set_target_properties(posesketch_core PROPERTIES CXX_VISIBILITY_PRESET hidden VI
 # GCC's -O2 vectorizes only loops that need no epilogue; the shape ranking's
 # bound over many runs (DrawingBounds::add_arc_distances) is one that pays.
 target_compile_options(posesketch_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=cheap>)
-target_link_libraries(posesketch_core PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(posesketch_core PUBLIC glm::glm Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(posesketch_core PUBLIC GLM_FORCE_XYZW_ONLY)
 if(POSESKETCH_NO_FILE_ACCESS)
   target_compile_definitions(posesketch_core PUBLIC POSESKETCH_NO_FILE_ACCESS)
@@ -190,6 +190,11 @@ if(POSESKETCH_TESTS)
     gtest_discover_tests(${test_name} TEST_PREFIX "${test_group}." DISCOVERY_TIMEOUT 60
                          PROPERTIES ENVIRONMENT "POSESKETCH_EXTENSION=$<TARGET_FILE:posesketch>")
   endforeach()
+  # The loader's VFS is tested on its own, compiled into its test.
+  if(TARGET write_behind_vfs_test)
+    target_sources(write_behind_vfs_test PRIVATE ${CMAKE_SOURCE_DIR}/loader/write_behind_vfs.cpp)
+    target_include_directories(write_behind_vfs_test PRIVATE ${CMAKE_SOURCE_DIR}/loader)
+  endif()
   # Tests that run a built program build it with them (every test already
   # builds posesketch.so, named in its ENVIRONMENT above).
   if(TARGET posesketch-demo-clips)
