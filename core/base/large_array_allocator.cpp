@@ -17,20 +17,14 @@ namespace {
 
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
 
-constexpr std::size_t kSmallPage = std::size_t(4) << 10;
-
-// The mapping's size. A tail shorter than a huge page takes 4 KiB pages, a
-// fault each; rounded up to a whole huge page, it is one fault, but the
-// whole page is memory held. So the tail is rounded up only where that adds
-// at most half the array. At 1M frames in the search bench (one connection,
-// the 55 drawings' combination indexes built): always rounded up, 195 MB
-// held and 38 faults in a first search; never, 138 MB and 3,365 faults (the
-// first search twice as slow); at most half, 161 MB and 989 faults.
-std::size_t mapped_bytes(std::size_t bytes) {
-    const std::size_t whole = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    if (whole - bytes <= bytes / 2) return whole;
-    return (bytes + kSmallPage - 1) / kSmallPage * kSmallPage;
-}
+// Whole huge pages: a mapping's tail shorter than one would take 4 KiB pages,
+// a fault each. At most one huge page more than asked, in arrays of at
+// least kLargeArrayBytes, and held whole once touched. At 1M frames in the
+// search bench (one connection, the 55 drawings' combination indexes built):
+// 195 MB held and 38 faults in a first search of 67 to 81 ms; rounding a
+// tail up only where that adds at most half the array, 161 MB, 989 faults
+// and 96 to 101 ms; never, 138 MB, 3,365 faults and twice as slow.
+std::size_t mapped_bytes(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 
 // Whether the kernel gives huge pages to a mapping that asks ("[always]" or
 // "[madvise]"). Without them a mapping of its own would be faulted in 4 KiB
@@ -59,8 +53,8 @@ bool large_arrays_in_huge_pages() { return huge_pages_offered(); }
 
 void* large_alloc(std::size_t bytes) {
     if (!mapped_on_its_own(bytes)) return ::operator new(bytes);
-    if (bytes > std::size_t(-1) - 2 * kHugePage) throw std::bad_alloc();
     const std::size_t size = mapped_bytes(bytes);
+    if (size < bytes || size + kHugePage < size) throw std::bad_alloc();
     // One huge page more than needed, then the unaligned ends given back:
     // the kernel aligns a mapping to 4 KiB only.
     void* raw = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);

@@ -13,8 +13,9 @@
 // So an array of at least kLargeArrayBytes is mapped straight from the kernel
 // at a 2 MiB boundary and advised into transparent huge pages (Linux's
 // MADV_HUGEPAGE; the default "madvise" mode gives them only to memory that
-// asks), its tail rounded up to a whole huge page where that adds at most
-// half the array: one fault and one page clear per 2 MiB instead of 512, the
+// asks), its tail rounded up to a whole huge page: one fault and one page
+// clear per 2 MiB instead of 512 (at the price of memory: up to a huge page
+// more an array, large_array_allocator.cpp), the
 // same cost whatever the process freed before, and unmapped when freed, so
 // nothing lingers. Smaller arrays go through operator new as before, and so
 // do large ones where the kernel offers no huge pages (not Linux, or
