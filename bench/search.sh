@@ -20,8 +20,9 @@
 #    they all answer alike (they share one index in memory);
 #  - cold start: COLD_STARTS (7) times, a new connection's first search with
 #    no other connection holding the index (the index loaded from the
-#    database's index images), beside reading the segment rows, building the
-#    index from them and the full-body combination index alone.
+#    database's index images), its CPU time and minor page faults, beside
+#    reading the segment rows, building the index from them and the
+#    full-body combination index alone.
 #
 # Settings (environment): BUILD_DIR (build), BENCH_TMP (/tmp/posesketch-bench-search),
 # PRAGMAS (settings for the timed connection, ';'-separated, e.g.
@@ -101,8 +102,8 @@ grep '^CONNECTIONS|' "$results" | sed 's/^CONNECTIONS|/|/'
 echo
 echo "### Cold start: a new connection's first search, no other connection holding the index (ms; $COLD_STARTS connections)"
 echo
-echo "| corpus copies | frames | segments | segment rows read | index built from them | full-body combination index | first search median / min / max | its CPU time | then the paper ranking | warm shape p50 | warm paper p50 | index loads |"
-echo "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---|"
+echo "| corpus copies | frames | segments | segment rows read | index built from them | full-body combination index | first search median / min / max | its CPU time | its page faults | then the paper ranking | warm shape p50 | warm paper p50 | index loads |"
+echo "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---|"
 grep '^COLD|' "$results" | sed 's/^COLD|/|/'
 echo
 echo "### Search p50 (ms) by number of full matches"

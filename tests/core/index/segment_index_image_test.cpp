@@ -11,47 +11,37 @@
 #include <gtest/gtest.h>
 
 #include "index/combination_index.h"
+#include "random_index.h"
 
 namespace posesketch {
 namespace {
 
-// Random clips with keys from a small alphabet, cells that turn a little
-// from frame to frame (now and then across the wrap, now and then none), and
-// with min_frames > 1 gaps where short runs leave no segment (no directions).
+// Up to six clips of up to 90 frames (random_index.h).
 std::shared_ptr<SegmentIndex> random_index(std::mt19937& rng) {
-    auto index = std::make_shared<SegmentIndex>();
-    std::int64_t id = 1 + rng() % 5;
-    const int clips = 1 + rng() % 6;
-    for (int c = 0; c < clips; ++c, id += 1 + rng() % 40) {
-        const long frames = 1 + rng() % 90;
-        const long min_frames = rng() % 4 == 0 ? 2 : 1;
-        for (int p = 0; p < kPartCount; ++p) {
-            std::vector<PartKey> keys(frames);
-            std::vector<std::uint16_t> cells(2 * frames);
-            PartKey key = 1 + rng() % 3;
-            std::uint16_t a = rng(), b = rng();
-            for (long f = 0; f < frames; ++f) {
-                if (rng() % 6 == 0) key = 1 + rng() % 3;
-                a += static_cast<std::uint16_t>(rng() % 2001) - 1000;
-                b += static_cast<std::uint16_t>(rng() % 301) - 150;
-                keys[f] = key;
-                cells[2 * f] = rng() % 50 == 0 ? 0 : a;
-                cells[2 * f + 1] = b ? b : 1;
-            }
-            for (long f = 0; f < frames;) {
-                long g = f;
-                while (g < frames && keys[g] == keys[f]) ++g;
-                if (g - f >= min_frames) index->add(Part(p), keys[f], id, f, g - 1, cells.data() + 2 * f);
-                f = g;
-            }
-        }
-    }
-    index->finish();
-    return index;
+    return testing::random_index_with_directions(rng, 1 + rng() % 6, 90);
 }
 
-std::shared_ptr<SegmentIndex> from_images(const SegmentIndex& index) {
+// reserve: the frames hint given to the reader (a hint only: none, too few,
+// too many, or more than memory holds, the index read is the same).
+enum class Hint { kNone, kExact, kTooFew, kTooMany, kBeyondMemory, kOverflowing };
+
+std::shared_ptr<SegmentIndex> from_images(const SegmentIndex& index, Hint hint = Hint::kNone) {
     SegmentIndexImageReader reader;
+    std::size_t frames = 0;
+    for (std::uint32_t c = 0; c < index.clip_count(); ++c) {
+        std::int32_t last = -1;
+        for (int p = 0; p < kPartCount; ++p)
+            if (index.begin(Part(p), c) != index.end(Part(p), c)) last = std::max(last, (index.end(Part(p), c) - 1)->end_frame);
+        frames += index.has_directions(c) ? std::size_t(last + 1) : 0;
+    }
+    switch (hint) {
+        case Hint::kNone: break;
+        case Hint::kExact: reader.reserve(index.clip_count(), frames); break;
+        case Hint::kTooFew: reader.reserve(index.clip_count() / 2, frames / 3); break;
+        case Hint::kTooMany: reader.reserve(3 * index.clip_count(), 5 * frames + 100); break;
+        case Hint::kBeyondMemory: reader.reserve(7, std::size_t(1) << 40); break;  // 20 TB of cells
+        case Hint::kOverflowing: reader.reserve(7, std::size_t(-1) / 4); break;
+    }
     for (std::uint32_t c = 0; c < index.clip_count(); ++c) {
         const std::string image = encode_clip_image(index, c);
         reader.add(index.clip_id(c), image.data(), image.size());
@@ -93,7 +83,7 @@ TEST(SegmentIndexImage, AssembledFromImagesIsTheIndexBuiltFromSegments) {
     int with_directions = 0, without = 0;
     for (int trial = 0; trial < 150; ++trial) {
         const auto built = random_index(rng);
-        const auto read = from_images(*built);
+        const auto read = from_images(*built, Hint(trial % 6));
         expect_same(*built, *read);
         for (std::uint32_t c = 0; c < built->clip_count(); ++c) (built->has_directions(c) ? with_directions : without)++;
         // Images of what was read are the images it was read from.
