@@ -32,6 +32,9 @@ sqlite3_vfs vfs;
 // unix VFS keeps it (struct unixFile: methods, VFS, inode, then the
 // descriptor, unchanged since SQLite 3.7) and used only once fstat() has
 // shown it is the very file opened; otherwise the file is only forwarded.
+// A descriptor of this VFS's own would not do: closing any descriptor of a
+// file drops every POSIX lock the process holds on it, SQLite's included
+// (another connection of the process may hold them).
 struct UnixFilePrefix {
     const sqlite3_io_methods* methods;
     sqlite3_vfs* vfs;
