@@ -180,6 +180,9 @@ const char* sha256_implementation() {
 }
 
 void Sha256::update(const void* data, std::size_t n) {
+    // Nothing to add; data may then be null (an empty chunk), and memcpy
+    // from null is undefined even for no bytes.
+    if (n == 0) return;
     const auto* p = static_cast<const std::uint8_t*>(data);
     total_ += n;
     if (buf_len_) {
@@ -300,6 +303,7 @@ HashingSource::~HashingSource() = default;
 std::size_t HashingSource::read(char* buf, std::size_t n) {
     const std::size_t got = inner_.read(buf, n);
     if (!worker_ && bytes_ + got > kHashedInline) worker_ = std::make_unique<Worker>(sha_);
+    if (got == 0) return got;
     if (worker_)
         worker_->add(buf, got);
     else

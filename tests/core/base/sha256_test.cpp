@@ -76,6 +76,17 @@ TEST(Sha256, DigestCanBeReadTwiceAndHashingGoesOn) {
     EXPECT_EQ(sha.hex_digest(), sha256_hex("abc"));
 }
 
+// An empty chunk (a null pointer with no bytes, as an empty vector's data()
+// gives) adds nothing, even in the middle of a block: the sanitized build
+// caught a memcpy from null here.
+TEST(Sha256, NullEmptyChunkAddsNothing) {
+    Sha256 sha;
+    sha.update("ab", 2);
+    sha.update(nullptr, 0);
+    sha.update("c", 1);
+    EXPECT_EQ(sha.hex_digest(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
 TEST(Sha256, RawDigestMatchesHex) {
     Sha256 sha;
     sha.update("abc", 3);
