@@ -7,6 +7,7 @@
 
 #include "features/frame_encoding.h"
 #include "index/segment_index_image.h"
+#include "index_images.h"
 #include "sql_text.h"
 
 namespace posesketch {
@@ -291,11 +292,7 @@ void ClipWriter::end_clip(const ClipSummary& summary) {
     if (segments_.size() >= kSegmentsForImageThread) image = std::async(std::launch::async, make_image);
     write_segments();
     const std::string bytes = image.valid() ? image.get() : make_image();
-    if (!bytes.empty()) {
-        Statement insert_image(db_, sql::kInsertIndexImage);
-        insert_image.bind(1, identity_.clip_id).bind_static_blob(2, bytes.data(), bytes.size());
-        insert_image.run();
-    }
+    if (!bytes.empty()) store_index_image(db_, identity_.clip_id, bytes);
     Statement insert(db_, sql::kInsertClip);
     insert.bind(1, identity_.clip_id).bind_text(2, identity_.name).bind_text(3, identity_.source_path);
     insert.bind_text(4, summary.sha256).bind(5, static_cast<std::int64_t>(summary.byte_size));

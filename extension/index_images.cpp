@@ -23,13 +23,15 @@ bool index_images_current(sqlite3* db) {
     return current;
 }
 
-void write_index_images(sqlite3* db, const SegmentIndex& index) {
+void store_index_image(sqlite3* db, std::int64_t clip_id, const std::string& image) {
     Statement insert(db, sql::kInsertIndexImage);
-    for (std::uint32_t clip = 0; clip < index.clip_count(); ++clip) {
-        const std::string image = encode_clip_image(index, clip);
-        insert.bind(1, index.clip_id(clip)).bind_static_blob(2, image.data(), image.size());
-        insert.run();
-    }
+    insert.bind(1, clip_id).bind_static_blob(2, image.data(), image.size());
+    insert.run();
+}
+
+void write_index_images(sqlite3* db, const SegmentIndex& index) {
+    for (std::uint32_t clip = 0; clip < index.clip_count(); ++clip)
+        store_index_image(db, index.clip_id(clip), encode_clip_image(index, clip));
 }
 
 void rewrite_index_images(sqlite3* db) {

@@ -13,6 +13,9 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+
+#include <cstdint>
 #include <memory>
 
 #include "index/segment_index.h"
@@ -26,6 +29,8 @@ bool index_images_current(sqlite3* db);
 // Stores the image of every clip of `index` (as built from the segments of
 // those clips), replacing any they had.
 void write_index_images(sqlite3* db, const SegmentIndex& index);
+// Stores one clip's image (encode_clip_image), replacing any it had.
+void store_index_image(sqlite3* db, std::int64_t clip_id, const std::string& image);
 
 // Every image written again from the segments, then marked current.
 void rewrite_index_images(sqlite3* db);
