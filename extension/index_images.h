@@ -13,10 +13,8 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-
-#include <cstdint>
 #include <memory>
+#include <string>
 
 #include "index/segment_index.h"
 #include "sqlite_api.h"
