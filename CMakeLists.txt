@@ -190,10 +190,15 @@ if(POSESKETCH_TESTS)
     gtest_discover_tests(${test_name} TEST_PREFIX "${test_group}." DISCOVERY_TIMEOUT 60
                          PROPERTIES ENVIRONMENT "POSESKETCH_EXTENSION=$<TARGET_FILE:posesketch>")
   endforeach()
-  # The loader's VFS is tested on its own, compiled into its test.
+  # The loader's VFS and new-database file are tested on their own, each
+  # compiled into its test.
   if(TARGET write_behind_vfs_test)
     target_sources(write_behind_vfs_test PRIVATE ${CMAKE_SOURCE_DIR}/loader/write_behind_vfs.cpp)
     target_include_directories(write_behind_vfs_test PRIVATE ${CMAKE_SOURCE_DIR}/loader)
+  endif()
+  if(TARGET new_database_file_test)
+    target_sources(new_database_file_test PRIVATE ${CMAKE_SOURCE_DIR}/loader/new_database_file.cpp)
+    target_include_directories(new_database_file_test PRIVATE ${CMAKE_SOURCE_DIR}/loader)
   endif()
   # Tests that run a built program build it with them (every test already
   # builds posesketch.so, named in its ENVIRONMENT above).

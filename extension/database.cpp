@@ -92,6 +92,13 @@ void upgrade_from_version_3(sqlite3* db) {
     }
 }
 
+std::string journal_mode(sqlite3* db) {
+    Statement query(db, "PRAGMA main.journal_mode");
+    std::string mode = query.step() ? query.column_text(0) : std::string();
+    query.reset();
+    return mode;
+}
+
 }  // namespace
 
 bool has_schema(sqlite3* db) {
@@ -129,7 +136,12 @@ void ensure_schema(sqlite3* db) {
             // checkpoint (a read and a write): about a tenth of its CPU time
             // (docs/ingest-bench.md).
             sqlite3_exec(db, "PRAGMA main.page_size = 16384", nullptr, nullptr, nullptr);
-            sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
+            // WAL unless the connection has chosen another journal mode than
+            // SQLite's default: the loader builds a new database beside its
+            // path with the journal in memory, and switches it to WAL itself
+            // once its first file is in (loader/new_database_file.h).
+            if (journal_mode(db) == "delete")
+                sqlite3_exec(db, "PRAGMA main.journal_mode = WAL", nullptr, nullptr, nullptr);
         }
         try {
             // Checked again under the write lock: another connection (a second

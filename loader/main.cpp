@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "database.h"
 #include "file_list.h"
 #include "loader_options.h"
+#include "new_database_file.h"
 #include "progress.h"
 #include "reindex.h"
 #include "sqlite_api.h"
@@ -103,16 +105,63 @@ std::string skip_note(const std::string& path, const IngestResult& result, const
     return note;
 }
 
-int run_import(sqlite3* db, const LoaderOptions& options) {
+void add_totals(BatchTotals& sum, const BatchTotals& part) {
+    sum.imported += part.imported;
+    sum.skipped += part.skipped;
+    sum.failed += part.failed;
+    sum.frames += part.frames;
+    sum.warnings += part.warnings;
+}
+
+// The first file of a database that does not exist yet, imported into a side
+// file and renamed into place (new_database_file.h). Returns how many files
+// of the list it dealt with: 1 when its file is now in the database, or
+// failed (reported as the usual path would report it); 0 when the database is
+// to be made the usual way instead (the side file could not be made, or a
+// database appeared under the name meanwhile), with nothing reported.
+std::size_t import_into_new_database(const LoaderOptions& options, const std::vector<std::string>& files,
+                                     const IngestOptions& ingest, const BatchCallbacks& callbacks,
+                                     BatchTotals& totals) {
+    if (files.empty() || !NewDatabaseFile::absent(options.database)) return 0;
+    NewDatabaseFile side(options.database);
+    // Reported once it is known to stand, so that a file imported again the
+    // usual way is not reported twice.
+    std::string error;
+    std::optional<IngestResult> result;
+    BatchCallbacks held = callbacks;
+    held.file_done = [&](const std::string&, const IngestResult* r, const std::string& e) {
+        if (r) result = *r;
+        error = e;
+    };
+    BatchTotals first;
+    try {
+        Connection connection(side.path(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, write_behind_vfs());
+        sqlite3* db = connection.get();
+        open_for_import(db);
+        // Nothing else opens this file: a journal in memory is enough for
+        // ROLLBACK, and publish() syncs it once, whole.
+        exec_sql(db, "PRAGMA journal_mode = MEMORY");
+        exec_sql(db, "PRAGMA synchronous = OFF");
+        Ingester ingester(db);
+        first = import_files(ingester, db, {files.front()}, ingest, options.jobs, held);
+        if (first.imported == 1) exec_sql(db, "PRAGMA journal_mode = WAL");
+    } catch (const std::exception&) {
+        return 0;
+    }
+    if (first.imported == 1 ? !side.publish() : first.failed != 1) return 0;
+    add_totals(totals, first);
+    if (callbacks.file_done) callbacks.file_done(files.front(), result ? &*result : nullptr, error);
+    if (callbacks.progress) callbacks.progress(1, totals.frames);
+    return 1;
+}
+
+int run_import(const LoaderOptions& options) {
     IngestOptions ingest;
     ingest.up = options.up;
     ingest.limits = options.limits;
     ingest.replace = options.replace;
     if (!options.roles_file.empty()) ingest.roles = read_role_overrides(read_text_file(options.roles_file));
 
-    Ingester ingester(db);
-    // One writer; readers (a search in the shell, say) may work meanwhile.
-    exec_sql(db, "PRAGMA journal_mode = WAL");
     const FileList list = list_bvh_files(options.paths);
     for (const std::string& error : list.errors) std::fprintf(stderr, "%s\n", error.c_str());
     if (!options.quiet)
@@ -146,14 +195,29 @@ int run_import(sqlite3* db, const LoaderOptions& options) {
 
     const auto start = std::chrono::steady_clock::now();
     BatchTotals totals;
+    const std::size_t done = import_into_new_database(options, list.files, ingest, callbacks, totals);
+    const std::vector<std::string> rest(list.files.begin() + static_cast<std::ptrdiff_t>(done), list.files.end());
     {
-        const BackgroundCheckpoint checkpoint(db);
-        totals = import_files(ingester, db, list.files, ingest, options.jobs, callbacks);
+        Connection connection(options.database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, write_behind_vfs());
+        sqlite3* db = connection.get();
+        open_for_import(db);
+        Ingester ingester(db);
+        // One writer; readers (a search in the shell, say) may work meanwhile.
+        exec_sql(db, "PRAGMA journal_mode = WAL");
+        BatchCallbacks after_first = callbacks;
+        const BatchTotals before = totals;
+        after_first.progress = [&](long files_done, long frames) {
+            progress.update(static_cast<long>(done) + files_done, before.frames + frames);
+        };
+        {
+            const BackgroundCheckpoint checkpoint(db);
+            add_totals(totals, import_files(ingester, db, rest, ingest, options.jobs, after_first));
+        }
+        // The last commits' pages still sit in the WAL; copying them belongs to
+        // the time the import took. Passive: a reader in another process is not
+        // waited for (closing the connection tries again).
+        sqlite3_wal_checkpoint_v2(db, "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
     }
-    // The last commits' pages still sit in the WAL; copying them belongs to
-    // the time the import took. Passive: a reader in another process is not
-    // waited for (closing the connection tries again).
-    sqlite3_wal_checkpoint_v2(db, "main", SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     totals.failed += static_cast<long>(list.errors.size());
@@ -228,9 +292,10 @@ int run(int argc, const char* const* argv) {
             Connection connection(options.database, SQLITE_OPEN_READONLY);
             return run_export(connection.get(), options);
         }
+        if (!options.reindex) return run_import(options);
         Connection connection(options.database, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, write_behind_vfs());
         open_for_import(connection.get());
-        return options.reindex ? run_reindex(connection.get(), options) : run_import(connection.get(), options);
+        return run_reindex(connection.get(), options);
     } catch (const SqliteError& e) {
         // Errors of a file being imported are reported with the file; what
         // gets here is about the database ("file is not a database"): say which.

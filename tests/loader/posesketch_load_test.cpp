@@ -1,5 +1,6 @@
 // posesketch-load as a user runs it: the real binary, its exit codes, its
 // messages and summary, and the databases it leaves.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -607,6 +608,82 @@ TEST_F(LoaderTest, KilledLoadersLoseNothingButTheFileBeingWritten) {
     const LoadRun last = load(q(db_) + " " + q(dir_ / "in"), dir_);
     EXPECT_EQ(last.status, 0) << last.err;
     EXPECT_EQ(sql(db_, "SELECT count(*) FROM clips"), std::to_string(kFiles));
+    EXPECT_EQ(inconsistencies(db_), "");
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// A database that does not exist yet is built beside its name and renamed
+// into place with its first file in (loader/new_database_file.h): it arrives
+// in WAL mode, with nothing else left in its directory, and holds exactly
+// what the usual path writes into an empty file.
+TEST_F(LoaderTest, ANewDatabaseArrivesWholeInWalModeWithWhatTheUsualPathWrites) {
+    clip("a.bvh", ClipSpec{300, 1.0 / 30, 6, 1.0, 1});
+    clip("b.bvh", ClipSpec{200, 1.0 / 30, 6, 1.0, 2});
+    const LoadRun run = load("--jobs 2 " + q(db_) + " " + q(dir_ / "in"), dir_);
+    ASSERT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(run.out.rfind("imported 2, skipped 0, failed 0 (500 frames, ", 0), 0u) << run.out;
+    EXPECT_EQ(names_in(db_.parent_path()), std::vector<std::string>{"clips.db"});
+    EXPECT_EQ(sql(db_, "PRAGMA journal_mode"), "wal");
+    EXPECT_EQ(sql(db_, "PRAGMA page_size"), "16384");
+    EXPECT_EQ(inconsistencies(db_), "");
+
+    // An empty file is a database already (SQLite's empty one): the usual
+    // path, WAL from the start.
+    const fs::path usual = dir_ / "usual" / "clips.db";
+    fs::create_directories(usual.parent_path());
+    write_text(usual, "");
+    ASSERT_EQ(load("--jobs 2 " + q(usual) + " " + q(dir_ / "in"), dir_).status, 0);
+    std::string dump, usual_dump;
+    run_command("sqlite3 " + q(db_) + " .dump", &dump);
+    run_command("sqlite3 " + q(usual) + " .dump", &usual_dump);
+    EXPECT_GT(dump.size(), 10000u);
+    EXPECT_TRUE(dump == usual_dump) << "the two paths wrote different rows";
+}
+
+TEST_F(LoaderTest, ABadFirstFileOfANewDatabaseIsReportedOnceAndTheRestImported) {
+    ClipSpec broken;
+    broken.broken_frame = 3;
+    const GeneratedClip generated = make_clip(broken);
+    write_text(dir_ / "in" / "1.bvh", generated.text);
+    clip("2.bvh", ClipSpec{10, 1.0 / 30, 6, 1.0, 2});
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 1);
+    const std::string bad_line = (dir_ / "in" / "1.bvh").string() + ":" + std::to_string(generated.header_lines + 4) +
+                                 ": expected a number in frame row, found '1.5x'\n";
+    EXPECT_EQ(run.err, bad_line);
+    EXPECT_EQ(run.out.rfind("imported 1, skipped 0, failed 1 (10 frames, ", 0), 0u) << run.out;
+    EXPECT_EQ(sql(db_, "SELECT group_concat(name) FROM clips"), "2");
+    EXPECT_EQ(names_in(db_.parent_path()), std::vector<std::string>{"clips.db"});
+    EXPECT_EQ(inconsistencies(db_), "");
+}
+
+// Killed while its first file is going in, a loader leaves no database under
+// the name asked for (only its side file), and the next run makes it.
+TEST_F(LoaderTest, AKilledFirstImportLeavesNoDatabaseUnderItsName) {
+    clip("long.bvh", ClipSpec{40000, 1.0 / 120, 6, 1.0, 7});
+    const std::string side = db_.string() + ".new-";
+    std::string out;
+    // Killed once its side file has been there 50 ms (the schema is in, the
+    // clip on its way): a shell job whose process id names the side file.
+    run_command("(" + shell_quote(loader_path().string()) + " " + q(db_) + " " + q(dir_ / "in") +
+                    " > /dev/null 2>&1 & pid=$!; i=0; while [ ! -e " + q(side) + "$pid ] && [ $i -lt 2000 ]; do "
+                    "sleep 0.005; i=$((i+1)); done; sleep 0.05; kill -9 $pid 2>/dev/null && echo killed; wait $pid)",
+                &out);
+    ASSERT_NE(out.find("killed"), std::string::npos) << "the loader finished first; the test checks nothing";
+    EXPECT_FALSE(fs::exists(db_));
+    const std::vector<std::string> left = names_in(db_.parent_path());
+    ASSERT_FALSE(left.empty());
+    EXPECT_EQ(left.front().rfind("clips.db.new-", 0), 0u) << left.front();
+
+    const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
+    EXPECT_EQ(run.status, 0) << run.err;
+    EXPECT_EQ(sql(db_, "SELECT frame_count FROM clips"), "40000");
     EXPECT_EQ(inconsistencies(db_), "");
 }
 

@@ -1,0 +1,84 @@
+#include "new_database_file.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace posesketch {
+
+namespace {
+
+// Anything under that name, a dangling link included; a name that cannot be
+// looked up counts as taken.
+bool exists(const std::string& path) {
+    struct stat st;
+    return ::lstat(path.c_str(), &st) == 0 || errno != ENOENT;
+}
+
+// fsync of a file or a directory by path; false when it cannot be opened or synced.
+bool sync_path(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    const bool synced = ::fsync(fd) == 0;
+    ::close(fd);
+    return synced;
+}
+
+std::string parent_directory(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+// rename(from, to) that fails with EEXIST rather than replace what is at `to`.
+// Linux's renameat2 where the file system has it, else a hard link (which
+// never replaces either) and the old name removed.
+bool rename_without_replacing(const std::string& from, const std::string& to) {
+    if (::renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return true;
+    if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) return false;
+    if (::link(from.c_str(), to.c_str()) != 0) return false;
+    ::unlink(from.c_str());
+    return true;
+}
+
+}  // namespace
+
+bool NewDatabaseFile::absent(const std::string& path) {
+    return !path.empty() && path != ":memory:" && !exists(path) && !exists(path + "-wal") &&
+           !exists(path + "-journal");
+}
+
+NewDatabaseFile::NewDatabaseFile(std::string database_path)
+    : database_path_(std::move(database_path)),
+      side_path_(database_path_ + ".new-" + std::to_string(static_cast<long>(::getpid()))) {
+    // A side file of this name is one a crashed run of a process with this
+    // id left behind: nothing else uses it.
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) ::unlink((side_path_ + suffix).c_str());
+}
+
+NewDatabaseFile::~NewDatabaseFile() {
+    // The side file's -shm outlives its last connection when that closed in
+    // WAL mode without removing it; the rest only after a failure.
+    const char* const suffixes[] = {"", "-wal", "-shm", "-journal"};
+    for (const char* suffix : suffixes) {
+        if (published_ && *suffix == '\0') continue;
+        ::unlink((side_path_ + suffix).c_str());
+    }
+}
+
+bool NewDatabaseFile::publish() {
+    // Its bytes on the disk before its name is: a crash after the rename
+    // must find the whole database under it.
+    if (!sync_path(side_path_)) return false;
+    if (!rename_without_replacing(side_path_, database_path_)) return false;
+    published_ = true;
+    // The rename itself, durable with the directory.
+    sync_path(parent_directory(database_path_));
+    return true;
+}
+
+}  // namespace posesketch
