@@ -55,6 +55,28 @@ TEST_F(DatabaseTest, EmptyDatabaseGetsTheSchemaInWalMode) {
     EXPECT_EQ(text("SELECT count(*) FROM parts"), "5");
 }
 
+// A connection that chose a journal mode of its own keeps it (the loader
+// builds a new database with the journal in memory, then switches it to WAL).
+TEST_F(DatabaseTest, AJournalModeTheConnectionChoseIsKept) {
+    for (const char* mode : {"memory", "truncate"}) {
+        sqlite3* db = nullptr;
+        const fs::path path = dir_ / (std::string(mode) + ".db");
+        ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
+        exec_sql(db, (std::string("PRAGMA journal_mode = ") + mode).c_str());
+        ensure_schema(db);
+        Statement query(db, "PRAGMA journal_mode");
+        ASSERT_TRUE(query.step());
+        EXPECT_EQ(query.column_text(0), mode);
+        query.reset();
+        Statement page(db, "PRAGMA page_size");
+        ASSERT_TRUE(page.step());
+        EXPECT_EQ(page.column_text(0), "16384") << mode;
+        page.reset();
+        EXPECT_TRUE(has_schema(db));
+        sqlite3_close(db);
+    }
+}
+
 TEST_F(DatabaseTest, DatabaseWithTablesOfItsOwnKeepsItsPageSize) {
     exec_sql(db_, "CREATE TABLE notes(x); INSERT INTO notes VALUES (1)");
     const std::string page_size = text("PRAGMA page_size");
