@@ -72,7 +72,8 @@ median() { sort -g | awk '{v[NR]=$1} END {if (NR % 2) print v[(NR+1)/2]; else pr
 bytes_of() { cat "$@" | wc -c; }
 
 # ---- end to end: posesketch-load into a fresh database ------------------------
-# Prints "seconds cpu_seconds max_rss_kb frames db_bytes": the median wall time
+# (or, with FROM_DB set, into a copy of that database, made before each run and
+# not timed). Prints "seconds cpu_seconds max_rss_kb frames db_bytes": the median wall time
 # and CPU time (user + system, every thread) over REPEAT runs, the largest max
 # RSS seen, frames imported, and the database's size.
 load_case() {
@@ -80,6 +81,7 @@ load_case() {
   local db=$TMP/bench.db walls=() cpus=() rss=0 r wall kb user sys
   for ((r = 0; r < REPEAT; ++r)); do
     rm -f "$db" "$db-wal" "$db-shm"
+    [[ -n ${FROM_DB:-} ]] && cp "$FROM_DB" "$db"
     /usr/bin/time -f '%e %M %U %S' -o "$TMP/time.txt" "$LOADER" --jobs "$jobs" "$db" "$@" \
       >"$TMP/load.log" 2>&1 || { tail -n 20 "$TMP/load.log" >&2; die "posesketch-load failed"; }
     read -r wall kb user sys <"$TMP/time.txt"
@@ -109,6 +111,16 @@ say "bench: corpus, --jobs 2";                out=$(load_case 2 "${CORPUS_FILES[
 say "bench: 31-joint clips, --jobs 1";        out=$(load_case 1 "${CMU31_FILES[@]}"); read -r m_s m_cpu m_rss m_frames m_db <<<"$out"
 say "bench: ${MID_MB} MB file, --jobs 1";        out=$(load_case 1 "$MID"); read -r d1_s d1_cpu d1_rss d_frames d_db <<<"$out"
 say "bench: ${MID_MB} MB file, --jobs 2";        out=$(load_case 2 "$MID"); read -r d2_s d2_cpu d2_rss _ _ <<<"$out"
+# A new database gets its first file in a side file, each page written once
+# (loader/new_database_file.h); into a library that exists, every page goes to
+# the WAL and again into the database at the checkpoint, so that readers may
+# search meanwhile. The library: the corpus, imported once, untimed.
+LIBRARY=$TMP/library.db
+rm -f "$LIBRARY" "$LIBRARY-wal" "$LIBRARY-shm"
+"$LOADER" --quiet "$LIBRARY" "${CORPUS_FILES[@]}" >"$TMP/load.log" 2>&1 || { tail -n 20 "$TMP/load.log" >&2; die "posesketch-load failed"; }
+say "bench: ${MID_MB} MB file into the corpus's library, --jobs 1"
+out=$(FROM_DB=$LIBRARY load_case 1 "$MID"); read -r e1_s e1_cpu e1_rss _ _ <<<"$out"
+rm -f "$LIBRARY"
 say "bench: ${LARGE_MB} MB file, --jobs 1";       out=$(load_case 1 "$LARGE"); read -r l1_s l1_cpu l1_rss l_frames l_db <<<"$out"
 say "bench: ${LARGE_MB} MB file, --jobs 2";       out=$(load_case 2 "$LARGE"); read -r l2_s l2_cpu l2_rss _ _ <<<"$out"
 say "bench: three.js, corpus ($THREE_REPEAT runs)"
@@ -156,6 +168,7 @@ row "31-joint clips, posesketch-load --jobs 1" "$m_s" "$m_cpu" "$m_frames" "$m_b
 row "31-joint clips, three.js parse"          "$tm_s" "$tm_cpu" "$tm_frames" "$m_bytes" "-"
 row "${MID_MB} MB file, posesketch-load --jobs 1"    "$d1_s" "$d1_cpu" "$d_frames" "$d_bytes" "$d1_rss"
 row "${MID_MB} MB file, posesketch-load --jobs 2"    "$d2_s" "$d2_cpu" "$d_frames" "$d_bytes" "$d2_rss"
+row "${MID_MB} MB file into a library, --jobs 1"    "$e1_s" "$e1_cpu" "$d_frames" "$d_bytes" "$e1_rss"
 row "${MID_MB} MB file, three.js parse"              "$td_s" "$td_cpu" "$td_frames" "$d_bytes" "-"
 row "${LARGE_MB} MB file, posesketch-load --jobs 1"   "$l1_s" "$l1_cpu" "$l_frames" "$l_bytes" "$l1_rss"
 row "${LARGE_MB} MB file, posesketch-load --jobs 2"   "$l2_s" "$l2_cpu" "$l_frames" "$l_bytes" "$l2_rss"
@@ -165,6 +178,8 @@ echo "  end to end over three.js parse alone, frames/s (goal >= 20x), --jobs 1:"
 echo "    ${MID_MB} MB file $(ratio "$td_s" "$d1_s")x (CPU $(ratio "$td_cpu" "$d1_cpu")x), ${LARGE_MB} MB file $(ratio "$tl_s" "$l1_s")x" \
      "(CPU $(ratio "$tl_cpu" "$l1_cpu")x), 31-joint clips $(ratio "$tm_s" "$m_s")x (CPU $(ratio "$tm_cpu" "$m_cpu")x)," \
      "corpus $(ratio "$tc_s" "$c1_s")x (CPU $(ratio "$tc_cpu" "$c1_cpu")x)"
+echo "    into a library that exists (the corpus's; WAL, readers may search meanwhile): ${MID_MB} MB file" \
+     "$(ratio "$td_s" "$e1_s")x (CPU $(ratio "$td_cpu" "$e1_cpu")x)"
 echo "  31-joint frames/s end to end (goal >= 100000), --jobs 1: ${MID_MB} MB file $(fps "$d_frames" "$d1_s")" \
      "($(fps "$d_frames" "$d1_cpu") per CPU-s), ${LARGE_MB} MB file $(fps "$l_frames" "$l1_s") ($(fps "$l_frames" "$l1_cpu") per CPU-s)," \
      "31-joint clips $(fps "$m_frames" "$m_s") ($(fps "$m_frames" "$m_cpu") per CPU-s)"
