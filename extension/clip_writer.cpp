@@ -38,6 +38,29 @@ std::string join_roles(const std::vector<Role>& roles) {
     return text;
 }
 
+// The main schema's triggers off for as long as it lives, when they were on.
+// SQLite expires every prepared statement of the connection when the setting
+// changes (they are compiled with or without the triggers), and each is
+// prepared again at its next use; a statement already running runs on.
+class MainTriggersOff {
+public:
+    explicit MainTriggersOff(sqlite3* db) : db_(db) {
+        int enabled = 0;
+        sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_TRIGGER, -1, &enabled);
+        if (enabled) turned_off_ = sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_TRIGGER, 0, &enabled) == SQLITE_OK;
+    }
+    ~MainTriggersOff() {
+        int enabled = 0;
+        if (turned_off_) sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_TRIGGER, 1, &enabled);
+    }
+    MainTriggersOff(const MainTriggersOff&) = delete;
+    MainTriggersOff& operator=(const MainTriggersOff&) = delete;
+
+private:
+    sqlite3* db_;
+    bool turned_off_ = false;
+};
+
 }  // namespace
 
 Statement prepare_frame_keys_insert(sqlite3* db) {
@@ -290,7 +313,15 @@ void ClipWriter::end_clip(const ClipSummary& summary) {
     };
     std::future<std::string> image;
     if (segments_.size() >= kSegmentsForImageThread) image = std::async(std::launch::async, make_image);
-    write_segments();
+    if (segments_.size() >= kSegmentsForOneStamp) {
+        {
+            const MainTriggersOff off(db_);
+            write_segments();
+        }
+        exec_sql(db_, sql::kMoveIndexStamp);
+    } else {
+        write_segments();
+    }
     const std::string bytes = image.valid() ? image.get() : make_image();
     if (!bytes.empty()) store_index_image(db_, identity_.clip_id, bytes);
     Statement insert(db_, sql::kInsertClip);

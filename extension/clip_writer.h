@@ -78,6 +78,15 @@ private:
     // per part and 40 a segment.
     static constexpr int kSegmentRowsPerInsert = 32;
     static constexpr std::size_t kSegmentsForImageThread = 4096;
+    // Each segment row written moves the index stamp through a trigger
+    // (schema.sql, "index stamp"): an UPDATE of posesketch_meta per row, 35 ms
+    // of the 60 MB file's 25,000 segments, at its end with nothing beside it.
+    // A clip of this many segments or more writes them with the triggers off
+    // and moves the stamp once itself, in the same transaction; a shorter one
+    // keeps the triggers, as the connection's statements are prepared again
+    // after each change of the setting (a user's trigger on segments does not
+    // fire for a long clip's rows either: the table is the index's own).
+    static constexpr std::size_t kSegmentsForOneStamp = 4096;
     struct PendingSegment {
         Part part;
         PartKey key;

@@ -84,6 +84,9 @@ constexpr const char* kVectorsOfClip = "SELECT frame, vectors FROM frame_vectors
 constexpr const char* kAllSegments = "SELECT part, key, clip_id, start_frame, end_frame, directions FROM segments";
 // The stamp that the triggers on segments move (schema.sql, "index stamp").
 constexpr const char* kReadIndexStamp = "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp')";
+// What each of those triggers does, done once by an import for a long clip's
+// segments, which it writes with the triggers off (clip_writer.cpp).
+constexpr const char* kMoveIndexStamp = "UPDATE posesketch_meta SET value = value + 1 WHERE key = 'index_stamp'";
 
 // --- index_images.cpp: the index kept as images (schema.sql, "index images")
 // One row, 1 when the images are current (their stamp is the index stamp); no row without either.

@@ -167,7 +167,9 @@ CREATE TABLE segments(
 -- the same stamp from the same database file read the same index, so a
 -- process keeps one copy of it in memory for all its connections
 -- (extension/segment_index_cache.h). The triggers move it in the transaction
--- of the change, whoever writes, SQL typed by hand included. A database made
+-- of the change, whoever writes, SQL typed by hand included. (An import writes
+-- a long clip's segments with the triggers off and moves it once itself, in
+-- the same transaction: its value counts changes, not rows.) A database made
 -- before the stamp (version 3, or 4 from before it) gets this section from the
 -- first import or reindex into it; it may run twice (two writers adding it at once).
 -- A stamp added again starts again from 0: index images (below) made at an

@@ -131,6 +131,33 @@ TEST_F(IngestFunctionsTest, ManyFilesFromOneSelectAndNoneFromAWritingStatement) 
     EXPECT_EQ(query(db_, "SELECT count(*) FROM clips"), "2");
 }
 
+// Long clips (thousands of segments) are written with the triggers off,
+// which makes SQLite prepare the connection's statements again: the SELECT
+// that calls bvh_import runs on through them, and the triggers are on after.
+TEST_F(IngestFunctionsTest, LongClipsFromOneSelectAndTheTriggersOnAfter) {
+    ClipSpec spec;
+    spec.frames = 20000;
+    spec.motion = 2.0;
+    const fs::path a = clip("a.bvh", spec);
+    spec.seed = 1;
+    const fs::path b = clip("b.bvh", spec);
+    spec.seed = 2;
+    const fs::path c = clip("c.bvh", spec);
+    EXPECT_EQ(query(db_, "SELECT group_concat(id, ',') FROM (SELECT bvh_import(column1) AS id FROM (VALUES (" +
+                             sql_text(a.string()) + "), (" + sql_text(b.string()) + "), (" + sql_text(c.string()) +
+                             ")))"),
+              "1,2,3");
+    const std::string segments = query(db_, "SELECT min(n) FROM (SELECT count(*) AS n FROM segments GROUP BY clip_id)");
+    ASSERT_GT(std::atol(segments.c_str()), 4096) << "clips too short to test the long-clip path";
+    // In the same shell session as the imports: the stamp moves when a row is deleted by hand.
+    const std::string moved = query(
+        db_, "SELECT bvh_import(" + sql_text(clip("d.bvh", ClipSpec{30, 1.0 / 30, 6, 1.0, 9}).string()) + "); "
+             "CREATE TEMP TABLE s AS SELECT value FROM posesketch_meta WHERE key = 'index_stamp'; "
+             "DELETE FROM segments WHERE clip_id = 4; "
+             "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp') > (SELECT value FROM s)");
+    EXPECT_EQ(moved.substr(moved.rfind('\n') + 1), "1") << moved;
+}
+
 TEST_F(IngestFunctionsTest, SchemaOfAnotherVersionIsRefusedClearly) {
     EXPECT_EQ(query(db_, import_sql(clip("a.bvh", {}))), "1");
     query(db_, "UPDATE posesketch_meta SET value = 9 WHERE key = 'schema_version'");

@@ -522,6 +522,69 @@ TEST_F(IngestTest, ALongClipWritesEachPageToTheWalOnce) {
     EXPECT_LE(written - grew, grew / 50) << written << " pages written, for " << grew << " frames of the WAL";
 }
 
+long long index_stamp(const Db& db) { return db.number("SELECT value FROM posesketch_meta WHERE key = 'index_stamp'"); }
+
+bool main_triggers_on(sqlite3* db) {
+    int on = -1;
+    sqlite3_db_config(db, SQLITE_DBCONFIG_ENABLE_TRIGGER, -1, &on);
+    return on == 1;
+}
+
+// A long clip's segments are written with the triggers off and the stamp
+// moved once (ClipWriter::kSegmentsForOneStamp): the stamp still moves on,
+// the triggers are on again after, and they still move it for any other
+// write; a short clip's rows move it through the triggers, one by one.
+TEST_F(IngestTest, ALongClipMovesTheIndexStampOnceAndLeavesTheTriggersOn) {
+    ensure_schema(db_->get());
+    IndexConfig config;
+    for (auto& part : config.cells)
+        for (BoneCells& bone : part) bone = {10.0, 10.0};  // a new key every few frames
+    write_index_config(db_->get(), config);
+    ClipSpec spec;
+    spec.frames = 6000;
+    spec.motion = 2.0;
+    const long long before = index_stamp(*db_);
+    import(clip("long.bvh", spec));
+    const long long segments = db_->number("SELECT count(*) FROM segments");
+    ASSERT_GT(segments, 4096);
+    const long long after = index_stamp(*db_);
+    EXPECT_GT(after, before);
+    EXPECT_LT(after - before, 10) << "moved " << after - before << " times for " << segments << " segments";
+    EXPECT_TRUE(main_triggers_on(db_->get()));
+    db_->text("DELETE FROM segments WHERE (part, key, start_frame) = (SELECT part, key, start_frame FROM segments LIMIT 1)");
+    EXPECT_EQ(index_stamp(*db_), after + 1) << "a row deleted by hand moves the stamp";
+
+    ClipSpec short_spec;
+    short_spec.frames = 60;
+    short_spec.motion = 2.0;
+    short_spec.seed = 3;
+    const long long short_before = index_stamp(*db_);
+    import(clip("short.bvh", short_spec));
+    const long long short_segments = db_->number("SELECT count(*) FROM segments WHERE clip_id = 2");
+    ASSERT_GT(short_segments, 5);
+    EXPECT_GE(index_stamp(*db_) - short_before, short_segments);
+}
+
+// A connection whose user turned the triggers off keeps them off, and the
+// long clip still moves the stamp (the rows' triggers would not have).
+TEST_F(IngestTest, TriggersTurnedOffByTheUserStayOffAndTheStampStillMoves) {
+    ensure_schema(db_->get());
+    IndexConfig config;
+    for (auto& part : config.cells)
+        for (BoneCells& bone : part) bone = {10.0, 10.0};
+    write_index_config(db_->get(), config);
+    int on = -1;
+    sqlite3_db_config(db_->get(), SQLITE_DBCONFIG_ENABLE_TRIGGER, 0, &on);
+    ClipSpec spec;
+    spec.frames = 6000;
+    spec.motion = 2.0;
+    const long long before = index_stamp(*db_);
+    import(clip("long.bvh", spec));
+    ASSERT_GT(db_->number("SELECT count(*) FROM segments"), 4096);
+    EXPECT_GT(index_stamp(*db_), before);
+    EXPECT_FALSE(main_triggers_on(db_->get()));
+}
+
 // A parser thread feeding the writer through a ClipQueue leaves the same
 // tables, byte for byte in every row, as parsing on the writer's thread.
 TEST_F(IngestTest, QueuedParsingWritesTheSameRows) {
