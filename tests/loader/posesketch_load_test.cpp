@@ -619,9 +619,11 @@ std::vector<std::string> names_in(const fs::path& dir) {
 }
 
 // A database that does not exist yet is built beside its name and renamed
-// into place with its first file in (loader/new_database_file.h): it arrives
-// in WAL mode, with nothing else left in its directory, and holds exactly
-// what the usual path writes into an empty file.
+// into place with its first file in (loader/new_database_file.h): it ends up
+// in WAL mode, with nothing else left in its directory, and with the bytes the
+// usual path writes into an empty file, but for the header's count of
+// rollback-journal commits (file change counter, and the version-valid-for
+// number that repeats it: offsets 24 and 92).
 TEST_F(LoaderTest, ANewDatabaseArrivesWholeInWalModeWithWhatTheUsualPathWrites) {
     clip("a.bvh", ClipSpec{300, 1.0 / 30, 6, 1.0, 1});
     clip("b.bvh", ClipSpec{200, 1.0 / 30, 6, 1.0, 2});
@@ -644,6 +646,15 @@ TEST_F(LoaderTest, ANewDatabaseArrivesWholeInWalModeWithWhatTheUsualPathWrites) 
     run_command("sqlite3 " + q(usual) + " .dump", &usual_dump);
     EXPECT_GT(dump.size(), 10000u);
     EXPECT_TRUE(dump == usual_dump) << "the two paths wrote different rows";
+    std::string bytes = file_bytes(db_), usual_bytes = file_bytes(usual);
+    ASSERT_EQ(bytes.size(), usual_bytes.size());
+    for (std::string* b : {&bytes, &usual_bytes}) {
+        b->replace(24, 4, 4, '\0');
+        b->replace(92, 4, 4, '\0');
+    }
+    std::size_t first_difference = 0;
+    while (first_difference < bytes.size() && bytes[first_difference] == usual_bytes[first_difference]) ++first_difference;
+    EXPECT_EQ(first_difference, bytes.size()) << "the files differ from byte " << first_difference;
 }
 
 TEST_F(LoaderTest, ABadFirstFileOfANewDatabaseIsReportedOnceAndTheRestImported) {
