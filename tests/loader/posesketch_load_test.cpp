@@ -698,6 +698,29 @@ TEST_F(LoaderTest, AKilledFirstImportLeavesNoDatabaseUnderItsName) {
     EXPECT_EQ(inconsistencies(db_), "");
 }
 
+// A database made under the name while the loader builds its side file (a
+// shell opened it, say) is not replaced: the loader drops its side file and
+// imports the file again, into that database, reporting it once.
+TEST_F(LoaderTest, ADatabaseMadeMeanwhileIsNotReplacedAndGetsTheFile) {
+    clip("long.bvh", ClipSpec{40000, 1.0 / 120, 6, 1.0, 8});
+    const std::string side = db_.string() + ".new-";
+    std::string out;
+    run_command("(" + shell_quote(loader_path().string()) + " " + q(db_) + " " + q(dir_ / "in") + " > " +
+                    q(dir_ / "load.out") + " 2>&1 & pid=$!; i=0; while [ ! -e " + q(side) +
+                    "$pid ] && [ $i -lt 2000 ]; do sleep 0.005; i=$((i+1)); done; "
+                    "sqlite3 " + q(db_) + " 'PRAGMA journal_mode = WAL; CREATE TABLE notes(x); INSERT INTO notes VALUES (42)'"
+                    " > /dev/null && kill -0 $pid 2>/dev/null && echo still running; wait $pid; echo status $?)",
+                &out);
+    ASSERT_NE(out.find("still running"), std::string::npos) << "the loader finished first; the test checks nothing";
+    EXPECT_NE(out.find("status 0"), std::string::npos) << out;
+    const std::string loaded = file_bytes(dir_ / "load.out");
+    EXPECT_EQ(loaded.rfind("imported 1, skipped 0, failed 0 (40000 frames, ", 0), 0u) << loaded;
+    EXPECT_EQ(sql(db_, "SELECT x FROM notes"), "42");
+    EXPECT_EQ(sql(db_, "SELECT frame_count FROM clips"), "40000");
+    EXPECT_EQ(names_in(db_.parent_path()), std::vector<std::string>{"clips.db"});
+    EXPECT_EQ(inconsistencies(db_), "");
+}
+
 // The tables depend on the files and their order only: any number of parser
 // threads gives the same database file, byte for byte.
 TEST_F(LoaderTest, ParserThreadsGiveTheSameDatabaseFile) {
