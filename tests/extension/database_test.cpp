@@ -64,16 +64,19 @@ TEST_F(DatabaseTest, AJournalModeTheConnectionChoseIsKept) {
         ASSERT_EQ(sqlite3_open(path.string().c_str(), &db), SQLITE_OK);
         exec_sql(db, (std::string("PRAGMA journal_mode = ") + mode).c_str());
         ensure_schema(db);
-        Statement query(db, "PRAGMA journal_mode");
-        ASSERT_TRUE(query.step());
-        EXPECT_EQ(query.column_text(0), mode);
-        query.reset();
-        Statement page(db, "PRAGMA page_size");
-        ASSERT_TRUE(page.step());
-        EXPECT_EQ(page.column_text(0), "16384") << mode;
-        page.reset();
+        {
+            // Finalized before the close, which fails while a statement lives.
+            Statement query(db, "PRAGMA journal_mode");
+            EXPECT_TRUE(query.step());
+            EXPECT_EQ(query.column_text(0), mode);
+            query.reset();
+            Statement page(db, "PRAGMA page_size");
+            EXPECT_TRUE(page.step());
+            EXPECT_EQ(page.column_text(0), "16384") << mode;
+            page.reset();
+        }
         EXPECT_TRUE(has_schema(db));
-        sqlite3_close(db);
+        EXPECT_EQ(sqlite3_close(db), SQLITE_OK);
     }
 }
 
