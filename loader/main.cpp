@@ -122,6 +122,7 @@ void add_totals(BatchTotals& sum, const BatchTotals& part) {
 std::size_t import_into_new_database(const LoaderOptions& options, const std::vector<std::string>& files,
                                      const IngestOptions& ingest, const BatchCallbacks& callbacks,
                                      BatchTotals& totals) {
+    NewDatabaseFile::remove_abandoned(options.database);
     if (files.empty() || !NewDatabaseFile::absent(options.database)) return 0;
     NewDatabaseFile side(options.database);
     // Reported once it is known to stand, so that a file imported again the

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -45,7 +46,36 @@ bool rename_without_replacing(const std::string& from, const std::string& to) {
     return true;
 }
 
+// The process id in "<name>.new-<pid>[-wal|-shm|-journal]", or 0 when file is
+// not a side file of name.
+long side_file_pid(const std::string& file, const std::string& name) {
+    const std::string prefix = name + ".new-";
+    if (file.compare(0, prefix.size(), prefix) != 0) return 0;
+    std::size_t end = prefix.size();
+    while (end < file.size() && file[end] >= '0' && file[end] <= '9') ++end;
+    if (end == prefix.size() || end - prefix.size() > 18) return 0;
+    const std::string rest = file.substr(end);
+    if (!rest.empty() && rest != "-wal" && rest != "-shm" && rest != "-journal") return 0;
+    return std::stol(file.substr(prefix.size(), end - prefix.size()));
+}
+
+bool process_exists(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH; }
+
 }  // namespace
+
+void NewDatabaseFile::remove_abandoned(const std::string& database_path) {
+    const std::filesystem::path path(database_path);
+    const std::string name = path.filename().string();
+    if (name.empty()) return;
+    std::error_code error;
+    std::filesystem::directory_iterator entries(parent_directory(database_path), error);
+    if (error) return;  // the usual path reports what is wrong with the folder
+    for (const auto& entry : entries) {
+        const std::string file = entry.path().filename().string();
+        const long pid = side_file_pid(file, name);
+        if (pid > 0 && pid != static_cast<long>(::getpid()) && !process_exists(pid)) ::unlink(entry.path().c_str());
+    }
+}
 
 bool NewDatabaseFile::absent(const std::string& path) {
     return !path.empty() && path != ":memory:" && !exists(path) && !exists(path + "-wal") &&

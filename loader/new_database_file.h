@@ -25,6 +25,14 @@ public:
     // appears under that name).
     static bool absent(const std::string& path);
 
+    // Removes the side files of database_path that loaders no longer running
+    // left behind (killed before their rename): DB.new-<pid>, and its -wal,
+    // -shm and -journal, where no process has that id. A side file that is
+    // removed while its loader still writes it (one on another machine, with
+    // its own process ids, sharing the folder) costs that loader only its
+    // shortcut: its publish() fails and it imports the file the usual way.
+    static void remove_abandoned(const std::string& database_path);
+
     explicit NewDatabaseFile(std::string database_path);
     // Removes the side file, and any -wal, -shm or -journal of it, unless
     // published.

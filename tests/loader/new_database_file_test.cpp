@@ -7,7 +7,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -118,6 +120,37 @@ TEST_F(NewDatabaseFileTest, PublishFailsWhenTheSideFileIsMissing) {
     NewDatabaseFile side(db_);
     EXPECT_FALSE(side.publish());
     EXPECT_FALSE(fs::exists(db_));
+}
+
+// The id of a process that has ended (a child, waited for).
+long ended_process_id() {
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    return static_cast<long>(child);
+}
+
+TEST_F(NewDatabaseFileTest, AbandonedSideFilesOfEndedProcessesAreRemovedAndNothingElse) {
+    const std::string dead = std::to_string(ended_process_id());
+    const std::string alive = std::to_string(static_cast<long>(::getppid()));
+    const std::vector<std::string> removed = {"library.db.new-" + dead, "library.db.new-" + dead + "-wal",
+                                              "library.db.new-" + dead + "-journal"};
+    const std::vector<std::string> kept = {"library.db", "library.db.new-" + alive, "library.db.new-" + dead + "x",
+                                           "library.db.new-", "library.db.new-" + dead + "-walx",
+                                           "other.db.new-" + dead, "xlibrary.db.new-" + dead};
+    for (const auto& name : removed) write(dir_ / name, "x");
+    for (const auto& name : kept) write(dir_ / name, "x");
+    NewDatabaseFile::remove_abandoned(db_);
+    for (const auto& name : removed) EXPECT_FALSE(fs::exists(dir_ / name)) << name;
+    for (const auto& name : kept) EXPECT_TRUE(fs::exists(dir_ / name)) << name;
+    // This process's own side file is its own business (the constructor's).
+    const std::string own = db_ + ".new-" + std::to_string(static_cast<long>(::getpid()));
+    write(own, "x");
+    NewDatabaseFile::remove_abandoned(db_);
+    EXPECT_TRUE(fs::exists(own));
+    // A folder that does not exist is no error here.
+    NewDatabaseFile::remove_abandoned((dir_ / "none" / "x.db").string());
 }
 
 }  // namespace

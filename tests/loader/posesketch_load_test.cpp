@@ -675,7 +675,8 @@ TEST_F(LoaderTest, ABadFirstFileOfANewDatabaseIsReportedOnceAndTheRestImported) 
 }
 
 // Killed while its first file is going in, a loader leaves no database under
-// the name asked for (only its side file), and the next run makes it.
+// the name asked for (only its side file), and the next run makes it (and
+// removes that side file).
 TEST_F(LoaderTest, AKilledFirstImportLeavesNoDatabaseUnderItsName) {
     clip("long.bvh", ClipSpec{40000, 1.0 / 120, 6, 1.0, 7});
     const std::string side = db_.string() + ".new-";
@@ -692,10 +693,12 @@ TEST_F(LoaderTest, AKilledFirstImportLeavesNoDatabaseUnderItsName) {
     ASSERT_FALSE(left.empty());
     EXPECT_EQ(left.front().rfind("clips.db.new-", 0), 0u) << left.front();
 
+    // The next run makes it, and removes the side file the killed one left.
     const LoadRun run = load(q(db_) + " " + q(dir_ / "in"), dir_);
     EXPECT_EQ(run.status, 0) << run.err;
     EXPECT_EQ(sql(db_, "SELECT frame_count FROM clips"), "40000");
     EXPECT_EQ(inconsistencies(db_), "");
+    EXPECT_EQ(names_in(db_.parent_path()), std::vector<std::string>{"clips.db"});
 }
 
 // A database made under the name while the loader builds its side file (a
