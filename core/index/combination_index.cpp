@@ -289,10 +289,13 @@ void CombinationIndex::match_every(const std::array<const std::vector<PartKey>*,
         }
         if (allowed_count[p] == 0) return;  // no existing combination can match
     }
-    // The part that turns most combinations away first.
-    std::sort(members, members + n, [&](int a, int b) {
+    // The part that turns most combinations away first: the smallest share
+    // of its keys allowed. An insertion sort, for at most five parts.
+    const auto turns_more_away = [&](int a, int b) {
         return allowed_count[a] * part_keys_[b].size() < allowed_count[b] * part_keys_[a].size();
-    });
+    };
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && turns_more_away(members[j], members[j - 1]); --j) std::swap(members[j], members[j - 1]);
     const std::uint32_t* first_numbers = key_numbers_[members[0]].data();
     const std::vector<bool>& first_allowed = allowed[members[0]];
     for (std::size_t i = 0; i < combinations_.size(); ++i) {
