@@ -934,7 +934,9 @@ TEST_F(SketchSearchSql, DefaultRankingAddsTheLengthTermOfEachBestFrame) {
                 const auto it = angle_of.find({*r[0], *r[1], *r[2]});
                 ASSERT_NE(it, angle_of.end()) << joints << " row " << i;
                 EXPECT_NEAR(std::stod(*r[3]), it->second + std::stod(weight) * mismatch, 1e-6) << joints << " row " << i;
-                if (i && *rows[i - 1][4] == *r[4]) EXPECT_LE(std::stod(*rows[i - 1][3]), std::stod(*r[3]));
+                if (i && *rows[i - 1][4] == *r[4]) {
+                    EXPECT_LE(std::stod(*rows[i - 1][3]), std::stod(*r[3]));
+                }
                 ++compared;
             }
         }

@@ -445,7 +445,9 @@ TEST_F(ServeTest, UnknownPathsMethodsAndHostsAreRefused) {
         ASSERT_TRUE(r);
         EXPECT_EQ(r->status, c.status);
         EXPECT_NE(body_of(r).value("error", "").find(c.message), std::string::npos) << r->body;
-        if (c.status == 405) EXPECT_FALSE(r->get_header_value("Allow").empty());
+        if (c.status == 405) {
+            EXPECT_FALSE(r->get_header_value("Allow").empty());
+        }
     }
     // A name pointed at 127.0.0.1 by someone else's page is not this server's.
     auto c = client();

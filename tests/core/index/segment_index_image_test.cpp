@@ -66,10 +66,11 @@ void expect_same(const SegmentIndex& built, const SegmentIndex& read) {
                 frames = std::max(frames, b->end_frame + 1);
             }
         }
-        if (built.has_directions(c))
+        if (built.has_directions(c)) {
             for (std::int32_t f = 0; f < frames; ++f)
                 for (int bone = 0; bone < kBoneCount; ++bone)
                     ASSERT_EQ(read.directions(c, f)[bone], built.directions(c, f)[bone]) << "clip " << c << " frame " << f;
+        }
     }
     for (PartMask parts = 1; parts < 32; ++parts) {
         const CombinationIndex &r = read.combinations(parts), &b = built.combinations(parts);

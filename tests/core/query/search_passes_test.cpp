@@ -191,7 +191,9 @@ TEST(SearchPasses, LengthWeightAddsTheBestFramesMismatchAndRanksAgain) {
             EXPECT_EQ(got[i].clip_id, all[i].clip_id) << trial;
             EXPECT_EQ(got[i].start_frame, all[i].start_frame) << trial;
             EXPECT_NEAR(got[i].score, all[i].score, 1e-9) << trial;
-            if (i) EXPECT_LE(got[i].matched_parts, got[i - 1].matched_parts) << trial;
+            if (i) {
+                EXPECT_LE(got[i].matched_parts, got[i - 1].matched_parts) << trial;
+            }
         }
         reordered += !got.empty() && (got[0].clip_id != by_angle[0].clip_id || got[0].start_frame != by_angle[0].start_frame);
     }

@@ -411,7 +411,9 @@ TEST(Search, ARangeOfViewsScoresNoWorseThanItsCentre) {
             EXPECT_LE(r.score, centre_only.fit(SyntheticFrames::frame(r.clip_id, r.best_frame, up), up).score + 1e-9);
         }
         for (std::size_t i = 1; i < range.size(); ++i)
-            if (range[i].matched_parts == range[i - 1].matched_parts) EXPECT_LE(range[i - 1].score, range[i].score);
+            if (range[i].matched_parts == range[i - 1].matched_parts) {
+                EXPECT_LE(range[i - 1].score, range[i].score);
+            }
         if (!centre.empty() && !range.empty() && range.front().score < centre.front().score - 1e-9) ++better;
     }
     EXPECT_GT(better, 10);
