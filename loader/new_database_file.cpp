@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
-#include <stdexcept>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -13,6 +12,16 @@
 namespace posesketch {
 
 namespace {
+
+// The files SQLite keeps beside a database (the database itself first).
+constexpr const char* kFilesOfADatabase[] = {"", "-wal", "-shm", "-journal"};
+
+// Removes path's database and the files beside it; its database itself too
+// unless keep_database.
+void remove_database_files(const std::string& path, bool keep_database) {
+    for (const char* suffix : kFilesOfADatabase)
+        if (!(keep_database && *suffix == '\0')) ::unlink((path + suffix).c_str());
+}
 
 // Anything under that name, a dangling link included; a name that cannot be
 // looked up counts as taken.
@@ -55,8 +64,9 @@ long side_file_pid(const std::string& file, const std::string& name) {
     while (end < file.size() && file[end] >= '0' && file[end] <= '9') ++end;
     if (end == prefix.size() || end - prefix.size() > 18) return 0;
     const std::string rest = file.substr(end);
-    if (!rest.empty() && rest != "-wal" && rest != "-shm" && rest != "-journal") return 0;
-    return std::stol(file.substr(prefix.size(), end - prefix.size()));
+    for (const char* suffix : kFilesOfADatabase)
+        if (rest == suffix) return std::stol(file.substr(prefix.size(), end - prefix.size()));
+    return 0;
 }
 
 bool process_exists(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH; }
@@ -87,17 +97,14 @@ NewDatabaseFile::NewDatabaseFile(std::string database_path)
       side_path_(database_path_ + ".new-" + std::to_string(static_cast<long>(::getpid()))) {
     // A side file of this name is one a crashed run of a process with this
     // id left behind: nothing else uses it.
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) ::unlink((side_path_ + suffix).c_str());
+    remove_database_files(side_path_, false);
 }
 
 NewDatabaseFile::~NewDatabaseFile() {
     // The side file's -shm outlives its last connection when that closed in
-    // WAL mode without removing it; the rest only after a failure.
-    const char* const suffixes[] = {"", "-wal", "-shm", "-journal"};
-    for (const char* suffix : suffixes) {
-        if (published_ && *suffix == '\0') continue;
-        ::unlink((side_path_ + suffix).c_str());
-    }
+    // WAL mode without removing it; the rest only after a failure (once
+    // published, the database is under its own name).
+    remove_database_files(side_path_, published_);
 }
 
 bool NewDatabaseFile::publish() {
