@@ -19,6 +19,15 @@ struct BatchTotals {
     long failed = 0;
     long frames = 0;    // of the clips imported
     long warnings = 0;  // of the clips imported
+
+    BatchTotals& operator+=(const BatchTotals& o) {
+        imported += o.imported;
+        skipped += o.skipped;
+        failed += o.failed;
+        frames += o.frames;
+        warnings += o.warnings;
+        return *this;
+    }
 };
 
 struct BatchCallbacks {

@@ -105,14 +105,6 @@ std::string skip_note(const std::string& path, const IngestResult& result, const
     return note;
 }
 
-void add_totals(BatchTotals& sum, const BatchTotals& part) {
-    sum.imported += part.imported;
-    sum.skipped += part.skipped;
-    sum.failed += part.failed;
-    sum.frames += part.frames;
-    sum.warnings += part.warnings;
-}
-
 // The first file of a database that does not exist yet, imported into a side
 // file and renamed into place (new_database_file.h). Returns how many files
 // of the list it dealt with: 1 when its file is now in the database, or
@@ -150,7 +142,7 @@ std::size_t import_into_new_database(const LoaderOptions& options, const std::ve
         return 0;
     }
     if (first.imported == 1 ? !side.publish() : first.failed != 1) return 0;
-    add_totals(totals, first);
+    totals += first;
     if (callbacks.file_done) callbacks.file_done(files.front(), result ? &*result : nullptr, error);
     if (callbacks.progress) callbacks.progress(1, totals.frames);
     return 1;
@@ -206,13 +198,13 @@ int run_import(const LoaderOptions& options) {
         // One writer; readers (a search in the shell, say) may work meanwhile.
         exec_sql(db, "PRAGMA journal_mode = WAL");
         BatchCallbacks after_first = callbacks;
-        const BatchTotals before = totals;
+        const long frames_before = totals.frames;
         after_first.progress = [&](long files_done, long frames) {
-            progress.update(static_cast<long>(done) + files_done, before.frames + frames);
+            progress.update(static_cast<long>(done) + files_done, frames_before + frames);
         };
         {
             const BackgroundCheckpoint checkpoint(db);
-            add_totals(totals, import_files(ingester, db, rest, ingest, options.jobs, after_first));
+            totals += import_files(ingester, db, rest, ingest, options.jobs, after_first);
         }
         // The last commits' pages still sit in the WAL; copying them belongs to
         // the time the import took. Passive: a reader in another process is not
