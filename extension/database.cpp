@@ -92,14 +92,19 @@ void upgrade_from_version_3(sqlite3* db) {
     }
 }
 
+}  // namespace
+
 std::string journal_mode(sqlite3* db) {
-    Statement query(db, "PRAGMA main.journal_mode");
-    std::string mode = query.step() ? query.column_text(0) : std::string();
-    query.reset();
+    sqlite3_stmt* stmt = nullptr;
+    std::string mode;
+    if (sqlite3_prepare_v2(db, "PRAGMA main.journal_mode", -1, &stmt, nullptr) == SQLITE_OK &&
+        sqlite3_step(stmt) == SQLITE_ROW) {
+        const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+        if (text) mode = text;
+    }
+    sqlite3_finalize(stmt);
     return mode;
 }
-
-}  // namespace
 
 bool has_schema(sqlite3* db) {
     Statement query(db, sql::kHasMetaTable);

@@ -26,8 +26,13 @@ bool has_schema(sqlite3* db);
 // only imports write.
 void check_schema(sqlite3* db);
 
+// The main database's journal mode as SQLite names it ("wal", "delete",
+// "memory", ...); empty when it cannot be read.
+std::string journal_mode(sqlite3* db);
+
 // Creates the schema (sql/schema.sql and the default index settings) when the
-// database has none, switching a new file to WAL; upgrades a version-3
+// database has none, switching a new file to WAL (unless the connection chose
+// another journal mode than the default, "delete"); upgrades a version-3
 // database in place (creates clip_warnings); then check_schema(),
 // ensure_index_stamp() and ensure_index_images().
 void ensure_schema(sqlite3* db);

@@ -1,6 +1,6 @@
 #include "background_checkpoint.h"
 
-#include <cstring>
+#include "database.h"
 
 namespace posesketch {
 
@@ -15,23 +15,11 @@ constexpr int kCheckpointPages = 1000;
 // a new database, 32 MiB at 8 KiB).
 constexpr int kCatchUpPages = 4096;
 
-bool in_wal_mode(sqlite3* db) {
-    sqlite3_stmt* stmt = nullptr;
-    bool wal = false;
-    if (sqlite3_prepare_v2(db, "PRAGMA main.journal_mode", -1, &stmt, nullptr) == SQLITE_OK &&
-        sqlite3_step(stmt) == SQLITE_ROW) {
-        const auto* mode = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
-        wal = mode && std::strcmp(mode, "wal") == 0;
-    }
-    sqlite3_finalize(stmt);
-    return wal;
-}
-
 }  // namespace
 
 BackgroundCheckpoint::BackgroundCheckpoint(sqlite3* db) : db_(db) {
     const char* file = sqlite3_db_filename(db, "main");
-    if (!file || !*file || !in_wal_mode(db)) return;
+    if (!file || !*file || journal_mode(db) != "wal") return;
     path_ = file;
     // The writer's VFS, so that this connection's writes are treated as its own.
     sqlite3_vfs* vfs = nullptr;
