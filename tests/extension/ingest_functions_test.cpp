@@ -149,11 +149,13 @@ TEST_F(IngestFunctionsTest, LongClipsFromOneSelectAndTheTriggersOnAfter) {
               "1,2,3");
     const std::string segments = query(db_, "SELECT min(n) FROM (SELECT count(*) AS n FROM segments GROUP BY clip_id)");
     ASSERT_GT(std::atol(segments.c_str()), 4096) << "clips too short to test the long-clip path";
-    // In the same shell session as the imports: the stamp moves when a row is deleted by hand.
+    // In the shell session that imported a long clip (the trigger setting is
+    // the connection's): the stamp moves when a row is deleted by hand.
+    spec.seed = 3;
     const std::string moved = query(
-        db_, "SELECT bvh_import(" + sql_text(clip("d.bvh", ClipSpec{30, 1.0 / 30, 6, 1.0, 9}).string()) + "); "
+        db_, "SELECT bvh_import(" + sql_text(clip("d.bvh", spec).string()) + "); "
              "CREATE TEMP TABLE s AS SELECT value FROM posesketch_meta WHERE key = 'index_stamp'; "
-             "DELETE FROM segments WHERE clip_id = 4; "
+             "DELETE FROM segments WHERE clip_id = 1 AND part = 0; "
              "SELECT (SELECT value FROM posesketch_meta WHERE key = 'index_stamp') > (SELECT value FROM s)");
     EXPECT_EQ(moved.substr(moved.rfind('\n') + 1), "1") << moved;
 }
